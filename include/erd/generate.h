@@ -84,6 +84,20 @@ typedef struct erd_generate_options {
     /** ERD_METHOD_JOINT: 1 (default) every wedge value is free; 0 only the
      *  wedges of multi-wedge vertices (the others stay phi(v)). */
     int joint_all_free;
+
+    /* ---- error-driven refinement of the point set (since 0.1) ---- */
+    /** Refinement passes, 0..8; default 1 (0: off; ignored by ERD_METHOD_ED).
+     *  A pass fits the current point set by joint least squares, adds
+     *  ed_refine_weight times its local squared error (normalised to mean 1,
+     *  averaged over a box of radius ed_refine_radius) to the MMSODD density
+     *  (normalised to mean 1), dithers the error-diffusion points again with
+     *  the same fixed points, and keeps the new set only if its joint fit has
+     *  a smaller squared error; the first rejected pass ends refinement. The
+     *  point set is the same for every method (only the wedge values
+     *  differ). */
+    uint32_t ed_refine_passes;
+    double ed_refine_weight;   /**< in [0, 100]; default 0.5 */
+    uint32_t ed_refine_radius; /**< box radius in pixels, 0..64; default 6 */
 } erd_generate_options;
 
 /** Fill `o` with the defaults (and set o->size). NULL is a no-op. */
@@ -96,7 +110,8 @@ typedef struct erd_generate_report {
     uint32_t initial_points; /**< N0: corners plus polyline vertices */
     uint32_t segments;      /**< polyline segments given to the CDT */
     uint32_t ed_points;     /**< points placed by error diffusion (N - N0) */
-    uint32_t ed_passes;     /**< dithering passes of the threshold search */
+    uint32_t ed_passes;     /**< dithering passes of the threshold search (all passes) */
+    uint32_t refine_passes; /**< refinement passes kept (see ed_refine_passes) */
 } erd_generate_report;
 
 /** Zero `r` and set its size. NULL is a no-op. */

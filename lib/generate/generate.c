@@ -12,6 +12,7 @@
 #include "analysis/mmsodd.h"
 #include "analysis/polylines.h"
 #include "generate/generate_impl.h"
+#include "generate/refine.h"
 #include "generate/sample.h"
 
 /* Defaults: one set for every method and image, chosen by the mean PSNR of
@@ -37,6 +38,21 @@
 #define DEF_EDGE_BUDGET 0.85
 #define DEF_EDGE_DENSITY_SCALE 1.0
 #define DEF_TAKEN_FEEDBACK 1
+/* Error-driven refinement (refine.h), chosen on the same tuning images plus
+ * three synthetic soft-edge images (tests/edges, synth1-3) at 0.5-3 %, by
+ * the mean PSNR of erded, paper and joint over all 8 images (photos /
+ * synthetic / all, dB): off 23.790 / 37.692 / 29.003; squared error, box
+ * radius 6, weight 0.5, added: 23.806 / 38.811 / 29.433. Radius 2, 3, 4, 8,
+ * 12 and weight 0.25, 1, 2: 29.07-29.42; the error's absolute value instead
+ * of its square: -0.1 to -0.3 dB for joint; multiplying the MMSODD density
+ * by (1 + weight * error) gave joint +0.05 dB more but erded and paper
+ * -0.2 dB on the photos; a second pass was rejected (not better) on most
+ * images and, forced, lost 0.1-0.4 dB. */
+#define DEF_REFINE_PASSES 1u
+#define DEF_REFINE_WEIGHT 0.5
+#define DEF_REFINE_RADIUS 6u
+#define MAX_REFINE_PASSES 8u
+#define MAX_REFINE_RADIUS 64u
 
 void erd_generate_options_init(erd_generate_options *o)
 {
@@ -59,6 +75,9 @@ void erd_generate_options_init(erd_generate_options *o)
     o->edge_density_scale = DEF_EDGE_DENSITY_SCALE;
     o->ed_taken_feedback = DEF_TAKEN_FEEDBACK;
     o->joint_all_free = 1;
+    o->ed_refine_passes = DEF_REFINE_PASSES;
+    o->ed_refine_weight = DEF_REFINE_WEIGHT;
+    o->ed_refine_radius = DEF_REFINE_RADIUS;
 }
 
 void erd_generate_report_init(erd_generate_report *r)
@@ -109,6 +128,15 @@ static erd_status resolve_options(const erd_generate_options *o, erd_generate_op
     if (!(use->edge_density_scale >= 0.0 && use->edge_density_scale <= 1.0))
         return erdp_fail(err, ERD_E_INVALID_ARG, "edge_density_scale %g is not in [0, 1]",
                          use->edge_density_scale);
+    if (use->ed_refine_passes > MAX_REFINE_PASSES)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "ed_refine_passes %u is not in 0..%u",
+                         use->ed_refine_passes, MAX_REFINE_PASSES);
+    if (!(use->ed_refine_weight >= 0.0 && use->ed_refine_weight <= 100.0))
+        return erdp_fail(err, ERD_E_INVALID_ARG, "ed_refine_weight %g is not in [0, 100]",
+                         use->ed_refine_weight);
+    if (use->ed_refine_radius > MAX_REFINE_RADIUS)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "ed_refine_radius %u is not in 0..%u",
+                         use->ed_refine_radius, MAX_REFINE_RADIUS);
     return ERD_OK;
 }
 
@@ -210,6 +238,76 @@ static erd_status merge_fixed(const int32_t *cxy, uint32_t ncorner, const erdp_p
     return ERD_OK;
 }
 
+/* Error-driven refinement of the error-diffusion points (ed_refine_passes in
+ * generate.h). On return *mesh holds the best point set found, with joint
+ * least-squares values when *joint_fitted is set. */
+static erd_status refine_points(const erd_image *image, const erd_generate_options *use,
+                                const float *mm, const erdp_sample_params *sp,
+                                const int32_t *fixed, uint32_t nfixed, const uint32_t *segs,
+                                uint32_t nsegs, uint32_t n, const erd_allocator *a,
+                                erd_mesh **mesh, uint32_t *kept, uint32_t *passes,
+                                int *joint_fitted, erd_error *err)
+{
+    uint32_t w = erd_image_width(image), h = erd_image_height(image), pass, np = 0, nd = 0;
+    erd_fit_options fo;
+    uint64_t se, se2;
+    float *dens = NULL;
+    erd_status st;
+    *kept = 0;
+    *joint_fitted = 0;
+    if (use->ed_refine_passes == 0)
+        return ERD_OK;
+    erd_fit_options_init(&fo);
+    fo.method = ERD_WEDGES_JOINT_LS;
+    fo.all_free = use->joint_all_free != 0;
+    fo.mmsodd = mm;
+    st = erd_mesh_fit(*mesh, image, &fo);
+    if (st == ERD_OK)
+        st = erd_mesh_squared_error(*mesh, image, &se);
+    if (st != ERD_OK)
+        return erdp_fail(err, st, "refinement fit: %s", erd_mesh_last_error(*mesh));
+    *joint_fitted = 1;
+    dens = erdp_malloc_array(a, (size_t)w * h, sizeof *dens);
+    if (dens == NULL)
+        return erdp_fail(err, ERD_E_NOMEM, "out of memory");
+    for (pass = 0; pass < use->ed_refine_passes; pass++) {
+        erd_mesh *next = NULL;
+        int32_t *xy = NULL;
+        st = erdp_refine_density(*mesh, image, mm, use->ed_refine_weight,
+                                 use->ed_refine_radius, a, dens);
+        if (st == ERD_OK)
+            st = erdp_sample_points(dens, w, h, sp, fixed, nfixed, segs, nsegs, n, a, &xy, &nd,
+                                    &np);
+        if (st != ERD_OK) {
+            erdp_fail(err, st, "refinement: error diffusion failed");
+            break;
+        }
+        *passes += np;
+        st = erd_mesh_create(w, h, erd_image_bits(image), n, xy, nsegs, segs, NULL, &next, err);
+        erdp_free(a, xy);
+        if (st != ERD_OK)
+            break;
+        st = erd_mesh_fit(next, image, &fo);
+        if (st == ERD_OK)
+            st = erd_mesh_squared_error(next, image, &se2);
+        if (st != ERD_OK) {
+            erdp_fail(err, st, "refinement fit: %s", erd_mesh_last_error(next));
+            erd_mesh_destroy(next);
+            break;
+        }
+        if (se2 >= se) { /* no better: keep the current set and stop */
+            erd_mesh_destroy(next);
+            break;
+        }
+        erd_mesh_destroy(*mesh);
+        *mesh = next;
+        se = se2;
+        (*kept)++;
+    }
+    erdp_free(a, dens);
+    return st;
+}
+
 erd_status erd_generate_with_report(const erd_image *image, const erd_generate_options *o,
                                     erd_mesh **out, erd_generate_report *report,
                                     erd_error *err)
@@ -224,7 +322,8 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     float *mm = NULL;
     int32_t cxy[8], *fixed = NULL, *xy = NULL;
     uint32_t *segs = NULL, ncorner, npix, n = 0, nfixed, nsegs = 0, ndist = 0, passes = 0;
-    uint32_t w, h, bits;
+    uint32_t w, h, bits, kept = 0;
+    int joint_fitted = 0;
     size_t np;
     erd_status st;
 
@@ -318,11 +417,17 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
                        erd_mesh_vertex_count(mesh), n);
         goto done;
     }
+    if (use.method != ERD_METHOD_ED) {
+        st = refine_points(image, &use, mm, &sp, fixed, nfixed, segs, nsegs, n, &a, &mesh,
+                           &kept, &passes, &joint_fitted, err);
+        if (st != ERD_OK)
+            goto done;
+    }
     erd_fit_options_init(&fo);
     fo.method = wedge_method(use.method);
     fo.all_free = use.joint_all_free != 0;
     fo.mmsodd = mm;
-    st = erd_mesh_fit(mesh, image, &fo);
+    st = joint_fitted && use.method == ERD_METHOD_JOINT ? ERD_OK : erd_mesh_fit(mesh, image, &fo);
     if (st != ERD_OK) {
         erdp_fail(err, st, "wedge values: %s", erd_mesh_last_error(mesh));
         goto done;
@@ -336,6 +441,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         r.segments = nsegs;
         r.ed_points = n - nfixed;
         r.ed_passes = passes;
+        r.refine_passes = kept;
         (void)erdp_output_write(report, &r, sizeof r, sizeof r); /* size checked above */
     }
     *out = mesh;

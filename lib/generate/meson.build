@@ -1,3 +1,4 @@
 # Mesh generators: one line per file.
 lib_sources += files('sample.c')
 lib_sources += files('generate.c')
+lib_sources += files('refine.c')

@@ -348,6 +348,16 @@ START_TEST(invalid_options_and_images)
     o.edge_density_scale = 2.0;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     erd_generate_options_init(&o);
+    o.ed_refine_passes = 9;
+    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
+    ck_assert_msg(strstr(err.message, "ed_refine_passes") != NULL, "message: %s", err.message);
+    erd_generate_options_init(&o);
+    o.ed_refine_weight = -0.5;
+    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
+    erd_generate_options_init(&o);
+    o.ed_refine_radius = 65;
+    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
+    erd_generate_options_init(&o);
     o.size = 4;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     ck_assert_ptr_null(mesh);
@@ -365,8 +375,8 @@ END_TEST
 
 /* A guard against regressions, not a tuning target: a few tenths of a dB
  * below what the defaults measured on the committed sample image. */
-#define CAMERA_FLOOR_JOINT_2PCT 27.8 /* measured 28.12 dB */
-#define CAMERA_FLOOR_PAPER_2PCT 26.3 /* measured 26.64 dB */
+#define CAMERA_FLOOR_JOINT_2PCT 27.9 /* measured 28.24 dB */
+#define CAMERA_FLOOR_PAPER_2PCT 26.0 /* measured 26.32 dB */
 START_TEST(report_counts_the_pipeline)
 {
     erd_image *img = synthetic(96, 80, 8);
@@ -415,6 +425,70 @@ START_TEST(camera_psnr_floor)
 }
 END_TEST
 
+/* Refinement keeps a new point set only when its joint fit is better, so
+ * the refined joint mesh can never be worse than the unrefined one; the
+ * point count stays exact and every method shares the refined points. */
+START_TEST(refinement_never_loses)
+{
+    erd_image *img = synthetic(128, 96, 8);
+    erd_generate_options o;
+    erd_generate_report r;
+    erd_mesh *plain = NULL, *refined = NULL, *paper = NULL;
+    erd_error err;
+    uint64_t se0, se1;
+    erd_generate_options_init(&o);
+    ck_assert_uint_eq(o.ed_refine_passes, 1);
+    o.points = 400;
+    o.ed_refine_passes = 0;
+    erd_generate_report_init(&r);
+    ck_assert_status(erd_generate_with_report(img, &o, &plain, &r, &err), ERD_OK);
+    ck_assert_uint_eq(r.refine_passes, 0);
+    o.ed_refine_passes = 3;
+    erd_generate_report_init(&r);
+    ck_assert_status(erd_generate_with_report(img, &o, &refined, &r, &err), ERD_OK);
+    ck_assert_uint_le(r.refine_passes, 3);
+    ck_assert_uint_eq(erd_mesh_vertex_count(refined), 400);
+    ck_assert_status(erd_mesh_squared_error(plain, img, &se0), ERD_OK);
+    ck_assert_status(erd_mesh_squared_error(refined, img, &se1), ERD_OK);
+    ck_assert_msg(se1 <= se0, "refined joint SE %llu > unrefined %llu (%u passes kept)",
+                  (unsigned long long)se1, (unsigned long long)se0, r.refine_passes);
+    o.method = ERD_METHOD_PAPER;
+    ck_assert_status(erd_generate(img, &o, &paper, &err), ERD_OK);
+    ck_assert_msg(erd_mesh_vertex_count(paper) == erd_mesh_vertex_count(refined) &&
+                      erd_mesh_triangle_count(paper) == erd_mesh_triangle_count(refined),
+                  "paper and joint must share the refined point set");
+    erd_mesh_destroy(plain);
+    erd_mesh_destroy(refined);
+    erd_mesh_destroy(paper);
+    erd_image_destroy(img);
+}
+END_TEST
+
+/* Flat regions that the first mesh fits exactly give an error of zero over
+ * large areas; its box average must stay a valid (non-negative) density. */
+START_TEST(refinement_on_exactly_fitted_regions)
+{
+    erd_image *img = make_image(160, 120, 8);
+    uint16_t *d = erd_image_data(img);
+    uint64_t s = 7;
+    uint32_t x, y, k;
+    erd_mesh *mesh;
+    for (y = 0; y < 120; y++)
+        for (x = 0; x < 160; x++)
+            d[y * 160 + x] = x < 70 ? 40 : 210;
+    for (k = 0; k < 400; k++) { /* a noisy patch the mesh cannot fit */
+        uint64_t r = tu_rand(&s);
+        d[(40 + r % 15) * 160 + 100 + (r >> 8) % 30] = (uint16_t)(r >> 20) % 256;
+    }
+    for (k = 0; k < 3; k++) {
+        mesh = generate(img, (erd_generate_method)k, 0.03, 0);
+        ck_assert_uint_eq(erd_mesh_vertex_count(mesh), 576);
+        erd_mesh_destroy(mesh);
+    }
+    erd_image_destroy(img);
+}
+END_TEST
+
 static Suite *generate_suite(void)
 {
     Suite *s = suite_create("generate");
@@ -429,6 +503,8 @@ static Suite *generate_suite(void)
     tcase_add_test(tc, invalid_options_and_images);
     tcase_add_test(tc, report_counts_the_pipeline);
     tcase_add_test(tc, camera_psnr_floor);
+    tcase_add_test(tc, refinement_never_loses);
+    tcase_add_test(tc, refinement_on_exactly_fitted_regions);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -127,6 +127,9 @@ static int set_option(erd_generate_options *o, const char *arg)
     OPT(edge_density_scale, o->edge_density_scale = v)
     OPT(ed_taken_feedback, o->ed_taken_feedback = (int)v)
     OPT(joint_all_free, o->joint_all_free = (int)v)
+    OPT(ed_refine_passes, o->ed_refine_passes = (uint32_t)v)
+    OPT(ed_refine_weight, o->ed_refine_weight = v)
+    OPT(ed_refine_radius, o->ed_refine_radius = (uint32_t)v)
 #undef OPT
     return -1;
 }

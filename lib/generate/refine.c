@@ -1,0 +1,87 @@
+/*
+ * Error-driven density (refine.h).
+ *
+ * Why the squared error, a box and a sum: the squared error is what the mesh
+ * is scored by; the box spreads it over about one point spacing, so error
+ * diffusion sees a smooth demand rather than single bad pixels; adding it to
+ * the MMSODD density (instead of multiplying) keeps points where the first
+ * mesh happened to fit well, which the interpolating methods need. Measured
+ * on the tuning images (lib/generate/generate.c, defaults).
+ */
+#include <string.h>
+
+#include "generate/refine.h"
+
+/* Box mean of src over [i - r, i + r] along one axis, with a running sum:
+ * n values spaced `stride` apart starting at src[0]. */
+static void box_line(const double *src, double *dst, uint32_t n, size_t stride, uint32_t r)
+{
+    double sum = 0.0;
+    uint32_t lo = 0, hi = 0, i; /* window [lo, hi) */
+    for (i = 0; i < n; i++) {
+        uint32_t want_hi = i + r + 1 < n ? i + r + 1 : n;
+        uint32_t want_lo = i > r ? i - r : 0;
+        while (hi < want_hi)
+            sum += src[(size_t)hi++ * stride];
+        while (lo < want_lo)
+            sum -= src[(size_t)lo++ * stride];
+        /* The running sum of non-negative values can drift a hair below
+         * zero by cancellation; the density must not. */
+        dst[(size_t)i * stride] = sum > 0.0 ? sum / (double)(hi - lo) : 0.0;
+    }
+}
+
+erd_status erdp_refine_density(const erd_mesh *mesh, const erd_image *image, const float *mm,
+                               double weight, uint32_t radius, const erd_allocator *a,
+                               float *out)
+{
+    uint32_t w = erd_image_width(image), h = erd_image_height(image), x, y;
+    size_t n, i;
+    double *e = NULL, *t = NULL, me = 0.0, mmean = 0.0;
+    const uint16_t *orig, *rec;
+    erd_image *ren = NULL;
+    erd_status st;
+    if (mesh == NULL || image == NULL || mm == NULL || out == NULL || a == NULL ||
+        !(weight >= 0.0) || erd_mesh_width(mesh) != w || erd_mesh_height(mesh) != h)
+        return ERD_E_INVALID_ARG;
+    if (erdp_mul_overflow(w, h, &n))
+        return ERD_E_LIMIT;
+    e = erdp_malloc_array(a, n, sizeof *e);
+    t = erdp_malloc_array(a, n, sizeof *t);
+    if (e == NULL || t == NULL) {
+        st = ERD_E_NOMEM;
+        goto done;
+    }
+    st = erd_image_create(w, h, 1, erd_image_bits(image), NULL, &ren);
+    if (st == ERD_OK)
+        st = erd_mesh_render_into(mesh, ren);
+    if (st != ERD_OK)
+        goto done;
+    orig = erd_image_cdata(image);
+    rec = erd_image_cdata(ren);
+    for (i = 0; i < n; i++) {
+        double d = (double)orig[i] - (double)rec[i];
+        e[i] = d * d;
+    }
+    for (y = 0; y < h; y++)
+        box_line(e + (size_t)y * w, t + (size_t)y * w, w, 1, radius);
+    for (x = 0; x < w; x++)
+        box_line(t + x, e + x, h, w, radius);
+    for (i = 0; i < n; i++) {
+        me += e[i];
+        mmean += (double)mm[i];
+    }
+    me /= (double)n;
+    mmean /= (double)n;
+    for (i = 0; i < n; i++) {
+        double v = mmean > 0.0 ? (double)mm[i] / mmean : 0.0;
+        if (me > 0.0)
+            v += weight * e[i] / me;
+        out[i] = (float)v;
+    }
+done:
+    erd_image_destroy(ren);
+    erdp_free(a, e);
+    erdp_free(a, t);
+    return st;
+}
