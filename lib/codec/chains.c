@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "codec/chains.h"
+#include "codec/model.h"
 #include "util/util.h"
 
 typedef struct graph {
@@ -93,6 +94,49 @@ static void free_graph(graph *g, const erd_allocator *a)
     erdp_free(a, g->used);
 }
 
+/* Turn from displacement (pdx, pdy) into the edge to vertex b, as the
+ * coder sees it: |ring offset| / (8L), returned as the fraction num / den. */
+static void turn(const erd_mesh *mesh, int32_t pdx, int32_t pdy, uint32_t a, uint32_t b,
+                 uint32_t *num, uint32_t *den)
+{
+    int32_t ax, ay, bx, by, dx, dy;
+    uint32_t len, adx, ady;
+    int32_t off;
+    erd_mesh_vertex(mesh, a, &ax, &ay);
+    erd_mesh_vertex(mesh, b, &bx, &by);
+    dx = bx - ax;
+    dy = by - ay;
+    adx = (uint32_t)(dx < 0 ? -dx : dx);
+    ady = (uint32_t)(dy < 0 ? -dy : dy);
+    len = adx > ady ? adx : ady;
+    off = erdp_ring_offset(erdp_ring_index(dx, dy, len), erdp_ring_predict(pdx, pdy, len),
+                           8 * len);
+    *num = (uint32_t)(off < 0 ? -off : off);
+    *den = len;
+}
+
+/* At a junction v reached by the displacement (pdx, pdy): the unused edge
+ * that turns least (first in neighbour-rank order on ties), ERD_NONE if all
+ * are used. Continuing through the junction saves a chain start. */
+static uint32_t straightest_edge(const graph *g, const erd_mesh *mesh, uint32_t v, int32_t pdx,
+                                 int32_t pdy, uint32_t *slot)
+{
+    uint32_t i, best = ERD_NONE, bn = 0, bd = 1;
+    for (i = g->off[v]; i < g->off[v + 1]; i++) {
+        uint32_t n, d;
+        if (g->used[g->eid[i]])
+            continue;
+        turn(mesh, pdx, pdy, v, g->nbr[i], &n, &d);
+        if (best == ERD_NONE || (uint64_t)n * bd < (uint64_t)bn * d) {
+            best = g->eid[i];
+            *slot = i;
+            bn = n;
+            bd = d;
+        }
+    }
+    return best;
+}
+
 /* Other edge slot of a degree-2 vertex v, given edge e. */
 static uint32_t other_slot(const graph *g, uint32_t v, uint32_t e)
 {
@@ -147,7 +191,7 @@ erd_status erdp_codec_chains_build(const erd_mesh *mesh, const uint32_t *rank,
                 r->closed = 0;
                 verts[nverts++] = s;
                 for (;;) {
-                    uint32_t nxt = g.nbr[slot];
+                    uint32_t nxt = g.nbr[slot], cur = verts[nverts - 1];
                     g.used[e] = 1;
                     if (++steps > ne) {
                         st = ERD_E_INTERNAL;
@@ -158,8 +202,15 @@ erd_status erdp_codec_chains_build(const erd_mesh *mesh, const uint32_t *rank,
                         break;
                     }
                     verts[nverts++] = nxt;
-                    if (deg(&g, nxt) != 2)
-                        break;
+                    if (deg(&g, nxt) != 2) {
+                        int32_t ax, ay, bx, by;
+                        erd_mesh_vertex(mesh, cur, &ax, &ay);
+                        erd_mesh_vertex(mesh, nxt, &bx, &by);
+                        e = straightest_edge(&g, mesh, nxt, bx - ax, by - ay, &slot);
+                        if (e == ERD_NONE)
+                            break;
+                        continue;
+                    }
                     slot = other_slot(&g, nxt, e);
                     e = g.eid[slot];
                     if (g.used[e])

@@ -1,6 +1,9 @@
 /*
  * Encoder side: split the constrained edges of a mesh into polylines.
- * Chains end at vertices whose constrained degree is not 2; what remains are
+ * Chains start at vertices whose constrained degree is not 2 and end at
+ * degree-1 vertices or where no unused edge is left: at a junction a chain
+ * goes on along the unused edge that turns least (the one whose ring offset
+ * is cheapest), which saves the start of another chain. What remains are
  * closed loops of degree-2 vertices. Chains are sorted by the raster rank of
  * their first vertex (stable), so the coded start deltas are >= 0. This is an
  * encoder choice: the decoder accepts any decomposition.

@@ -236,6 +236,40 @@ START_TEST(file_helpers_and_inspect)
 }
 END_TEST
 
+START_TEST(chains_go_on_through_junctions)
+{
+    /* A "+" of four arms meeting at (10, 10) and a T: arm (10, 10)-(10, 18)
+     * meets (4, 18)-(16, 18) at (10, 18). Walking straight on through the
+     * junctions needs 3 polylines (vertical line, horizontal arm pair, the
+     * bar of the T), not the 6 of chains that stop at junctions. */
+    static const int32_t xy[] = {0, 0, 20, 0, 20, 24, 0, 24, 10, 10, 4, 10, 16, 10,
+                                 10, 4, 10, 18, 4, 18, 16, 18};
+    static const uint32_t seg[] = {4, 5, 4, 6, 4, 7, 4, 8, 8, 9, 8, 10};
+    erd_mesh *m = NULL, *d;
+    erd_file_info info;
+    erd_buffer b;
+    uint32_t i, nw;
+    uint16_t vals[64];
+    ck_assert_status(erd_mesh_create(21, 25, 8, 11, xy, 6, seg, NULL, &m, NULL), ERD_OK);
+    nw = erd_mesh_wedge_count(m);
+    ck_assert_uint_le(nw, 64);
+    for (i = 0; i < nw; i++)
+        vals[i] = (uint16_t)((37 * i + 3) % 256);
+    ck_assert_status(erd_mesh_set_wedge_values(m, vals, nw), ERD_OK);
+    encode_ok(m, 1, &b);
+    memset(&info, 0, sizeof info);
+    info.size = sizeof info;
+    ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &info, NULL, NULL), ERD_OK);
+    ck_assert_uint_eq(info.polyline_segments, 6);
+    ck_assert_msg(info.polylines == 3, "%u polylines, want 3", (unsigned)info.polylines);
+    d = decode_ok(&b);
+    ck_assert_ptr_null(tu_mesh_diff(m, d));
+    erd_mesh_destroy(d);
+    erd_mesh_destroy(m);
+    erd_buffer_free(&b);
+}
+END_TEST
+
 START_TEST(round_trip_of_generated_meshes_of_shared_images)
 {
     const char *dir = tu_shared_images();
@@ -622,6 +656,7 @@ int main(void)
     tcase_add_test(tc, api_rejects_bad_arguments_and_keeps_outputs);
     tcase_add_test(tc, file_helpers_and_inspect);
     tcase_add_test(tc, round_trip_of_generated_meshes_of_shared_images);
+    tcase_add_test(tc, chains_go_on_through_junctions);
     tcase_add_test(tc, golden_vectors_decode_to_their_hashes);
     tcase_add_test(tc, every_truncation_is_a_clean_error);
     tcase_add_test(tc, every_bit_flip_is_caught_by_the_crc_or_decodes_cleanly);
