@@ -1,8 +1,9 @@
 /*
  * The wedge-value predictor shared by the payload encoder and decoder: the
- * rounded mean of the already-coded values that the faces of a wedge see at
- * their other corners (so never across a constrained edge), with the
- * fallbacks of formats/erd.md, "Wedge values".
+ * inverse-distance-weighted mean of the already-coded values that the faces
+ * of a wedge see at their other corners (so never across a constrained
+ * edge), with the context class and fallbacks of formats/erd.md, "Wedge
+ * values".
  */
 #ifndef ERDP_CODEC_PREDICT_H
 #define ERDP_CODEC_PREDICT_H
@@ -14,7 +15,7 @@
 typedef struct erdp_pred {
     const erd_mesh *mesh;
     uint32_t *star;      /* scratch for a vertex star */
-    uint32_t *fw;        /* per star face: wedges seen at v and the next two corners */
+    uint32_t *fw;        /* per star face: wedges seen at v and the next two corners, edge bits */
     uint32_t star_cap;   /* capacity of star and fw (faces) */
     uint32_t cached;     /* vertex whose star is loaded, or ERD_NONE */
     uint32_t count;      /* faces in the loaded star */

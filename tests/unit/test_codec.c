@@ -6,6 +6,7 @@
 
 #include "codec/binarise.h"
 #include "codec/crc32.h"
+#include "codec/predict.h"
 #include "meshgen.h"
 #include "sha256.h"
 #include "testutil.h"
@@ -267,6 +268,43 @@ START_TEST(chains_go_on_through_junctions)
     erd_mesh_destroy(d);
     erd_mesh_destroy(m);
     erd_buffer_free(&b);
+}
+END_TEST
+
+START_TEST(predictor_is_the_specified_weighted_mean)
+{
+    /* Vertex (1, 1) inside the square of corners, joined to (4, 0) by a
+     * constrained edge, after (0, 0) (q 10, residual 4, L1 distance 2) and
+     * both wedges of the hull corner (4, 0) (q 40 and 70, residuals -8 and
+     * 2, distance 4, along the constrained edge): weights 2 * 2^19 and
+     * 3 * 2^18 twice, W = 2621440, Z = 96993280, so pred = (Z + W/2) / W =
+     * 37 (the plain mean would be 40); a = (14 + 1) / 3 = 5, spread 60,
+     * m = (15 + 60) / 4 = 18: class 5. */
+    static const int32_t xy[] = {0, 0, 4, 0, 4, 4, 0, 4, 1, 1};
+    static const uint32_t seg[] = {4, 1};
+    erd_mesh *m = NULL;
+    erdp_pred p;
+    erd_allocator a;
+    uint32_t first, count, pred, f0, f1, n0, n1;
+    int cls;
+    ck_assert_status(erdp_allocator_resolve(NULL, &a), ERD_OK);
+    ck_assert_status(erd_mesh_create(5, 5, 8, 5, xy, 1, seg, NULL, &m, NULL), ERD_OK);
+    ck_assert_status(erd_mesh_vertex_wedges(m, 0, &f0, &n0), ERD_OK);
+    ck_assert_status(erd_mesh_vertex_wedges(m, 1, &f1, &n1), ERD_OK);
+    ck_assert_uint_eq(n0, 1);
+    ck_assert_uint_eq(n1, 2);
+    ck_assert_status(erdp_pred_init(&p, m, 128, &a), ERD_OK);
+    erdp_pred_store(&p, f0, 10, 4);
+    erdp_pred_store(&p, f1, 40, -8);
+    erdp_pred_store(&p, f1 + 1, 70, 2);
+    ck_assert_status(erd_mesh_vertex_wedges(m, 4, &first, &count), ERD_OK);
+    ck_assert_uint_eq(count, 1);
+    ck_assert_status(erdp_pred_wedge(&p, &a, 4, first, 0, &pred, &cls),
+                     ERD_OK);
+    ck_assert_msg(pred == 37 && cls == 5, "pred %u class %d, want 37 and 5", (unsigned)pred,
+                  cls);
+    erdp_pred_free(&p, &a);
+    erd_mesh_destroy(m);
 }
 END_TEST
 
@@ -657,6 +695,7 @@ int main(void)
     tcase_add_test(tc, file_helpers_and_inspect);
     tcase_add_test(tc, round_trip_of_generated_meshes_of_shared_images);
     tcase_add_test(tc, chains_go_on_through_junctions);
+    tcase_add_test(tc, predictor_is_the_specified_weighted_mean);
     tcase_add_test(tc, golden_vectors_decode_to_their_hashes);
     tcase_add_test(tc, every_truncation_is_a_clean_error);
     tcase_add_test(tc, every_bit_flip_is_caught_by_the_crc_or_decodes_cleanly);
