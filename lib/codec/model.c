@@ -94,9 +94,15 @@ uint32_t erdp_ring_apply(uint32_t pred, int32_t off, uint32_t n)
     return (uint32_t)(r < 0 ? r + n : r);
 }
 
+/* The near marks: squares of two radii around the segment points. */
+static const struct near_ring {
+    int32_t r;
+    uint8_t bit;
+} near_rings[2] = {{ERDP_NEAR_RADIUS, ERDP_SITE_NEAR}, {ERDP_NEAR1_RADIUS, ERDP_SITE_NEAR1}};
+
 /* Mark the rectangle [x0, x1] x [y0, y1], clipped to the lattice. */
 static void mark_rect(uint8_t *map, uint32_t w, uint32_t h, int32_t x0, int32_t x1,
-                      int32_t y0, int32_t y1)
+                      int32_t y0, int32_t y1, uint8_t bit)
 {
     int32_t x, y;
     if (x0 < 0) x0 = 0;
@@ -105,13 +111,16 @@ static void mark_rect(uint8_t *map, uint32_t w, uint32_t h, int32_t x0, int32_t 
     if (y1 > (int32_t)h - 1) y1 = (int32_t)h - 1;
     for (y = y0; y <= y1; y++)
         for (x = x0; x <= x1; x++)
-            map[(size_t)y * w + (size_t)x] |= ERDP_SITE_NEAR;
+            map[(size_t)y * w + (size_t)x] |= bit;
 }
 
-static void mark_square(uint8_t *map, uint32_t w, uint32_t h, int32_t cx, int32_t cy)
+static void mark_squares(uint8_t *map, uint32_t w, uint32_t h, int32_t cx, int32_t cy)
 {
-    mark_rect(map, w, h, cx - ERDP_NEAR_RADIUS, cx + ERDP_NEAR_RADIUS, cy - ERDP_NEAR_RADIUS,
-              cy + ERDP_NEAR_RADIUS);
+    int k;
+    for (k = 0; k < 2; k++) {
+        int32_t r = near_rings[k].r;
+        mark_rect(map, w, h, cx - r, cx + r, cy - r, cy + r, near_rings[k].bit);
+    }
 }
 
 void erdp_mark_near(uint8_t *map, uint32_t width, uint32_t height, int32_t ax, int32_t ay,
@@ -125,15 +134,11 @@ void erdp_mark_near(uint8_t *map, uint32_t width, uint32_t height, int32_t ax, i
         return;
     }
     *budget -= (uint64_t)len + 1;
-    if (len == 0) {
-        mark_square(map, width, height, ax, ay);
-        return;
-    }
     /* Consecutive points differ by at most 1 in each coordinate, so the
      * square of a point adds to its predecessor's only the leading column
      * (x moved) and the leading row (y moved): marking those gives the same
      * union of squares with a fifth of the writes. */
-    mark_square(map, width, height, ax, ay);
+    mark_squares(map, width, height, ax, ay);
     {
         /* Point i is (ax, ay) + sign * floor((2|d|i + len) / (2 len)) per
          * coordinate (scale_coord), stepped exactly without a division: the
@@ -142,6 +147,7 @@ void erdp_mark_near(uint8_t *map, uint32_t width, uint32_t height, int32_t ax, i
         uint32_t rx = len, ry = len, two = 2 * len;
         for (i = 1; i <= len; i++) {
             int32_t x = px, y = py;
+            int k;
             rx += 2 * adx;
             ry += 2 * ady;
             if (rx >= two) {
@@ -152,15 +158,17 @@ void erdp_mark_near(uint8_t *map, uint32_t width, uint32_t height, int32_t ax, i
                 ry -= two;
                 y += sy;
             }
-            if (x != px) {
-                int32_t ex = x + (x > px ? ERDP_NEAR_RADIUS : -ERDP_NEAR_RADIUS);
-                mark_rect(map, width, height, ex, ex, y - ERDP_NEAR_RADIUS,
-                          y + ERDP_NEAR_RADIUS);
-            }
-            if (y != py) {
-                int32_t ey = y + (y > py ? ERDP_NEAR_RADIUS : -ERDP_NEAR_RADIUS);
-                mark_rect(map, width, height, x - ERDP_NEAR_RADIUS, x + ERDP_NEAR_RADIUS,
-                          ey, ey);
+            for (k = 0; k < 2; k++) {
+                int32_t r = near_rings[k].r;
+                uint8_t bit = near_rings[k].bit;
+                if (x != px) {
+                    int32_t ex = x + (x > px ? r : -r);
+                    mark_rect(map, width, height, ex, ex, y - r, y + r, bit);
+                }
+                if (y != py) {
+                    int32_t ey = y + (y > py ? r : -r);
+                    mark_rect(map, width, height, x - r, x + r, ey, ey, bit);
+                }
             }
             px = x;
             py = y;

@@ -14,8 +14,9 @@
 #define ERDP_LEN_CLASSES 4  /* previous Chebyshev length: none, 1, 2..3, 4+ */
 #define ERDP_RING_CLASSES 4 /* this length: 1, 2, 3..4, 5+ */
 /* Occupancy contexts: 8 window-count buckets x 5 nearest-distance classes x
- * 2 near-polyline. */
-#define ERDP_OCC_CTX 80
+ * 3 near-polyline classes (within 2, within 5, farther). */
+#define ERDP_OCC_NEAR 3
+#define ERDP_OCC_CTX (8 * 5 * ERDP_OCC_NEAR)
 #define ERDP_OCC_RADIUS 12
 #define ERDP_OCC_DIST 4   /* nearest-site search: columns x-4..x+4 */
 /* Row lists kept: y-(R+1)..y, for the window (rows y-R..y-1 enter and leave
@@ -23,12 +24,15 @@
 #define ERDP_OCC_ROWS (ERDP_OCC_RADIUS + 2)
 /* Wedge values: predictor activity classes (0: no predictor). */
 #define ERDP_VAL_CLASSES 6
-/* Near-polyline marking: square of radius 2 around every segment point. */
-#define ERDP_NEAR_RADIUS 2
+/* Near-polyline marking: squares of radius 5 (ERDP_SITE_NEAR) and 2
+ * (ERDP_SITE_NEAR1) around every segment point. */
+#define ERDP_NEAR_RADIUS 5
+#define ERDP_NEAR1_RADIUS 2
 
 /* Map bits per lattice site. */
 #define ERDP_SITE_OCC 1u
 #define ERDP_SITE_NEAR 2u
+#define ERDP_SITE_NEAR1 8u /* 4 is the encoder's own mark */
 
 typedef struct erdp_models {
     erdp_eg vertices, step, polylines, start, segments;
@@ -98,10 +102,11 @@ static inline uint32_t erdp_occ_context(const erdp_occ_scan *s)
 {
     uint32_t c = s->winrow[s->x] + s->rowc, best = s->rowmin[s->x];
     int32_t d = (int32_t)s->x - s->lastx;
+    uint8_t site = s->row[s->x];
     if (d < (int32_t)best)
         best = (uint32_t)d;
-    return ((c < 12 ? erdp_win_bucket[c] : 7u) * 5 + best - 1) * 2 +
-           ((s->row[s->x] & ERDP_SITE_NEAR) ? 1u : 0u);
+    return ((c < 12 ? erdp_win_bucket[c] : 7u) * 5 + best - 1) * ERDP_OCC_NEAR +
+           ((site & ERDP_SITE_NEAR1) ? 2u : (site & ERDP_SITE_NEAR) ? 1u : 0u);
 }
 
 static inline void erdp_occ_next(erdp_occ_scan *s)

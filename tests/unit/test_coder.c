@@ -228,11 +228,15 @@ START_TEST(near_marking_respects_its_budget)
     ck_assert(map[0] & ERDP_SITE_NEAR);
     ck_assert(map[9 * 20 + 19] & ERDP_SITE_NEAR);
     ck_assert(!(map[9 * 20 + 0] & ERDP_SITE_NEAR));
+    ck_assert(map[0] & ERDP_SITE_NEAR1);
+    /* (0, 4) is 3 from the nearest point (3, 1): within 5, not within 2. */
+    ck_assert(map[4 * 20 + 0] & ERDP_SITE_NEAR);
+    ck_assert(!(map[4 * 20 + 0] & ERDP_SITE_NEAR1));
 }
 END_TEST
 
-/* Reference for the near marking: the full square of radius R around every
- * point ax + round(dx * i / L), halves away from zero, i = 0..L. */
+/* Reference for the near marking: the full squares of both radii around
+ * every point ax + round(dx * i / L), halves away from zero, i = 0..L. */
 static int32_t ref_scale(int32_t a, int32_t i, int32_t len)
 {
     int32_t m = a < 0 ? -a : a, q = (2 * m * i + len) / (2 * len);
@@ -249,8 +253,12 @@ static void ref_mark(uint8_t *map, int32_t w, int32_t h, int32_t ax, int32_t ay,
         int32_t cy = ay + (len ? ref_scale(dy, i, len) : 0);
         for (y = cy - ERDP_NEAR_RADIUS; y <= cy + ERDP_NEAR_RADIUS; y++)
             for (x = cx - ERDP_NEAR_RADIUS; x <= cx + ERDP_NEAR_RADIUS; x++)
-                if (x >= 0 && y >= 0 && x < w && y < h)
+                if (x >= 0 && y >= 0 && x < w && y < h) {
                     map[y * w + x] |= ERDP_SITE_NEAR;
+                    if (x - cx <= ERDP_NEAR1_RADIUS && cx - x <= ERDP_NEAR1_RADIUS &&
+                        y - cy <= ERDP_NEAR1_RADIUS && cy - y <= ERDP_NEAR1_RADIUS)
+                        map[y * w + x] |= ERDP_SITE_NEAR1;
+                }
     }
 }
 
