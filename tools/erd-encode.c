@@ -21,10 +21,11 @@ static void usage(FILE *f)
             "  -d DENSITY        sampling density in percent of the pixels (default 2)\n"
             "  --method M        joint (default: joint least squares), paper (Mostafavian &\n"
             "                    Adams), erded (Tu & Adams)\n"
-            "  --step S|auto     wedge-value quantiser step (default 1: exact values); auto:\n"
-            "                    the step giving the smallest file whose PSNR is at most\n"
-            "                    --max-loss dB below the exact values' (tries 1..32)\n"
-            "  --max-loss DB     PSNR loss allowed by --step auto (default 0.1)\n"
+            "  --step S|auto     wedge-value grid step; the values are fitted on the grid\n"
+            "                    (1: every integer); auto (default): the step that gives\n"
+            "                    the most quality per byte, from the mesh's own error\n"
+            "                    (sqrt(1.5 MSE); about 0.2 dB below exact values, for\n"
+            "                    about 25 %% fewer bytes on photographs)\n"
             "  --grey            convert colour input to grey instead of refusing it\n"
             "  -v                print points, wedges, bytes, bits per vertex, bpp, PSNR and\n"
             "                    time on stderr\n"
@@ -32,54 +33,13 @@ static void usage(FILE *f)
             "exit status: 0 on success, 1 on error, 2 on a usage error.\n");
 }
 
-/* PSNR of the file that `mesh` encodes to with value step s (-1 on error);
- * *bytes receives its size. */
-static double psnr_at_step(const erd_mesh *mesh, const erd_image *img, uint32_t s, size_t *bytes)
-{
-    erd_encode_options eo;
-    erd_buffer b;
-    erd_mesh *d = NULL;
-    double psnr = -1;
-    erd_encode_options_init(&eo);
-    eo.value_step = s;
-    erd_buffer_init(&b, NULL);
-    if (erd_encode(mesh, &eo, &b, NULL) == ERD_OK &&
-        erd_decode(b.data, b.size, NULL, NULL, &d, NULL) == ERD_OK &&
-        erd_mesh_psnr(d, img, &psnr) != ERD_OK)
-        psnr = -1;
-    *bytes = b.size;
-    erd_mesh_destroy(d);
-    erd_buffer_free(&b);
-    return psnr;
-}
-
-/* --step auto: the smallest file within max_loss dB of the exact values. */
-static unsigned long choose_step(const erd_mesh *mesh, const erd_image *img, double max_loss)
-{
-    static const uint32_t cand[] = {2, 3, 4, 6, 8, 12, 16, 24, 32};
-    size_t i, bytes, best_bytes;
-    double ref = psnr_at_step(mesh, img, 1, &best_bytes);
-    unsigned long best = 1;
-    for (i = 0; i < sizeof cand / sizeof cand[0]; i++) {
-        double p;
-        if (cand[i] > (1u << erd_mesh_bits(mesh)))
-            break;
-        p = psnr_at_step(mesh, img, cand[i], &bytes);
-        if (p >= 0 && p >= ref - max_loss && bytes < best_bytes) {
-            best = cand[i];
-            best_bytes = bytes;
-        }
-    }
-    return best;
-}
-
 int main(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
-    unsigned long points = 0, step = 1;
-    double density = -1, max_loss = 0.1;
-    int auto_step = 0;
+    unsigned long points = 0, step = 0;
+    double density = -1;
     erd_generate_options go;
+    erd_generate_report gr;
     erd_encode_options eo;
     erd_read_options ro;
     erd_image *img = NULL;
@@ -144,14 +104,8 @@ int main(int argc, char **argv)
                 return 2;
             }
             i++;
-        } else if (strcmp(a, "--max-loss") == 0 && val) {
-            if (cli_parse_double(val, &max_loss) != 0) {
-                cli_error(val, "--max-loss needs a non-negative number of dB");
-                return 2;
-            }
-            i++;
         } else if (strcmp(a, "--step") == 0 && val && strcmp(val, "auto") == 0) {
-            auto_step = 1;
+            step = 0;
             i++;
         } else if (strcmp(a, "--step") == 0 && val) {
             if (cli_parse_uint(val, 1, 65536, &step) != 0) {
@@ -188,21 +142,20 @@ int main(int argc, char **argv)
     free(data);
     if (st != ERD_OK)
         return cli_status_error(in, st, &err);
-    t0 = clock();
-    st = erd_generate(img, &go, &mesh, &err);
-    if (st != ERD_OK) {
-        rc = cli_status_error(in, st, &err);
-        goto done;
-    }
-    if (auto_step)
-        step = choose_step(mesh, img, max_loss);
-    if (step > (1ul << erd_mesh_bits(mesh))) {
+    if (step > (1ul << erd_image_bits(img))) {
         cli_error(in, "--step exceeds 2^bits of the image");
         rc = 1;
         goto done;
     }
-    erd_encode_options_init(&eo);
-    eo.value_step = (uint32_t)step;
+    t0 = clock();
+    go.value_step = (uint32_t)step;
+    erd_generate_report_init(&gr);
+    st = erd_generate_with_report(img, &go, &mesh, &gr, &err);
+    if (st != ERD_OK) {
+        rc = cli_status_error(in, st, &err);
+        goto done;
+    }
+    erd_encode_options_init(&eo); /* value_step 0: the grid's step, found exactly */
     erd_buffer_init(&buf, NULL);
     st = erd_encode(mesh, &eo, &buf, &err);
     t1 = clock();
@@ -214,19 +167,13 @@ int main(int argc, char **argv)
     if (rc == 0 && verbose) {
         double psnr = 0, pixels = (double)erd_image_width(img) * erd_image_height(img);
         uint32_t nv = erd_mesh_vertex_count(mesh);
-        if (step == 1) {
-            erd_mesh_psnr(mesh, img, &psnr);
-        } else {
-            erd_mesh *d = NULL;
-            if (erd_decode(buf.data, buf.size, NULL, NULL, &d, NULL) == ERD_OK)
-                erd_mesh_psnr(d, img, &psnr);
-            erd_mesh_destroy(d);
-        }
+        erd_mesh_psnr(mesh, img, &psnr); /* the file stores these values exactly */
         fprintf(stderr,
                 "points %u\nwedges %u\nconstrained_edges %u\nvalue_step %lu\nbytes %zu\n"
                 "bits_per_vertex %.3f\nbpp %.4f\npsnr %.3f dB\ntime %.3f s\n",
                 (unsigned)nv, (unsigned)erd_mesh_wedge_count(mesh),
-                (unsigned)erd_mesh_constrained_edge_count(mesh), step, buf.size,
+                (unsigned)erd_mesh_constrained_edge_count(mesh), (unsigned long)gr.value_step,
+                buf.size,
                 8.0 * (double)buf.size / nv, 8.0 * (double)buf.size / pixels, psnr,
                 (double)(t1 - t0) / CLOCKS_PER_SEC);
     }

@@ -30,9 +30,12 @@ extern "C" {
 /** Options of the encoders. Initialise with erd_encode_options_init(). */
 typedef struct erd_encode_options {
     size_t size;         /**< sizeof(erd_encode_options), set by init */
-    /** Wedge-value quantiser step, 1..2^bits (default 1: values stored
-     *  exactly). With a step s > 1 the file stores q = floor((z + s/2) / s)
-     *  and the decoder reconstructs min(q*s, 2^bits - 1): lossy, smaller. */
+    /** Wedge-value quantiser step, 0..2^bits. With a step s > 1 the file
+     *  stores q = floor((z + s/2) / s) and the decoder reconstructs
+     *  min(q*s, 2^bits - 1): lossy unless every value is on that grid.
+     *  0 (default): the largest step that still stores every value exactly
+     *  (1 for arbitrary values; the generator's step for a mesh made with
+     *  erd_generate_options.value_step). */
     uint32_t value_step;
 } erd_encode_options;
 

@@ -98,6 +98,13 @@ typedef struct erd_generate_options {
     uint32_t ed_refine_passes;
     double ed_refine_weight;   /**< in [0, 100]; default 0.5 */
     uint32_t ed_refine_radius; /**< box radius in pixels, 0..64; default 6 */
+    /** Wedge values on the grid of this .erd quantiser step (see
+     *  erd_fit_options.value_step; erd_encode's automatic step finds it):
+     *  1 (default) every integer, up to 2^bits; 0: the step a codec wants,
+     *  chosen from the mesh's own error: s = round(sqrt(1.5 * MSE)) of the
+     *  step-1 fit (its value noise then costs about 0.2 dB, and the bytes
+     *  it saves buy more than that in extra vertices; see generate.c). */
+    uint32_t value_step;
 } erd_generate_options;
 
 /** Fill `o` with the defaults (and set o->size). NULL is a no-op. */
@@ -112,6 +119,7 @@ typedef struct erd_generate_report {
     uint32_t ed_points;     /**< points placed by error diffusion (N - N0) */
     uint32_t ed_passes;     /**< dithering passes of the threshold search (all passes) */
     uint32_t refine_passes; /**< refinement passes kept (see ed_refine_passes) */
+    uint32_t value_step;    /**< the value grid step used (see value_step) */
 } erd_generate_report;
 
 /** Zero `r` and set its size. NULL is a no-op. */

@@ -198,6 +198,12 @@ typedef struct erd_fit_options {
      *  the line-search value for a multi-wedge wedge no face could fit only
      *  when a map is given here, else to phi(v). Not copied. */
     const float *mmsodd;
+    /** Values on the grid of the .erd quantiser (erd_encode_options'
+     *  value_step): every stored value is min(q * value_step, 2^bits - 1)
+     *  for an integer q >= 0, so encoding with the same step is exact.
+     *  JOINT_LS rounds to the nearest grid value and refines on the grid.
+     *  1 (default): every integer; at most 2^bits. */
+    uint32_t value_step;
 } erd_fit_options;
 
 /** Fill `o` with the defaults above. */

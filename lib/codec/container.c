@@ -32,7 +32,7 @@ void erd_encode_options_init(erd_encode_options *o)
         return;
     memset(o, 0, sizeof *o);
     o->size = sizeof *o;
-    o->value_step = 1;
+    o->value_step = 0;
 }
 
 void erd_decode_limits_init(erd_decode_limits *l)
@@ -73,6 +73,42 @@ static erd_status resolve_limits(const erd_decode_limits *l, erd_decode_limits *
     return ERD_OK;
 }
 
+static uint32_t gcd32(uint32_t a, uint32_t b)
+{
+    while (b != 0) { /* bounded: Euclid halves the pair every two steps */
+        uint32_t t = a % b;
+        a = b;
+        b = t;
+    }
+    return a;
+}
+
+/* value_step 0: the largest step at which every wedge value re-quantises to
+ * itself. Grid values other than the top one are multiples of the step, so
+ * the step divides their gcd; the gcd itself is tried, else 1. */
+static uint32_t exact_step(const erd_mesh *mesh)
+{
+    const uint16_t *v = erd_mesh_wedge_values(mesh);
+    uint32_t bits = erd_mesh_bits(mesh), maxv = (1u << bits) - 1u, g = 0, s, qmax, k;
+    uint32_t K = erd_mesh_wedge_count(mesh);
+    if (v == NULL)
+        return 1;
+    for (k = 0; k < K; k++)
+        if (v[k] != maxv)
+            g = gcd32(g, v[k]);
+    s = g == 0 || g > (1u << bits) ? (1u << bits) : g;
+    qmax = (maxv + s / 2) / s;
+    for (k = 0; k < K; k++) {
+        uint32_t q = (v[k] + s / 2) / s, z;
+        if (q > qmax)
+            q = qmax;
+        z = (uint64_t)q * s > maxv ? maxv : q * s;
+        if (z != v[k])
+            return 1;
+    }
+    return s;
+}
+
 static erd_status encode_common(const erd_mesh *mesh, const erd_encode_options *o,
                                 erd_buffer *out, int with_header, erd_error *err)
 {
@@ -83,8 +119,10 @@ static erd_status encode_common(const erd_mesh *mesh, const erd_encode_options *
         return erdp_fail(err, ERD_E_INVALID_ARG, "NULL mesh or uninitialised buffer");
     if (resolve_options(o, &opt) != ERD_OK)
         return erdp_fail(err, ERD_E_INVALID_ARG, "bad options size");
-    if (opt.value_step < 1 || opt.value_step > (1u << erd_mesh_bits(mesh)))
-        return erdp_fail(err, ERD_E_INVALID_ARG, "value_step must be 1..2^bits");
+    if (opt.value_step > (1u << erd_mesh_bits(mesh)))
+        return erdp_fail(err, ERD_E_INVALID_ARG, "value_step must be 0..2^bits");
+    if (opt.value_step == 0)
+        opt.value_step = exact_step(mesh);
     /* Build into a fresh buffer so that `out` stays unchanged on error. */
     tmp = *out;
     tmp.data = NULL;

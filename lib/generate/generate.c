@@ -51,6 +51,12 @@
 #define DEF_REFINE_PASSES 1u
 #define DEF_REFINE_WEIGHT 0.5
 #define DEF_REFINE_RADIUS 6u
+/* value_step 0: s = round(sqrt(RD_STEP_K * MSE)) of the step-1 mesh. Fitted
+ * to the rate-distortion fronts of camera, boat, man and two synthetic
+ * images over densities 1-5 % and steps 1-24 (erd-encode, the best PSNR
+ * for a file size): the front's steps were 8-16 at MSE 80-130 (photos) and
+ * 1-4 at MSE 3-6 (synthetic), both about sqrt(1.5 * MSE). */
+#define RD_STEP_K 1.5
 #define MAX_REFINE_PASSES 8u
 #define MAX_REFINE_RADIUS 64u
 
@@ -78,6 +84,7 @@ void erd_generate_options_init(erd_generate_options *o)
     o->ed_refine_passes = DEF_REFINE_PASSES;
     o->ed_refine_weight = DEF_REFINE_WEIGHT;
     o->ed_refine_radius = DEF_REFINE_RADIUS;
+    o->value_step = 1;
 }
 
 void erd_generate_report_init(erd_generate_report *r)
@@ -137,6 +144,9 @@ static erd_status resolve_options(const erd_generate_options *o, erd_generate_op
     if (use->ed_refine_radius > MAX_REFINE_RADIUS)
         return erdp_fail(err, ERD_E_INVALID_ARG, "ed_refine_radius %u is not in 0..%u",
                          use->ed_refine_radius, MAX_REFINE_RADIUS);
+    if (use->value_step > 65536)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "value_step %u is not in 0..65536 (and at "
+                         "most 2^bits)", use->value_step);
     return ERD_OK;
 }
 
@@ -427,7 +437,21 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     fo.method = wedge_method(use.method);
     fo.all_free = use.joint_all_free != 0;
     fo.mmsodd = mm;
-    st = joint_fitted && use.method == ERD_METHOD_JOINT ? ERD_OK : erd_mesh_fit(mesh, image, &fo);
+    fo.value_step = use.value_step == 0 ? 1 : use.value_step;
+    st = joint_fitted && use.method == ERD_METHOD_JOINT && fo.value_step == 1
+             ? ERD_OK
+             : erd_mesh_fit(mesh, image, &fo);
+    if (st == ERD_OK && use.value_step == 0) {
+        uint64_t se;
+        st = erd_mesh_squared_error(mesh, image, &se);
+        if (st == ERD_OK) {
+            double s = floor(sqrt(RD_STEP_K * (double)se / (double)npix) + 0.5);
+            double top = (double)(1u << bits);
+            fo.value_step = s < 1.0 ? 1u : s > top ? (uint32_t)top : (uint32_t)s;
+            if (fo.value_step > 1)
+                st = erd_mesh_fit(mesh, image, &fo);
+        }
+    }
     if (st != ERD_OK) {
         erdp_fail(err, st, "wedge values: %s", erd_mesh_last_error(mesh));
         goto done;
@@ -442,6 +466,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         r.ed_points = n - nfixed;
         r.ed_passes = passes;
         r.refine_passes = kept;
+        r.value_step = fo.value_step;
         (void)erdp_output_write(report, &r, sizeof r, sizeof r); /* size checked above */
     }
     *out = mesh;

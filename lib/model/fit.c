@@ -23,6 +23,7 @@ void erd_fit_options_init(erd_fit_options *o)
     o->weighted_mean = 0;
     o->paper_literal_wedge_rule = 0;
     o->mmsodd = NULL;
+    o->value_step = 1;
 }
 
 void erd_fit_report_init(erd_fit_report *r)
@@ -85,6 +86,9 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
     if (o.method != ERD_WEDGES_LINE_SEARCH && o.method != ERD_WEDGES_FACE_LS &&
         o.method != ERD_WEDGES_JOINT_LS)
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "fit: unknown wedge method %d", (int)o.method);
+    if (o.value_step < 1 || o.value_step > (1u << mesh->bits))
+        return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "fit: value_step %u is not in 1..%u",
+                              o.value_step, 1u << mesh->bits);
     if (!(o.cg_tolerance >= 0.0))
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "fit: bad CG tolerance");
     erd_fit_report_init(&rep);
@@ -133,7 +137,7 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
         goto done;
     if (o.method != ERD_WEDGES_JOINT_LS) {
         for (k = 0; k < mesh->nwedges; k++)
-            vals[k] = erdp_round_clamp(u[k], mesh->maxval);
+            vals[k] = erdp_round_grid(u[k], mesh->maxval, o.value_step);
         rep.se_rounded = rep.se_final = erdp_squared_error(mesh, vals, c.img, NULL);
     }
     memcpy(mesh->values, vals, (size_t)mesh->nwedges * sizeof(uint16_t));

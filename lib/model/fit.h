@@ -39,6 +39,50 @@ static inline uint16_t erdp_round_clamp(double x, uint32_t maxv)
     return (uint16_t)r;
 }
 
+/* The value grid of quantiser step s (formats/erd.md, values): the values
+ * min(q * s, maxv) for q = 0 .. qmax, qmax = (maxv + s/2) / s. */
+static inline uint32_t erdp_grid_qmax(uint32_t maxv, uint32_t s)
+{
+    return (maxv + s / 2) / s;
+}
+
+static inline uint16_t erdp_grid_value(uint32_t q, uint32_t maxv, uint32_t s)
+{
+    uint64_t v = (uint64_t)q * s;
+    return (uint16_t)(v > maxv ? maxv : v);
+}
+
+/* The grid value nearest to x (ties: the smaller). s = 1 is erdp_round_clamp. */
+static inline uint16_t erdp_round_grid(double x, uint32_t maxv, uint32_t s)
+{
+    uint32_t qmax = erdp_grid_qmax(maxv, s), q, best;
+    double r, bd = -1.0;
+    int i;
+    if (s <= 1)
+        return erdp_round_clamp(x, maxv);
+    r = floor(x / (double)s + 0.5);
+    q = !(r >= 0.0) ? 0u : r >= (double)qmax ? qmax : (uint32_t)r;
+    best = q;
+    for (i = -1; i <= 1; i++) {
+        int64_t qq = (int64_t)q + i;
+        double d;
+        if (qq < 0 || qq > (int64_t)qmax)
+            continue;
+        d = fabs(x - (double)erdp_grid_value((uint32_t)qq, maxv, s));
+        if (bd < 0.0 || d < bd) {
+            bd = d;
+            best = (uint32_t)qq;
+        }
+    }
+    return erdp_grid_value(best, maxv, s);
+}
+
+/* Index of grid value v (v must be on the grid). */
+static inline uint32_t erdp_grid_index(uint32_t v, uint32_t s)
+{
+    return (v + s / 2) / s;
+}
+
 /* The MMSODD map: the caller's, else computed on first use. */
 erd_status erdp_fit_mmsodd(erdp_fit_ctx *c, const float **map);
 

@@ -24,6 +24,8 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
     const erd_fit_options *o = c->o;
     erdp_wedge_graph *g;
     uint32_t K = m->nwedges, nnz, f, k, nfree = 0, nempty = 0, sweep;
+    const uint32_t step = o->value_step > 0 ? o->value_step : 1,
+                   qmax = erdp_grid_qmax(m->maxval, step);
     double *val = NULL, *valr = NULL, *b = NULL, *rhs = NULL, *grad = NULL, *ui = NULL,
            mean_diag = 0.0;
     uint8_t *mask = NULL;
@@ -95,7 +97,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
     rep->se_unrounded = erdp_moments_total_se(m, mo, u);
 
     for (k = 0; k < K; k++)
-        vals[k] = erdp_round_clamp(u[k], m->maxval);
+        vals[k] = erdp_round_grid(u[k], m->maxval, o->value_step);
     face_se = erdp_malloc_array(c->a, (size_t)m->nfaces + 1, sizeof(uint64_t));
     if (face_se == NULL) {
         st = ERD_E_NOMEM;
@@ -107,9 +109,9 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
     if (!o->refine)
         goto done;
 
-    /* integer coordinate descent on SE(u) = u'Nu - 2b'u + s: with the
-     * gradient half g = N u - b, a step delta at k changes SE by
-     * N_kk delta^2 + 2 delta g_k */
+    /* coordinate descent on the value grid (integers when value_step is 1)
+     * on SE(u) = u'Nu - 2b'u + s: with the gradient half g = N u - b, a step
+     * delta at k changes SE by N_kk delta^2 + 2 delta g_k */
     memcpy(refined, vals, (size_t)K * sizeof(uint16_t));
     for (k = 0; k < K; k++)
         ui[k] = refined[k];
@@ -126,12 +128,19 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
                 continue;
             nkk = val[g->diag[k]];
             for (dd = -1; dd <= 1; dd += 2) {
-                double de = nkk + 2.0 * dd * grad[k];
-                if ((dd < 0 && refined[k] == 0) || (dd > 0 && refined[k] >= m->maxval))
+                uint32_t q = erdp_grid_index(refined[k], step);
+                double de;
+                int step_to;
+                if ((dd < 0 && q == 0) || (dd > 0 && q >= qmax))
                     continue;
+                step_to = (int)erdp_grid_value(dd < 0 ? q - 1 : q + 1, m->maxval, step) -
+                          (int)refined[k];
+                if (step_to == 0)
+                    continue;
+                de = nkk * (double)step_to * step_to + 2.0 * step_to * grad[k];
                 if (de < best - 1e-9 * nkk) {
                     best = de;
-                    delta = dd;
+                    delta = step_to;
                 }
             }
             if (delta == 0)

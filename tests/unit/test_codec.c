@@ -1,5 +1,6 @@
 /* The .erd codec: round trips, golden vectors, hostile input, limits. */
 #include <dirent.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -156,6 +157,74 @@ START_TEST(headerless_payload_round_trips)
 }
 END_TEST
 
+/* value_step 0 picks the largest step that stores every value exactly: the
+ * step of a mesh whose values lie on a grid, 1 for arbitrary values. */
+static uint32_t coded_step(const erd_mesh *m, erd_mesh **back)
+{
+    erd_buffer b;
+    erd_file_info info;
+    ck_assert_status(erd_buffer_init(&b, NULL), ERD_OK);
+    ck_assert_status(erd_encode(m, NULL, &b, NULL), ERD_OK);
+    memset(&info, 0, sizeof info);
+    info.size = sizeof info;
+    ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &info, back, NULL), ERD_OK);
+    erd_buffer_free(&b);
+    return info.value_step;
+}
+
+/* Same wedge values at every vertex position (vertex ids differ). */
+static int same_values_by_position(const erd_mesh *a, const erd_mesh *b)
+{
+    const uint16_t *za = erd_mesh_wedge_values(a), *zb = erd_mesh_wedge_values(b);
+    uint32_t v, j;
+    for (v = 0; v < erd_mesh_vertex_count(a); v++) {
+        int32_t x, y;
+        uint32_t fa, ca, fb, cb;
+        erd_mesh_vertex(a, v, &x, &y);
+        erd_mesh_vertex_wedges(a, v, &fa, &ca);
+        if (erd_mesh_vertex_wedges(b, erd_cdt_find_vertex(erd_mesh_cdt(b), x, y), &fb, &cb) !=
+                ERD_OK ||
+            ca != cb)
+            return 0;
+        for (j = 0; j < ca; j++)
+            if (za[fa + j] != zb[fb + j])
+                return 0;
+    }
+    return 1;
+}
+
+START_TEST(automatic_step_is_exact)
+{
+    tu_mesh_recipe r = {21, 40, 30, 8, 30, 0, 0};
+    erd_mesh *m = NULL, *d = NULL;
+    uint32_t K, k, s;
+    uint16_t *v;
+    uint64_t seed = 99;
+    ck_assert_status(tu_random_mesh(&r, &m), ERD_OK);
+    K = erd_mesh_wedge_count(m);
+    v = malloc(sizeof *v * (K + 1));
+    ck_assert_ptr_nonnull(v);
+    for (k = 0; k < K; k++) /* the step-10 grid of 8 bits: 0, 10, .., 250, 255 */
+        v[k] = (uint16_t)(k % 7 == 3 ? 255 : 10 * tu_rand_below(&seed, 26));
+    v[0] = 30;
+    v[1] = 50; /* the gcd of the values below the top stays 10 */
+    ck_assert_status(erd_mesh_set_wedge_values(m, v, K), ERD_OK);
+    s = coded_step(m, &d);
+    ck_assert_msg(s == 10, "automatic step %u, expected 10", s);
+    ck_assert_msg(same_values_by_position(m, d), "step-10 values must survive exactly");
+    erd_mesh_destroy(d);
+    d = NULL;
+    v[2] = 13; /* off the grid: only step 1 is exact */
+    ck_assert_status(erd_mesh_set_wedge_values(m, v, K), ERD_OK);
+    s = coded_step(m, &d);
+    ck_assert_uint_eq(s, 1);
+    ck_assert_msg(same_values_by_position(m, d), "arbitrary values must survive exactly");
+    erd_mesh_destroy(d);
+    free(v);
+    erd_mesh_destroy(m);
+}
+END_TEST
+
 START_TEST(api_rejects_bad_arguments_and_keeps_outputs)
 {
     tu_mesh_recipe r = {13, 20, 20, 8, 10, 0, 0};
@@ -168,8 +237,7 @@ START_TEST(api_rejects_bad_arguments_and_keeps_outputs)
     ck_assert_status(erd_encode(NULL, NULL, &b, NULL), ERD_E_INVALID_ARG);
     ck_assert_status(erd_encode(m, NULL, NULL, NULL), ERD_E_INVALID_ARG);
     erd_encode_options_init(&o);
-    o.value_step = 0;
-    ck_assert_status(erd_encode(m, &o, &b, NULL), ERD_E_INVALID_ARG);
+    ck_assert_uint_eq(o.value_step, 0); /* automatic, exact */
     o.value_step = 257;
     ck_assert_status(erd_encode(m, &o, &b, NULL), ERD_E_INVALID_ARG);
     o.value_step = 256;
@@ -692,6 +760,7 @@ int main(void)
     tcase_add_test(tc, quantised_values_reconstruct_as_specified);
     tcase_add_test(tc, headerless_payload_round_trips);
     tcase_add_test(tc, api_rejects_bad_arguments_and_keeps_outputs);
+    tcase_add_test(tc, automatic_step_is_exact);
     tcase_add_test(tc, file_helpers_and_inspect);
     tcase_add_test(tc, round_trip_of_generated_meshes_of_shared_images);
     tcase_add_test(tc, chains_go_on_through_junctions);

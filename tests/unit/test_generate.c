@@ -489,6 +489,60 @@ START_TEST(refinement_on_exactly_fitted_regions)
 }
 END_TEST
 
+/* value_step 0: the generator picks a grid from the mesh's error (a coarser
+ * one for a noisier fit), fits on it, and the encoder's automatic step
+ * stores that mesh exactly. */
+START_TEST(rate_distortion_value_step)
+{
+    erd_image *img = synthetic(128, 96, 8);
+    uint16_t *d = erd_image_data(img);
+    uint64_t seed = 5;
+    erd_generate_options o;
+    erd_generate_report r;
+    erd_mesh *mesh = NULL, *back = NULL;
+    erd_buffer b;
+    uint32_t i, k, K, s, clean_step;
+    const uint16_t *v;
+    erd_generate_options_init(&o);
+    ck_assert_uint_eq(o.value_step, 1);
+    o.points = 500;
+    o.value_step = 0;
+    erd_generate_report_init(&r);
+    ck_assert_status(erd_generate_with_report(img, &o, &mesh, &r, NULL), ERD_OK);
+    clean_step = r.value_step;
+    ck_assert_uint_ge(clean_step, 1);
+    erd_mesh_destroy(mesh);
+    mesh = NULL;
+    for (i = 0; i < 128 * 96; i++) { /* +-24 levels of noise: a worse fit */
+        int x = (int)d[i] + (int)tu_rand_below(&seed, 49) - 24;
+        d[i] = (uint16_t)(x < 0 ? 0 : x > 255 ? 255 : x);
+    }
+    erd_generate_report_init(&r);
+    ck_assert_status(erd_generate_with_report(img, &o, &mesh, &r, NULL), ERD_OK);
+    s = r.value_step;
+    ck_assert_msg(s > clean_step && s > 1, "step %u on the noisy image, %u on the clean one", s,
+                  clean_step);
+    K = erd_mesh_wedge_count(mesh);
+    v = erd_mesh_wedge_values(mesh);
+    for (k = 0; k < K; k++)
+        ck_assert_msg(v[k] == 255 || v[k] % s == 0, "value %u is off the step-%u grid", v[k], s);
+    ck_assert_status(erd_buffer_init(&b, NULL), ERD_OK);
+    ck_assert_status(erd_encode(mesh, NULL, &b, NULL), ERD_OK);
+    ck_assert_status(erd_decode(b.data, b.size, NULL, NULL, &back, NULL), ERD_OK);
+    {
+        uint64_t se_a, se_b;
+        ck_assert_status(erd_mesh_squared_error(mesh, img, &se_a), ERD_OK);
+        ck_assert_status(erd_mesh_squared_error(back, img, &se_b), ERD_OK);
+        ck_assert_msg(se_a == se_b, "the file must store the grid values exactly (SE %llu vs %llu)",
+                      (unsigned long long)se_a, (unsigned long long)se_b);
+    }
+    erd_buffer_free(&b);
+    erd_mesh_destroy(back);
+    erd_mesh_destroy(mesh);
+    erd_image_destroy(img);
+}
+END_TEST
+
 static Suite *generate_suite(void)
 {
     Suite *s = suite_create("generate");
@@ -505,6 +559,7 @@ static Suite *generate_suite(void)
     tcase_add_test(tc, camera_psnr_floor);
     tcase_add_test(tc, refinement_never_loses);
     tcase_add_test(tc, refinement_on_exactly_fitted_regions);
+    tcase_add_test(tc, rate_distortion_value_step);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -595,6 +595,50 @@ START_TEST(allocation_failures_are_clean)
 }
 END_TEST
 
+/* value_step s: every method stores grid values min(q*s, maxv); the joint
+ * fit on the grid is no worse than rounding its step-1 values to the grid
+ * (the grid refinement starts there and only accepts exact improvements). */
+START_TEST(fit_on_a_value_grid)
+{
+    static const uint32_t steps[] = {2, 7, 10, 64};
+    uint64_t rng = 77 + (uint64_t)_i;
+    int cons;
+    erd_mesh *m = tm_cdt_mesh(90, 70, 8, 120, 8, &rng, &cons);
+    erd_image *img = tm_synthetic_image(90, 70, 8, &rng);
+    erd_fit_options o;
+    erd_fit_report rep;
+    uint32_t s = steps[_i], K = erd_mesh_wedge_count(m), k, qmax = (255 + s / 2) / s;
+    erd_wedge_method methods[3] = {ERD_WEDGES_LINE_SEARCH, ERD_WEDGES_FACE_LS,
+                                   ERD_WEDGES_JOINT_LS};
+    int mi;
+    for (mi = 0; mi < 3; mi++) {
+        const uint16_t *v;
+        erd_fit_options_init(&o);
+        o.method = methods[mi];
+        o.value_step = s;
+        erd_fit_report_init(&rep);
+        ck_assert_status(erd_mesh_fit_report(m, img, &o, &rep), ERD_OK);
+        v = erd_mesh_wedge_values(m);
+        for (k = 0; k < K; k++) {
+            uint32_t q = (v[k] + s / 2) / s, z;
+            if (q > qmax)
+                q = qmax;
+            z = q * s > 255 ? 255 : q * s;
+            ck_assert_msg(z == v[k], "method %d step %u: value %u of wedge %u is off the grid",
+                          mi, s, v[k], k);
+        }
+        if (methods[mi] == ERD_WEDGES_JOINT_LS)
+            ck_assert_uint_le(rep.se_final, rep.se_rounded);
+    }
+    o.value_step = 0;
+    ck_assert_status(erd_mesh_fit(m, img, &o), ERD_E_INVALID_ARG);
+    o.value_step = 257;
+    ck_assert_status(erd_mesh_fit(m, img, &o), ERD_E_INVALID_ARG);
+    erd_image_destroy(img);
+    erd_mesh_destroy(m);
+}
+END_TEST
+
 START_TEST(fit_rejects_bad_input)
 {
     uint64_t rng = 8;
@@ -634,6 +678,7 @@ int main(void)
     tcase_add_test(tf, line_search_picks_the_largest_mmsodd);
     tcase_add_test(tf, fit_on_one_d_domain);
     tcase_add_test(tf, fit_rejects_bad_input);
+    tcase_add_loop_test(tf, fit_on_a_value_grid, 0, 4);
     tcase_add_test(tf, allocation_failures_are_clean);
     tcase_add_test(tf, paper_literal_rule_fixes_border_vertices_with_one_constraint);
     tcase_add_test(tc, inconsistent_triangles_are_rejected);

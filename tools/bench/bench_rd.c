@@ -30,7 +30,8 @@ static void rd_usage(FILE *f)
             "                    [--steps S1,S2,...] [--method joint|paper|erded] [--no-baselines]\n"
             "For every image (default: every .png in DIR, default $ERD_SHARED_IMAGES or\n"
             "../shared/images), encode with liberd at each density (percent, default\n"
-            "0.5,1,2,3,4) and each wedge-value step (default 1,4), then JPEG, JPEG 2000 and\n"
+            "0.5,1,2,3,4) and each wedge-value step (default 0,1; 0: the generator's\n"
+            "rate-distortion choice; the values are fitted on the step's grid), then JPEG, JPEG 2000 and\n"
             "WebP at the largest file not above the first step's file size (when cjpeg/djpeg,\n"
             "opj_compress/opj_decompress and\n"
             "cwebp/dwebp are installed).\n"
@@ -193,6 +194,7 @@ static long bench_erd(rd_ctx *c, const char *name, const erd_image *img, double 
                       uint32_t step)
 {
     erd_generate_options go;
+    erd_generate_report gr;
     erd_mesh *mesh = NULL, *dec = NULL;
     erd_image *out = NULL;
     erd_image_metrics m;
@@ -205,14 +207,15 @@ static long bench_erd(rd_ctx *c, const char *name, const erd_image *img, double 
     erd_generate_options_init(&go);
     go.density = dens / 100.0;
     go.method = c->method;
+    go.value_step = step; /* 0: the generator's rate-distortion choice */
     err.message[0] = 0;
-    if (erd_generate(img, &go, &mesh, &err) != ERD_OK) {
+    erd_generate_report_init(&gr);
+    if (erd_generate_with_report(img, &go, &mesh, &gr, &err) != ERD_OK) {
         fprintf(stderr, "erd-bench: %s: generate failed: %s\n", name, err.message);
         return -1;
     }
     erd_buffer_init(&buf, NULL);
-    erd_encode_options_init(&eo);
-    eo.value_step = step;
+    erd_encode_options_init(&eo); /* value_step 0: the values' grid, exactly */
     if (erd_encode(mesh, &eo, &buf, &err) != ERD_OK) {
         fprintf(stderr, "erd-bench: %s: encode failed: %s\n", name, err.message);
         erd_mesh_destroy(mesh);
@@ -248,7 +251,7 @@ static long bench_erd(rd_ctx *c, const char *name, const erd_image *img, double 
             fclose(f);
         }
         printf("%s\terd\td=%g%%,n=%u,step=%u\t%ld\t%.5f\t%.3f\t%.3f\n", name, dens,
-               (unsigned)erd_mesh_vertex_count(mesh), (unsigned)step, bytes,
+               (unsigned)erd_mesh_vertex_count(mesh), (unsigned)gr.value_step, bytes,
                8.0 * bytes / ((double)erd_image_width(img) * erd_image_height(img)), psnr,
                best * 1e3);
     }
@@ -267,7 +270,7 @@ int bench_rd(int argc, char **argv)
     const char *dir = getenv("ERD_SHARED_IMAGES");
     char *names[MAX_IMAGES];
     double dens[MAX_DENS] = {0.5, 1, 2, 3, 4};
-    unsigned long steps[MAX_DENS] = {1, 4};
+    unsigned long steps[MAX_DENS] = {0, 1};
     int ndens = 5, nsteps = 2, nnames = 0, baselines = 1, i, j, k;
     rd_ctx c;
     memset(&c, 0, sizeof c);
@@ -299,7 +302,7 @@ int bench_rd(int argc, char **argv)
             nsteps = 0;
             for (tok = strtok_r(s2, ",", &save); tok && nsteps < MAX_DENS;
                  tok = strtok_r(NULL, ",", &save))
-                if (cli_parse_uint(tok, 1, 65536, &steps[nsteps]) == 0)
+                if (cli_parse_uint(tok, 0, 65536, &steps[nsteps]) == 0)
                     nsteps++;
             free(s2);
             i++;
