@@ -58,3 +58,36 @@ int cli_parse_uint(const char *s, unsigned long min, unsigned long max, unsigned
     *out = v;
     return 0;
 }
+
+int cli_set_generate_option(erd_generate_options *o, const char *arg)
+{
+    const char *eq = strchr(arg, '=');
+    double v;
+    size_t n;
+    if (eq == NULL || cli_parse_double(eq + 1, &v) != 0 || !(v <= 4294967295.0))
+        return -1; /* the integer fields must not overflow the conversion */
+    n = (size_t)(eq - arg);
+#define OPT(name, expr)                                                                        \
+    if (n == strlen(#name) && strncmp(arg, #name, n) == 0) {                                   \
+        expr;                                                                                  \
+        return 0;                                                                              \
+    }
+    OPT(edge_sigma, o->edge_sigma = v)
+    OPT(edge_high, o->edge_high = v)
+    OPT(edge_low_ratio, o->edge_low_ratio = v)
+    OPT(edge_min_length, o->edge_min_length = (uint32_t)v)
+    OPT(dp_tolerance, o->dp_tolerance = v)
+    OPT(edge_budget, o->edge_budget = v)
+    OPT(mmsodd_taps, o->mmsodd_taps = (uint32_t)v)
+    OPT(mmsodd_symmetric, o->mmsodd_symmetric = (int)v)
+    OPT(ed_gamma, o->ed_gamma = v)
+    OPT(edge_density_scale, o->edge_density_scale = v)
+    OPT(ed_taken_feedback, o->ed_taken_feedback = (int)v)
+    OPT(joint_all_free, o->joint_all_free = (int)v)
+    OPT(ed_refine_passes, o->ed_refine_passes = (uint32_t)v)
+    OPT(ed_refine_weight, o->ed_refine_weight = v)
+    OPT(ed_refine_radius, o->ed_refine_radius = (uint32_t)v)
+    OPT(value_step, o->value_step = (uint32_t)v)
+#undef OPT
+    return -1;
+}

@@ -26,6 +26,8 @@ static void usage(FILE *f)
             "                    the most quality per byte, from the mesh's own error\n"
             "                    (sqrt(1.5 MSE); about 0.2 dB below exact values, for\n"
             "                    about 25 %% fewer bytes on photographs)\n"
+            "  --set NAME=VALUE  set a generator option (an erd_generate_options field,\n"
+            "                    e.g. edge_high=0.06 or ed_refine_passes=0); repeatable\n"
             "  --grey            convert colour input to grey instead of refusing it\n"
             "  -v                print points, wedges, bytes, bits per vertex, bpp, PSNR and\n"
             "                    time on stderr\n"
@@ -37,6 +39,7 @@ int main(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
     unsigned long points = 0, step = 0;
+    int have_step = 0;
     double density = -1;
     erd_generate_options go;
     erd_generate_report gr;
@@ -54,6 +57,7 @@ int main(int argc, char **argv)
 
     cli_tool_name = "erd-encode";
     erd_generate_options_init(&go);
+    go.value_step = 0; /* the tool default: the rate-distortion step */
     erd_read_options_init(&ro);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -104,10 +108,18 @@ int main(int argc, char **argv)
                 return 2;
             }
             i++;
+        } else if (strcmp(a, "--set") == 0 && val) {
+            if (cli_set_generate_option(&go, val) != 0) {
+                cli_error(val, "--set needs NAME=NUMBER with a generator option NAME");
+                return 2;
+            }
+            i++;
         } else if (strcmp(a, "--step") == 0 && val && strcmp(val, "auto") == 0) {
             step = 0;
+            have_step = 1;
             i++;
         } else if (strcmp(a, "--step") == 0 && val) {
+            have_step = 1;
             if (cli_parse_uint(val, 1, 65536, &step) != 0) {
                 cli_error(val, "--step needs an integer in 1..65536");
                 return 2;
@@ -142,13 +154,14 @@ int main(int argc, char **argv)
     free(data);
     if (st != ERD_OK)
         return cli_status_error(in, st, &err);
-    if (step > (1ul << erd_image_bits(img))) {
+    if (have_step)
+        go.value_step = (uint32_t)step;
+    if (go.value_step > (1ul << erd_image_bits(img))) {
         cli_error(in, "--step exceeds 2^bits of the image");
         rc = 1;
         goto done;
     }
     t0 = clock();
-    go.value_step = (uint32_t)step;
     erd_generate_report_init(&gr);
     st = erd_generate_with_report(img, &go, &mesh, &gr, &err);
     if (st != ERD_OK) {

@@ -39,6 +39,8 @@ run "encode erded" "$enc" "$tmp/cartoon.pgm" -o "$tmp/c2.erd" -d 5 --method erde
 run "encode --step auto" "$enc" "$tmp/cartoon.pgm" -o "$tmp/c3.erd" -d 5 --step auto -v
 grep -q '^value_step ' "$tmp/err" && ok "auto step reported" || bad "auto step: $(cat "$tmp/err")"
 run "decode quantised" "$dec" "$tmp/c3.erd" -o "$tmp/c3.pgm"
+run "encode --step 1 --set" "$enc" "$tmp/cartoon.pgm" -o "$tmp/c4.erd" -d 5 --step 1 --set ed_refine_passes=0 --set edge_high=0.1 -v
+grep -q '^value_step 1$' "$tmp/err" && ok "exact values on request" || bad "step 1: $(cat "$tmp/err")"
 
 # stdin and stdout; the decoded image equals the one from files.
 if "$enc" - -o - -n 60 --method paper <"$tmp/cartoon.pgm" | "$dec" - -o - >"$tmp/c-pipe.pgm" 2>"$tmp/err"; then
@@ -48,6 +50,9 @@ else bad "pipe"; cat "$tmp/err"; fi
 
 # Errors: message "tool: file: reason", exit 1; usage errors exit 2.
 expect_rc() { name=$1 want=$2; shift 2; "$@" >/dev/null 2>"$tmp/err"; rc=$?; [ "$rc" -eq "$want" ] && ok "$name: exit $rc" || { bad "$name: exit $rc, expected $want"; cat "$tmp/err"; }; }
+expect_rc "unknown --set option" 2 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --set no_such_option=1
+expect_rc "--set value out of range" 1 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --set edge_high=7
+expect_rc "--step above 2^bits" 1 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --step 300
 printf 'garbage' >"$tmp/junk.erd"
 expect_rc "decode junk" 1 "$dec" "$tmp/junk.erd" -o "$tmp/x.png"
 case $(cat "$tmp/err") in "erd-decode: $tmp/junk.erd: "*) ok "junk message" ;; *) bad "junk message: $(cat "$tmp/err")" ;; esac

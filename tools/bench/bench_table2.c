@@ -101,39 +101,6 @@ static void usage(FILE *f)
             ERD_SHARED_IMAGES_DEFAULT);
 }
 
-/* --set NAME=VALUE: override one generator option. 0 on success. */
-static int set_option(erd_generate_options *o, const char *arg)
-{
-    const char *eq = strchr(arg, '=');
-    double v;
-    size_t n;
-    if (eq == NULL || cli_parse_double(eq + 1, &v) != 0)
-        return -1;
-    n = (size_t)(eq - arg);
-#define OPT(name, expr)                                                                        \
-    if (n == strlen(#name) && strncmp(arg, #name, n) == 0) {                                   \
-        expr;                                                                                  \
-        return 0;                                                                              \
-    }
-    OPT(edge_sigma, o->edge_sigma = v)
-    OPT(edge_high, o->edge_high = v)
-    OPT(edge_low_ratio, o->edge_low_ratio = v)
-    OPT(edge_min_length, o->edge_min_length = (uint32_t)v)
-    OPT(dp_tolerance, o->dp_tolerance = v)
-    OPT(edge_budget, o->edge_budget = v)
-    OPT(mmsodd_taps, o->mmsodd_taps = (uint32_t)v)
-    OPT(mmsodd_symmetric, o->mmsodd_symmetric = (int)v)
-    OPT(ed_gamma, o->ed_gamma = v)
-    OPT(edge_density_scale, o->edge_density_scale = v)
-    OPT(ed_taken_feedback, o->ed_taken_feedback = (int)v)
-    OPT(joint_all_free, o->joint_all_free = (int)v)
-    OPT(ed_refine_passes, o->ed_refine_passes = (uint32_t)v)
-    OPT(ed_refine_weight, o->ed_refine_weight = v)
-    OPT(ed_refine_radius, o->ed_refine_radius = (uint32_t)v)
-#undef OPT
-    return -1;
-}
-
 static int listed(const char *name, char **list, int n)
 {
     int i;
@@ -179,7 +146,7 @@ int bench_table2(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(argv[i], "--set") == 0 && i + 1 < argc) {
-            if (set_option(&base, argv[++i]) != 0) {
+            if (cli_set_generate_option(&base, argv[++i]) != 0) {
                 cli_error(argv[i], "--set needs NAME=VALUE with a known option name");
                 return 2;
             }
