@@ -56,8 +56,7 @@ int main(int argc, char **argv)
     clock_t t0, t1;
 
     cli_tool_name = "erd-encode";
-    erd_generate_options_init(&go);
-    go.value_step = 0; /* the tool default: the rate-distortion step */
+    erd_generate_options_init_codec(&go); /* quality per byte */
     erd_read_options_init(&ro);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];

@@ -87,6 +87,23 @@ void erd_generate_options_init(erd_generate_options *o)
     o->value_step = 1;
 }
 
+/* Compression defaults, chosen by the mean BD-PSNR (PSNR difference at equal
+ * file size, 0.7-4 %) of erd-encode over camera, boat, man, barbara and two
+ * synthetic images: value_step 0 instead of 1: +0.41 dB; then edge_budget
+ * 0.7 / 0.6 / 0.5 / 0.4 / 0.3 / 0.2 instead of 0.85: +0.065 / +0.088 /
+ * +0.095 / +0.103 / +0.101 / +0.082 dB (camera +0.18 to +0.43, barbara and
+ * the synthetic images, where the budget does not bind, +0.00 to +0.02). */
+#define DEF_CODEC_EDGE_BUDGET 0.5
+
+void erd_generate_options_init_codec(erd_generate_options *o)
+{
+    if (o == NULL)
+        return;
+    erd_generate_options_init(o);
+    o->value_step = 0;
+    o->edge_budget = DEF_CODEC_EDGE_BUDGET;
+}
+
 void erd_generate_report_init(erd_generate_report *r)
 {
     if (r == NULL)

@@ -503,6 +503,11 @@ START_TEST(rate_distortion_value_step)
     erd_buffer b;
     uint32_t i, k, K, s, clean_step;
     const uint16_t *v;
+    erd_generate_options_init_codec(NULL); /* no-op */
+    erd_generate_options_init_codec(&o);
+    ck_assert_uint_eq(o.size, sizeof o);
+    ck_assert_uint_eq(o.value_step, 0);
+    ck_assert(o.edge_budget == 0.5);
     erd_generate_options_init(&o);
     ck_assert_uint_eq(o.value_step, 1);
     o.points = 500;

@@ -204,7 +204,7 @@ static long bench_erd(rd_ctx *c, const char *name, const erd_image *img, double 
     double best = 1e9, psnr = 0;
     long bytes = -1;
     int rep;
-    erd_generate_options_init(&go);
+    erd_generate_options_init_codec(&go); /* erd-encode's settings */
     go.density = dens / 100.0;
     go.method = c->method;
     go.value_step = step; /* 0: the generator's rate-distortion choice */
