@@ -13,8 +13,7 @@ void erdp_models_init(erdp_models *m)
     erdp_eg_init(&m->start);
     erdp_eg_init(&m->segments);
     erdp_bits_init(&m->closed, 1);
-    for (i = 0; i < ERDP_LEN_CLASSES; i++)
-        erdp_eg_init(&m->length[i]);
+    erdp_eg_init(&m->length);
     for (j = 0; j < 2; j++)
         for (i = 0; i < ERDP_RING_CLASSES; i++)
             erdp_signed_init(&m->ring[j][i]);
@@ -25,20 +24,13 @@ void erdp_models_init(erdp_models *m)
 
 /* ------------------------------------------------------------ polylines */
 
-int erdp_len_class(uint32_t prev_len)
-{
-    if (prev_len == 0)
-        return 0;
-    if (prev_len == 1)
-        return 1;
-    return prev_len <= 3 ? 2 : 3;
-}
-
 int erdp_ring_class(uint32_t len)
 {
     if (len <= 2)
         return (int)len - 1;
-    return len <= 4 ? 2 : 3;
+    if (len <= 4)
+        return 2;
+    return len <= 8 ? 3 : 4;
 }
 
 uint32_t erdp_ring_index(int32_t dx, int32_t dy, uint32_t len)
@@ -78,7 +70,7 @@ uint32_t erdp_ring_predict(int32_t pdx, int32_t pdy, uint32_t len)
     uint32_t ax = (uint32_t)(pdx < 0 ? -pdx : pdx), ay = (uint32_t)(pdy < 0 ? -pdy : pdy);
     uint32_t lp = ax > ay ? ax : ay;
     if (lp == 0)
-        return erdp_ring_index((int32_t)len, 0, len);
+        return erdp_ring_index(0, (int32_t)len, len);
     return erdp_ring_index(scale_coord(pdx, len, lp), scale_coord(pdy, len, lp), len);
 }
 

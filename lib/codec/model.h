@@ -11,8 +11,7 @@
 #include "erd.h"
 
 /* Classes of the polyline syntax. */
-#define ERDP_LEN_CLASSES 4  /* previous Chebyshev length: none, 1, 2..3, 4+ */
-#define ERDP_RING_CLASSES 4 /* this length: 1, 2, 3..4, 5+ */
+#define ERDP_RING_CLASSES 5 /* this length: 1, 2, 3..4, 5..8, 9+ */
 /* Occupancy contexts: 8 window-count buckets x 5 nearest-distance classes x
  * 3 near-polyline classes (within 2, within 5, farther). */
 #define ERDP_OCC_NEAR 3
@@ -37,7 +36,7 @@
 typedef struct erdp_models {
     erdp_eg vertices, step, polylines, start, segments;
     erdp_bit closed;
-    erdp_eg length[ERDP_LEN_CLASSES];
+    erdp_eg length; /* one model set: no context measured helped (§5.2) */
     erdp_signed ring[2][ERDP_RING_CLASSES]; /* [first segment of chain][class] */
     erdp_bit occ[ERDP_OCC_CTX];
     erdp_signed value[ERDP_VAL_CLASSES];
@@ -47,14 +46,14 @@ void erdp_models_init(erdp_models *m);
 
 /* --- polylines ----------------------------------------------------- */
 
-int erdp_len_class(uint32_t prev_len);  /* prev_len 0: chain start */
 int erdp_ring_class(uint32_t len);
 /* Ring position 0..8L-1 of a displacement with Chebyshev length L >= 1. */
 uint32_t erdp_ring_index(int32_t dx, int32_t dy, uint32_t len);
 /* Inverse of erdp_ring_index. */
 void erdp_ring_point(uint32_t len, uint32_t r, int32_t *dx, int32_t *dy);
 /* Predicted ring position at length len from the previous displacement
- * (pdx, pdy); (0, 0) (chain start) predicts (len, 0). */
+ * (pdx, pdy); (0, 0) (chain start) predicts (0, len), straight down: chains
+ * start at their smallest raster rank, so they mostly leave downwards. */
 uint32_t erdp_ring_predict(int32_t pdx, int32_t pdy, uint32_t len);
 /* Signed offset of r from pred on a ring of n = 8L positions, in
  * [-(n/2 - 1), n/2], and its inverse. */

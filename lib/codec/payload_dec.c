@@ -106,7 +106,7 @@ static erd_status get_polylines(dec_ctx *c, uint32_t *placed)
     if (erdp_get_eg(&c->rc, &c->m.polylines, maxpoly, &npoly) != 0)
         return bad(c, "polyline count out of range");
     for (i = 0; i < npoly; i++) {
-        uint32_t delta, start, nd, minseg, j, cur, prev_len = 0, left;
+        uint32_t delta, start, nd, minseg, j, cur, left;
         int closed;
         int32_t pdx = 0, pdy = 0, cx, cy;
         if (erdp_rc_dec_overrun(&c->rc))
@@ -132,7 +132,7 @@ static erd_status get_polylines(dec_ctx *c, uint32_t *placed)
         for (j = 0; j < nd; j++) {
             uint32_t lm1, len, r, n;
             int32_t off, dx, dy, nx, ny;
-            if (erdp_get_eg(&c->rc, &c->m.length[erdp_len_class(prev_len)], maxlen - 1, &lm1) != 0)
+            if (erdp_get_eg(&c->rc, &c->m.length, maxlen - 1, &lm1) != 0)
                 return bad(c, "displacement too long");
             len = lm1 + 1;
             n = 8 * len;
@@ -157,7 +157,6 @@ static erd_status get_polylines(dec_ctx *c, uint32_t *placed)
             cy = ny;
             pdx = dx;
             pdy = dy;
-            prev_len = len;
         }
         if (closed) {
             if (cur == start)

@@ -44,7 +44,7 @@ static void put_polylines(enc_ctx *c)
     erdp_put_eg(&c->rc, &c->m.polylines, ch->n);
     for (i = 0; i < ch->n; i++) {
         const uint32_t *v = ch->verts + ch->offset[i];
-        uint32_t m = ch->offset[i + 1] - ch->offset[i], j, prev_len = 0;
+        uint32_t m = ch->offset[i + 1] - ch->offset[i], j;
         int closed = ch->closed[i];
         int32_t pdx = 0, pdy = 0;
         erdp_put_eg(&c->rc, &c->m.start, c->rank[v[0]] - prev_start);
@@ -58,7 +58,7 @@ static void put_polylines(enc_ctx *c)
             uint32_t len = adx > ady ? adx : ady;
             uint32_t r = erdp_ring_index(dx, dy, len);
             uint32_t pred = erdp_ring_predict(pdx, pdy, len);
-            erdp_put_eg(&c->rc, &c->m.length[erdp_len_class(prev_len)], len - 1);
+            erdp_put_eg(&c->rc, &c->m.length, len - 1);
             erdp_put_signed(&c->rc, &c->m.ring[j == 1][erdp_ring_class(len)],
                             erdp_ring_offset(r, pred, 8 * len));
             c->segs[2 * c->nsegs] = c->rank[v[j - 1]];
@@ -66,7 +66,6 @@ static void put_polylines(enc_ctx *c)
             c->nsegs++;
             pdx = dx;
             pdy = dy;
-            prev_len = len;
         }
         if (closed) {
             c->segs[2 * c->nsegs] = c->rank[v[m - 1]];

@@ -206,7 +206,7 @@ START_TEST(ring_positions_are_a_bijection_and_predictions_lie_on_the_ring)
     /* Straight continuation predicts offset 0; (0,0) predicts +x. */
     ck_assert_uint_eq(erdp_ring_predict(3, -2, 6), erdp_ring_index(6, -4, 6));
     ck_assert_uint_eq(erdp_ring_predict(-1, 1, 5), erdp_ring_index(-5, 5, 5));
-    ck_assert_uint_eq(erdp_ring_predict(0, 0, 2), erdp_ring_index(2, 0, 2));
+    ck_assert_uint_eq(erdp_ring_predict(0, 0, 2), erdp_ring_index(0, 2, 2));
     ck_assert_uint_eq(erdp_ring_predict(65535, 1, 65535), erdp_ring_index(65535, 1, 65535));
 }
 END_TEST
