@@ -203,11 +203,22 @@ START_TEST(ring_positions_are_a_bijection_and_predictions_lie_on_the_ring)
             ck_assert_uint_eq(erdp_ring_apply(p, off, n), r);
         }
     }
-    /* Straight continuation predicts offset 0; (0,0) predicts +x. */
+    /* Straight continuation predicts offset 0; (0,0) (chain start) predicts +y. */
     ck_assert_uint_eq(erdp_ring_predict(3, -2, 6), erdp_ring_index(6, -4, 6));
     ck_assert_uint_eq(erdp_ring_predict(-1, 1, 5), erdp_ring_index(-5, 5, 5));
     ck_assert_uint_eq(erdp_ring_predict(0, 0, 2), erdp_ring_index(0, 2, 2));
     ck_assert_uint_eq(erdp_ring_predict(65535, 1, 65535), erdp_ring_index(65535, 1, 65535));
+    /* Ring-offset length classes of formats/erd.md §5.2: 1, 2, 3..4, 5..8, 9+. */
+    {
+        static const struct { uint32_t len; int cls; } rc[] = {
+            {1, 0}, {2, 1}, {3, 2}, {4, 2}, {5, 3}, {8, 3}, {9, 4}, {65535, 4}};
+        size_t k;
+        for (k = 0; k < sizeof rc / sizeof rc[0]; k++)
+            ck_assert_msg(erdp_ring_class(rc[k].len) == rc[k].cls,
+                          "ringclass(%u) = %d, spec says %d", (unsigned)rc[k].len,
+                          erdp_ring_class(rc[k].len), rc[k].cls);
+        ck_assert_int_eq(ERDP_RING_CLASSES, 5);
+    }
 }
 END_TEST
 
