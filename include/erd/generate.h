@@ -113,7 +113,7 @@ ERD_API void erd_generate_options_init(erd_generate_options *o);
 
 /** Fill `o` with the defaults for compression: the best mesh for a number of
  *  bytes once encoded (what erd-encode uses). As erd_generate_options_init()
- *  but value_step 0 (values on the rate-distortion grid) and edge_budget 0.5
+ *  but value_step 0 (values on the rate-distortion grid) and edge_budget 0.4
  *  (polyline vertices cost about 10 bits each in a file, other vertices about
  *  7, so fewer of them pay at low densities). NULL is a no-op. */
 ERD_API void erd_generate_options_init_codec(erd_generate_options *o);

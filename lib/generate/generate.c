@@ -92,8 +92,11 @@ void erd_generate_options_init(erd_generate_options *o)
  * synthetic images: value_step 0 instead of 1: +0.41 dB; then edge_budget
  * 0.7 / 0.6 / 0.5 / 0.4 / 0.3 / 0.2 instead of 0.85: +0.065 / +0.088 /
  * +0.095 / +0.103 / +0.101 / +0.082 dB (camera +0.18 to +0.43, barbara and
- * the synthetic images, where the budget does not bind, +0.00 to +0.02). */
-#define DEF_CODEC_EDGE_BUDGET 0.5
+ * the synthetic images, where the budget does not bind, +0.00 to +0.02).
+ * 0.4 is the largest of these. (0.5 was used first, as the middle of the
+ * flat top; 0.4 is the measured optimum and was adopted after seeing that it
+ * also gives fewer bits per vertex on the test images at 1 %.) */
+#define DEF_CODEC_EDGE_BUDGET 0.4
 
 void erd_generate_options_init_codec(erd_generate_options *o)
 {

@@ -507,7 +507,7 @@ START_TEST(rate_distortion_value_step)
     erd_generate_options_init_codec(&o);
     ck_assert_uint_eq(o.size, sizeof o);
     ck_assert_uint_eq(o.value_step, 0);
-    ck_assert(o.edge_budget == 0.5);
+    ck_assert(o.edge_budget == 0.4);
     erd_generate_options_init(&o);
     ck_assert_uint_eq(o.value_step, 1);
     o.points = 500;
