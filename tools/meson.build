@@ -27,7 +27,7 @@ if have_cgal
   bench_sources += 'bench/cgal_timing.cpp'
   bench_c_args += '-DERD_BENCH_HAVE_CGAL=1'
 endif
-executable('erd-bench', bench_sources,
+erd_bench = executable('erd-bench', bench_sources,
   c_args: bench_c_args,
   cpp_args: ['-DCGAL_NDEBUG', '-DNDEBUG'],
   dependencies: [cli_dep, m_dep, cgal_dep],

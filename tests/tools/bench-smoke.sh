@@ -1,0 +1,39 @@
+#!/bin/sh
+# Smoke test of erd-bench: each cheap subcommand runs on committed inputs and
+# prints the TSV it documents (header row, expected rows, sane figures). The
+# figures themselves are benchmarks, not test targets.
+# usage: bench-smoke.sh ERD_BENCH SOURCE_ROOT
+set -u
+bench=$1 root=$2
+tmp=$(mktemp -d) || exit 1
+trap 'rm -rf "$tmp"' EXIT
+fails=0 passes=0
+ok() { passes=$((passes + 1)); echo "ok: $1"; }
+bad() { fails=$((fails + 1)); echo "FAIL: $1"; }
+
+# table2 in tuning mode on the committed sample: 4 densities, one method.
+if "$bench" table2 --images "$root/tests/data" --tune-image camera --method joint >"$tmp/t2" 2>"$tmp/err"; then
+  head -1 "$tmp/t2" | grep -q '^image	density_pct	n	method	psnr	paper_psnr	delta_db	seconds' \
+    && ok "table2 header" || bad "table2 header: $(head -1 "$tmp/t2")"
+  rows=$(awk -F'\t' 'NR > 1 && $1 == "camera" && $4 == "joint" && $5 > 24 && $5 < 40' "$tmp/t2" | wc -l)
+  [ "$rows" -eq 4 ] && ok "table2 rows" || bad "table2: $rows good rows of 4: $(cat "$tmp/t2")"
+else bad "table2 (exit $?)"; cat "$tmp/err"; fi
+
+# rd without the external codecs: one liberd point.
+if "$bench" rd --images "$root/tests/data" --image camera --densities 1 --steps 0 --no-baselines >"$tmp/rd" 2>"$tmp/err"; then
+  awk -F'\t' 'NR == 2 && $1 == "camera" && $2 == "erd" && $4 > 1000 && $6 > 24 {f = 1} END {exit !f}' "$tmp/rd" \
+    && ok "rd row" || bad "rd: $(cat "$tmp/rd")"
+else bad "rd (exit $?)"; cat "$tmp/err"; fi
+
+# decode timing of a golden vector.
+if "$bench" decode -r 2 "$root/formats/vectors/v4-64x48-12bit.erd" >"$tmp/dec" 2>"$tmp/err"; then
+  awk -F'\t' 'NR == 2 && $2 == 64 && $3 == 48 && $8 == 2 {f = 1} END {exit !f}' "$tmp/dec" \
+    && ok "decode row" || bad "decode: $(cat "$tmp/dec")"
+else bad "decode (exit $?)"; cat "$tmp/err"; fi
+
+# usage errors exit 2.
+"$bench" no-such-subcommand >/dev/null 2>&1; rc=$?
+[ "$rc" -eq 2 ] && ok "unknown subcommand: exit 2" || bad "unknown subcommand: exit $rc"
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]
