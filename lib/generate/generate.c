@@ -372,6 +372,9 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     w = erd_image_width(image);
     h = erd_image_height(image);
     bits = erd_image_bits(image);
+    if (use.value_step > (1u << bits))
+        return erdp_fail(err, ERD_E_INVALID_ARG, "value_step %u exceeds 2^%u", use.value_step,
+                         bits);
     if (erdp_mul_overflow(w, h, &np) || np > UINT32_MAX)
         return erdp_fail(err, ERD_E_LIMIT, "image of %ux%u pixels is too large", w, h);
     npix = (uint32_t)np;

@@ -352,6 +352,10 @@ START_TEST(invalid_options_and_images)
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     ck_assert_msg(strstr(err.message, "ed_refine_passes") != NULL, "message: %s", err.message);
     erd_generate_options_init(&o);
+    o.value_step = 257; /* the image has 8 bits */
+    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
+    ck_assert_msg(strstr(err.message, "value_step") != NULL, "message: %s", err.message);
+    erd_generate_options_init(&o);
     o.ed_refine_weight = -0.5;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     erd_generate_options_init(&o);
