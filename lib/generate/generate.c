@@ -38,7 +38,11 @@
 #define DEF_EDGE_BUDGET 0.85
 #define DEF_EDGE_DENSITY_SCALE 1.0
 #define DEF_TAKEN_FEEDBACK 1
-/* Error-driven refinement (refine.h), chosen on the same tuning images plus
+/* Rerun the tuning figures below with tests/edges/tune.sh BUILD mesh
+ * [--set NAME=VALUE] (per-vertex defaults) and tests/edges/tune.sh BUILD rd
+ * [erd-encode options] (compression defaults).
+ *
+ * Error-driven refinement (refine.h), chosen on the same tuning images plus
  * three synthetic soft-edge images (tests/edges, synth1-3) at 0.5-3 %, by
  * the mean PSNR of erded, paper and joint over all 8 images (photos /
  * synthetic / all, dB): off 23.790 / 37.692 / 29.003; squared error, box
