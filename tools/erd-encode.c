@@ -38,8 +38,7 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
-    unsigned long points = 0, step = 0;
-    int have_step = 0;
+    unsigned long points = 0, step;
     double density = -1;
     erd_generate_options go;
     erd_generate_report gr;
@@ -114,15 +113,14 @@ int main(int argc, char **argv)
             }
             i++;
         } else if (strcmp(a, "--step") == 0 && val && strcmp(val, "auto") == 0) {
-            step = 0;
-            have_step = 1;
+            go.value_step = 0;
             i++;
         } else if (strcmp(a, "--step") == 0 && val) {
-            have_step = 1;
             if (cli_parse_uint(val, 1, 65536, &step) != 0) {
                 cli_error(val, "--step needs an integer in 1..65536");
                 return 2;
             }
+            go.value_step = (uint32_t)step; /* above 2^bits: erd_generate refuses it */
             i++;
         } else if (a[0] == '-' && a[1] != '\0') {
             cli_error(a, "unknown option or missing value (see --help)");
@@ -153,13 +151,6 @@ int main(int argc, char **argv)
     free(data);
     if (st != ERD_OK)
         return cli_status_error(in, st, &err);
-    if (have_step)
-        go.value_step = (uint32_t)step;
-    if (go.value_step > (1ul << erd_image_bits(img))) {
-        cli_error(in, "--step exceeds 2^bits of the image");
-        rc = 1;
-        goto done;
-    }
     t0 = clock();
     erd_generate_report_init(&gr);
     st = erd_generate_with_report(img, &go, &mesh, &gr, &err);

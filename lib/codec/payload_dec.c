@@ -198,6 +198,21 @@ static erd_status get_occupancy(dec_ctx *c, uint32_t remaining)
     return ERD_OK;
 }
 
+/* Position of the last entry <= key in the ascending rank[0..n-1] (n >= 1),
+ * by binary search: the caller checks rank[result] == key where it matters. */
+static uint32_t rank_position(const uint32_t *rank, uint32_t n, uint32_t key)
+{
+    uint32_t lo = 0, hi = n;
+    while (hi - lo > 1) { /* bounded: the interval halves */
+        uint32_t mid = lo + (hi - lo) / 2;
+        if (rank[mid] <= key)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 /* Positions in raster order from the map; segments to index pairs. */
 static erd_status collect(dec_ctx *c)
 {
@@ -219,17 +234,8 @@ static erd_status collect(dec_ctx *c)
         }
     if (n != c->nv)
         return erdp_fail(c->err, ERD_E_INTERNAL, "vertex count mismatch");
-    for (i = 0; i < 2 * c->nsegs; i++) {
-        uint32_t lo = 0, hi = c->nv, key = c->segs[i];
-        while (hi - lo > 1) {
-            uint32_t mid = lo + (hi - lo) / 2;
-            if (c->rank[mid] <= key)
-                lo = mid;
-            else
-                hi = mid;
-        }
-        c->idx[i] = lo; /* the rank is present: every polyline vertex was placed */
-    }
+    for (i = 0; i < 2 * c->nsegs; i++) /* present: every polyline vertex was placed */
+        c->idx[i] = rank_position(c->rank, c->nv, c->segs[i]);
     return ERD_OK;
 }
 
@@ -243,17 +249,11 @@ static erd_status vertex_order(dec_ctx *c, const erd_mesh *mesh, uint32_t *order
         order[i] = ERD_NONE;
     for (v = 0; v < c->nv; v++) {
         int32_t x, y;
-        uint32_t lo = 0, hi = c->nv, key;
+        uint32_t lo, key;
         if (erd_mesh_vertex(mesh, v, &x, &y) != ERD_OK)
             return erdp_fail(c->err, ERD_E_INTERNAL, "rebuilt mesh lacks a vertex");
         key = (uint32_t)y * c->w + (uint32_t)x;
-        while (hi - lo > 1) {
-            uint32_t mid = lo + (hi - lo) / 2;
-            if (c->rank[mid] <= key)
-                lo = mid;
-            else
-                hi = mid;
-        }
+        lo = rank_position(c->rank, c->nv, key);
         if (c->rank[lo] != key || order[lo] != ERD_NONE)
             return erdp_fail(c->err, ERD_E_INTERNAL, "rebuilt mesh has other vertices");
         order[lo] = v;

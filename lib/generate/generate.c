@@ -168,9 +168,6 @@ static erd_status resolve_options(const erd_generate_options *o, erd_generate_op
     if (use->ed_refine_radius > MAX_REFINE_RADIUS)
         return erdp_fail(err, ERD_E_INVALID_ARG, "ed_refine_radius %u is not in 0..%u",
                          use->ed_refine_radius, MAX_REFINE_RADIUS);
-    if (use->value_step > 65536)
-        return erdp_fail(err, ERD_E_INVALID_ARG, "value_step %u is not in 0..65536 (and at "
-                         "most 2^bits)", use->value_step);
     return ERD_OK;
 }
 
@@ -272,19 +269,33 @@ static erd_status merge_fixed(const int32_t *cxy, uint32_t ncorner, const erdp_p
     return ERD_OK;
 }
 
+/* erd_mesh_fit() with `fo`; *se receives the exact squared error of the
+ * stored values (the fit measures it anyway). */
+static erd_status fit_se(erd_mesh *mesh, const erd_image *image, const erd_fit_options *fo,
+                         uint64_t *se)
+{
+    erd_fit_report rep;
+    erd_status st;
+    erd_fit_report_init(&rep);
+    st = erd_mesh_fit_report(mesh, image, fo, &rep);
+    *se = rep.se_final;
+    return st;
+}
+
 /* Error-driven refinement of the error-diffusion points (ed_refine_passes in
- * generate.h). On return *mesh holds the best point set found, with joint
- * least-squares values when *joint_fitted is set. */
+ * generate.h). On return *mesh holds the best point set found; when
+ * *joint_fitted is set it has joint least-squares values of squared error
+ * *se. */
 static erd_status refine_points(const erd_image *image, const erd_generate_options *use,
                                 const float *mm, const erdp_sample_params *sp,
                                 const int32_t *fixed, uint32_t nfixed, const uint32_t *segs,
                                 uint32_t nsegs, uint32_t n, const erd_allocator *a,
                                 erd_mesh **mesh, uint32_t *kept, uint32_t *passes,
-                                int *joint_fitted, erd_error *err)
+                                int *joint_fitted, uint64_t *se, erd_error *err)
 {
     uint32_t w = erd_image_width(image), h = erd_image_height(image), pass, np = 0, nd = 0;
     erd_fit_options fo;
-    uint64_t se, se2;
+    uint64_t se2;
     float *dens = NULL;
     erd_status st;
     *kept = 0;
@@ -295,9 +306,7 @@ static erd_status refine_points(const erd_image *image, const erd_generate_optio
     fo.method = ERD_WEDGES_JOINT_LS;
     fo.all_free = use->joint_all_free != 0;
     fo.mmsodd = mm;
-    st = erd_mesh_fit(*mesh, image, &fo);
-    if (st == ERD_OK)
-        st = erd_mesh_squared_error(*mesh, image, &se);
+    st = fit_se(*mesh, image, &fo, se);
     if (st != ERD_OK)
         return erdp_fail(err, st, "refinement fit: %s", erd_mesh_last_error(*mesh));
     *joint_fitted = 1;
@@ -321,21 +330,19 @@ static erd_status refine_points(const erd_image *image, const erd_generate_optio
         erdp_free(a, xy);
         if (st != ERD_OK)
             break;
-        st = erd_mesh_fit(next, image, &fo);
-        if (st == ERD_OK)
-            st = erd_mesh_squared_error(next, image, &se2);
+        st = fit_se(next, image, &fo, &se2);
         if (st != ERD_OK) {
             erdp_fail(err, st, "refinement fit: %s", erd_mesh_last_error(next));
             erd_mesh_destroy(next);
             break;
         }
-        if (se2 >= se) { /* no better: keep the current set and stop */
+        if (se2 >= *se) { /* no better: keep the current set and stop */
             erd_mesh_destroy(next);
             break;
         }
         erd_mesh_destroy(*mesh);
         *mesh = next;
-        se = se2;
+        *se = se2;
         (*kept)++;
     }
     erdp_free(a, dens);
@@ -357,6 +364,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     int32_t cxy[8], *fixed = NULL, *xy = NULL;
     uint32_t *segs = NULL, ncorner, npix, n = 0, nfixed, nsegs = 0, ndist = 0, passes = 0;
     uint32_t w, h, bits, kept = 0;
+    uint64_t se = 0;
     int joint_fitted = 0;
     size_t np;
     erd_status st;
@@ -456,7 +464,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     }
     if (use.method != ERD_METHOD_ED) {
         st = refine_points(image, &use, mm, &sp, fixed, nfixed, segs, nsegs, n, &a, &mesh,
-                           &kept, &passes, &joint_fitted, err);
+                           &kept, &passes, &joint_fitted, &se, err);
         if (st != ERD_OK)
             goto done;
     }
@@ -465,19 +473,15 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     fo.all_free = use.joint_all_free != 0;
     fo.mmsodd = mm;
     fo.value_step = use.value_step == 0 ? 1 : use.value_step;
-    st = joint_fitted && use.method == ERD_METHOD_JOINT && fo.value_step == 1
-             ? ERD_OK
-             : erd_mesh_fit(mesh, image, &fo);
+    /* the refinement's joint values are final unless a grid is wanted */
+    if (!(joint_fitted && use.method == ERD_METHOD_JOINT && fo.value_step == 1))
+        st = fit_se(mesh, image, &fo, &se);
     if (st == ERD_OK && use.value_step == 0) {
-        uint64_t se;
-        st = erd_mesh_squared_error(mesh, image, &se);
-        if (st == ERD_OK) {
-            double s = floor(sqrt(RD_STEP_K * (double)se / (double)npix) + 0.5);
-            double top = (double)(1u << bits);
-            fo.value_step = s < 1.0 ? 1u : s > top ? (uint32_t)top : (uint32_t)s;
-            if (fo.value_step > 1)
-                st = erd_mesh_fit(mesh, image, &fo);
-        }
+        double s = floor(sqrt(RD_STEP_K * (double)se / (double)npix) + 0.5);
+        double top = (double)(1u << bits);
+        fo.value_step = s < 1.0 ? 1u : s > top ? (uint32_t)top : (uint32_t)s;
+        if (fo.value_step > 1)
+            st = erd_mesh_fit(mesh, image, &fo);
     }
     if (st != ERD_OK) {
         erdp_fail(err, st, "wedge values: %s", erd_mesh_last_error(mesh));

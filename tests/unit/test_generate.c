@@ -440,6 +440,7 @@ START_TEST(refinement_never_loses)
     erd_mesh *plain = NULL, *refined = NULL, *paper = NULL;
     erd_error err;
     uint64_t se0, se1;
+    uint32_t i;
     erd_generate_options_init(&o);
     ck_assert_uint_eq(o.ed_refine_passes, 1);
     o.points = 400;
@@ -458,9 +459,15 @@ START_TEST(refinement_never_loses)
                   (unsigned long long)se1, (unsigned long long)se0, r.refine_passes);
     o.method = ERD_METHOD_PAPER;
     ck_assert_status(erd_generate(img, &o, &paper, &err), ERD_OK);
-    ck_assert_msg(erd_mesh_vertex_count(paper) == erd_mesh_vertex_count(refined) &&
-                      erd_mesh_triangle_count(paper) == erd_mesh_triangle_count(refined),
-                  "paper and joint must share the refined point set");
+    ck_assert_uint_eq(erd_mesh_vertex_count(paper), erd_mesh_vertex_count(refined));
+    for (i = 0; i < erd_mesh_vertex_count(paper); i++) {
+        int32_t xa, ya, xb, yb;
+        ck_assert_status(erd_mesh_vertex(paper, i, &xa, &ya), ERD_OK);
+        ck_assert_status(erd_mesh_vertex(refined, i, &xb, &yb), ERD_OK);
+        ck_assert_msg(xa == xb && ya == yb,
+                      "paper and joint must share the refined point set: vertex %u at "
+                      "(%d,%d) and (%d,%d)", i, (int)xa, (int)ya, (int)xb, (int)yb);
+    }
     erd_mesh_destroy(plain);
     erd_mesh_destroy(refined);
     erd_mesh_destroy(paper);
