@@ -88,6 +88,7 @@ int cli_set_generate_option(erd_generate_options *o, const char *arg)
     OPT(ed_refine_weight, o->ed_refine_weight = v)
     OPT(ed_refine_radius, o->ed_refine_radius = (uint32_t)v)
     OPT(value_step, o->value_step = (uint32_t)v)
+    OPT(ed_grid_block, o->ed_grid_block = (uint32_t)v)
 #undef OPT
     return -1;
 }

@@ -51,6 +51,10 @@ static int info_one(const char *path, const erd_decode_limits *lim)
            (unsigned)fi.closed_polylines, (unsigned)fi.polyline_segments,
            (unsigned)fi.polyline_vertices, (unsigned)fi.constrained_edges,
            (unsigned)fi.triangles, (unsigned)fi.wedges);
+    printf("points_mode %s\n", fi.points_mode == 1 ? "grid" : "map");
+    if (fi.points_mode == 1)
+        printf("grid_block %u\ngrid_removed %u\ngrid_added %u\n", (unsigned)fi.grid_block,
+               (unsigned)fi.grid_removed, (unsigned)fi.grid_added);
     printf("bytes_header %u\nbytes_params %llu\nbytes_polylines %llu\n"
            "bytes_occupancy %llu\nbytes_values %llu\n", (unsigned)ERD_FILE_OVERHEAD,
            (unsigned long long)fi.bytes_params, (unsigned long long)fi.bytes_polylines,

@@ -141,6 +141,11 @@ typedef struct erd_file_info {
     /** Payload bytes spent per section (the coder's position at each
      *  section boundary; approximate to about a byte). */
     uint64_t bytes_params, bytes_polylines, bytes_occupancy, bytes_values;
+    /** How the other vertices are stored (bytes_occupancy): 0 an occupancy
+     *  map, 1 a density grid of grid_block-pixel cells whose dither the
+     *  decoder repeats, then grid_removed dithered sites taken out and
+     *  grid_added vertices put in (formats/erd.md 5.3). */
+    uint32_t points_mode, grid_block, grid_removed, grid_added;
 } erd_file_info;
 
 /**

@@ -105,6 +105,14 @@ typedef struct erd_generate_options {
      *  step-1 fit (its value noise then costs about 0.2 dB, and the bytes
      *  it saves buy more than that in extra vertices; see generate.c). */
     uint32_t value_step;
+    /** Error-diffusion points from a coarse density a file can carry: 0
+     *  (default) dithers the density of every pixel; 4, 8, 16, 32 or 64
+     *  averages it over blocks of that many pixels, quantises it to the .erd
+     *  density grid and dithers the grid exactly as a decoder does
+     *  (formats/erd.md 5.3, mode 1), so erd_encode stores these points as the
+     *  grid instead of an occupancy map (fewer bytes, a slightly worse point
+     *  set). The mesh remembers the grid (see erd_encode). */
+    uint32_t ed_grid_block;
 } erd_generate_options;
 
 /** Fill `o` with the defaults (and set o->size). NULL is a no-op. They give
@@ -113,9 +121,10 @@ ERD_API void erd_generate_options_init(erd_generate_options *o);
 
 /** Fill `o` with the defaults for compression: the best mesh for a number of
  *  bytes once encoded (what erd-encode uses). As erd_generate_options_init()
- *  but value_step 0 (values on the rate-distortion grid) and edge_budget 0.4
- *  (polyline vertices cost about 10 bits each in a file, other vertices about
- *  7, so fewer of them pay at low densities). NULL is a no-op. */
+ *  but value_step 0 (values on the rate-distortion grid), ed_grid_block 16
+ *  (error-diffusion points a file stores as a density grid, about 1 bit each
+ *  instead of 7) and edge_budget 0.15 (polyline vertices cost about 10 bits
+ *  each, so few of them pay). NULL is a no-op. */
 ERD_API void erd_generate_options_init_codec(erd_generate_options *o);
 
 /** Diagnostics of one erd_generate_with_report() call. */

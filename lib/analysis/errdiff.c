@@ -232,6 +232,30 @@ static erd_status trim(const ed_ctx *c, uint8_t *out, uint32_t surplus,
     return ERD_OK;
 }
 
+erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,
+                               const uint8_t *taken, uint8_t *out, uint32_t have,
+                               uint32_t target, const erd_allocator *a)
+{
+    ed_ctx ctx;
+    size_t npix, i, free_px = 0;
+    if (density == NULL || out == NULL || a == NULL || erdp_mul_overflow(w, h, &npix))
+        return ERD_E_INVALID_ARG;
+    for (i = 0; i < npix; i++)
+        free_px += !(taken != NULL && taken[i]);
+    if (target > free_px)
+        return ERD_E_INVALID_ARG;
+    memset(&ctx, 0, sizeof ctx);
+    ctx.d = density;
+    ctx.taken = taken;
+    ctx.w = w;
+    ctx.h = h;
+    if (have > target)
+        return trim(&ctx, out, have - target, a);
+    if (have < target)
+        return top_up(&ctx, out, target - have, a);
+    return ERD_OK;
+}
+
 static erd_status check(const float *density, uint32_t w, uint32_t h,
                         const erdp_ed_params *p, const uint8_t *taken, uint32_t target,
                         const erd_allocator *a, const uint8_t *out, size_t *npix)

@@ -39,4 +39,15 @@ erd_status erdp_error_diffusion(const float *density, uint32_t w, uint32_t h,
                                 uint32_t target, const erd_allocator *a, uint8_t *out,
                                 uint32_t *passes);
 
+/*
+ * The exact-N rule alone, for a choice made by another dither (grid_dither.h):
+ * `out` (w*h bytes, 1 = chosen) holds `have` chosen sites, none of them
+ * taken; remove the surplus or add the deficit by the rules of
+ * erdp_error_diffusion, ranking sites by `density`. ERD_E_INVALID_ARG when
+ * fewer than `target` sites are free, ERD_E_NOMEM.
+ */
+erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,
+                               const uint8_t *taken, uint8_t *out, uint32_t have,
+                               uint32_t target, const erd_allocator *a);
+
 #endif

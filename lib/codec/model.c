@@ -18,8 +18,39 @@ void erdp_models_init(erdp_models *m)
         for (i = 0; i < ERDP_RING_CLASSES; i++)
             erdp_signed_init(&m->ring[j][i]);
     erdp_bits_init(m->occ, ERDP_OCC_CTX);
+    erdp_eg_init(&m->grid_size);
+    erdp_eg_init(&m->threshold);
+    erdp_eg_init(&m->fix_count);
+    erdp_eg_init(&m->fix_gap);
+    for (i = 0; i < ERDP_LEVEL_CLASSES; i++)
+        erdp_signed_init(&m->level[i]);
     for (i = 0; i < ERDP_VAL_CLASSES; i++)
         erdp_signed_init(&m->value[i]);
+}
+
+/* ---------------------------------------------------------- grid levels */
+
+uint32_t erdp_level_predict(const uint8_t *level, uint32_t gw, uint32_t cx, uint32_t cy,
+                            int *cls)
+{
+    uint32_t a, b, c, lo, hi, act;
+    *cls = ERDP_LEVEL_CLASSES - 1;
+    if (cy == 0)
+        return cx == 0 ? ERDP_GRID_MAX_LEVEL / 2 : level[cx - 1];
+    if (cx == 0)
+        return level[(size_t)(cy - 1) * gw];
+    a = level[(size_t)cy * gw + cx - 1];
+    b = level[(size_t)(cy - 1) * gw + cx];
+    c = level[(size_t)(cy - 1) * gw + cx - 1];
+    act = (a > c ? a - c : c - a) + (b > c ? b - c : c - b);
+    *cls = act == 0 ? 0 : act <= 3 ? 1 : 2;
+    lo = a < b ? a : b;
+    hi = a < b ? b : a;
+    if (c >= hi)
+        return lo;
+    if (c <= lo)
+        return hi;
+    return a + b - c;
 }
 
 /* ------------------------------------------------------------ polylines */

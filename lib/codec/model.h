@@ -7,6 +7,7 @@
 #ifndef ERDP_CODEC_MODEL_H
 #define ERDP_CODEC_MODEL_H
 
+#include "analysis/grid_dither.h"
 #include "codec/binarise.h"
 #include "erd.h"
 
@@ -32,6 +33,10 @@
 #define ERDP_SITE_OCC 1u
 #define ERDP_SITE_NEAR 2u
 #define ERDP_SITE_NEAR1 8u /* 4 is the encoder's own mark */
+#define ERDP_SITE_PRED 16u /* chosen by the grid dither (points mode 1) */
+
+/* Grid levels: predictor activity classes. */
+#define ERDP_LEVEL_CLASSES 3
 
 typedef struct erdp_models {
     erdp_eg vertices, step, polylines, start, segments;
@@ -39,6 +44,8 @@ typedef struct erdp_models {
     erdp_eg length; /* one model set: no context measured helped (§5.2) */
     erdp_signed ring[2][ERDP_RING_CLASSES]; /* [first segment of chain][class] */
     erdp_bit occ[ERDP_OCC_CTX];
+    erdp_eg grid_size, threshold, fix_count, fix_gap;
+    erdp_signed level[ERDP_LEVEL_CLASSES];
     erdp_signed value[ERDP_VAL_CLASSES];
 } erdp_models;
 
@@ -120,6 +127,13 @@ static inline void erdp_occ_next(erdp_occ_scan *s)
         s->rowc -= s->row[x - ERDP_OCC_RADIUS] & ERDP_SITE_OCC;
     s->x = x + 1;
 }
+
+/* --- grid levels (points mode 1) ------------------------------------ */
+
+/* Prediction of level (cx, cy) of a grid gw cells wide from the cells
+ * before it in raster order (median edge detector), and its class. */
+uint32_t erdp_level_predict(const uint8_t *level, uint32_t gw, uint32_t cx, uint32_t cy,
+                            int *cls);
 
 /* --- shared by both sides ------------------------------------------ */
 

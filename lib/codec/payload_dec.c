@@ -5,6 +5,7 @@
 #include "codec/model.h"
 #include "codec/predict.h"
 #include "codec/payload.h"
+#include "model/mesh_impl.h"
 #include "util/util.h"
 
 /* Estimated decoder bytes per vertex: working arrays (positions, ranks,
@@ -26,6 +27,8 @@ typedef struct dec_ctx {
     uint16_t *values;
     erdp_models m;
     erdp_rc_dec rc;
+    erdp_grid grid;      /* points mode 1; level NULL otherwise */
+    uint64_t mem, max_memory; /* the memory estimate of formats/erd.md 7 */
     erd_file_info *info;
     erd_error *err;
 } dec_ctx;
@@ -47,6 +50,8 @@ static erd_status get_params(dec_ctx *c, const erd_decode_limits *lim)
         return erdp_fail(c->err, ERD_E_LIMIT, "%u vertices exceed the limit of %u",
                          (unsigned)c->nv, (unsigned)lim->max_vertices);
     mem = c->npix + 4 * ERDP_OCC_WORK * (uint64_t)c->w + (uint64_t)BYTES_PER_VERTEX * c->nv;
+    c->mem = mem;
+    c->max_memory = lim->max_memory;
     if (mem > lim->max_memory)
         return erdp_fail(c->err, ERD_E_LIMIT, "needs about %llu bytes, limit %llu",
                          (unsigned long long)mem, (unsigned long long)lim->max_memory);
@@ -174,10 +179,89 @@ static erd_status get_polylines(dec_ctx *c, uint32_t *placed)
     return ERD_OK;
 }
 
+/* Points mode 1 (formats/erd.md 5.3). */
+static erd_status get_grid(dec_ctx *c, uint32_t remaining)
+{
+    erdp_grid *g = &c->grid;
+    uint32_t v, cx, cy, npred = 0, nrem, nadd, k, j, next, prev;
+    size_t npix = (size_t)c->npix, i;
+    erd_status st;
+    if (erdp_get_eg(&c->rc, &c->m.grid_size, ERDP_GRID_MAX_LOG2 - ERDP_GRID_MIN_LOG2, &v) != 0)
+        return bad(c, "grid block size out of range");
+    {
+        uint64_t b = (uint64_t)1 << (v + ERDP_GRID_MIN_LOG2);
+        uint64_t mem = c->mem + 48 * (uint64_t)c->w + ((c->w - 1) / b + 1) * ((c->h - 1) / b + 1);
+        if (mem > c->max_memory)
+            return erdp_fail(c->err, ERD_E_LIMIT, "needs about %llu bytes, limit %llu",
+                             (unsigned long long)mem, (unsigned long long)c->max_memory);
+    }
+    if ((st = erdp_grid_alloc(g, c->w, c->h, v + ERDP_GRID_MIN_LOG2, &c->a)) != ERD_OK)
+        return erdp_fail(c->err, st, "out of memory");
+    if (erdp_get_eg(&c->rc, &c->m.threshold, UINT32_MAX - 1u, &v) != 0)
+        return bad(c, "grid threshold out of range");
+    g->threshold = v + 1;
+    for (cy = 0; cy < g->gh; cy++) {
+        if (erdp_rc_dec_overrun(&c->rc))
+            return bad(c, "payload truncated in the density grid");
+        for (cx = 0; cx < g->gw; cx++) {
+            int cls;
+            int32_t p = (int32_t)erdp_level_predict(g->level, g->gw, cx, cy, &cls), r;
+            if (erdp_get_signed(&c->rc, &c->m.level[cls], -p,
+                                (int32_t)ERDP_GRID_MAX_LEVEL - p, &r) != 0)
+                return bad(c, "grid level out of range");
+            g->level[(size_t)cy * g->gw + cx] = (uint8_t)(p + r);
+        }
+    }
+    st = erdp_grid_dither(g, c->w, c->h, c->map, ERDP_SITE_OCC, ERDP_SITE_PRED, &c->a, &npred);
+    if (st != ERD_OK)
+        return erdp_fail(c->err, st, "grid dither failed");
+    if (erdp_get_eg(&c->rc, &c->m.fix_count, npred, &nrem) != 0)
+        return bad(c, "more removals than dithered points");
+    /* removals: k-th dithered site in raster order */
+    next = 0;
+    for (j = 0, i = 0, k = 0; j < nrem; j++) {
+        if (erdp_get_eg(&c->rc, &c->m.fix_gap, npred - 1 - next, &v) != 0)
+            return bad(c, "removal beyond the dithered points");
+        next += v; /* index of the site to remove among the dithered */
+        for (; i < npix; i++)
+            if ((c->map[i] & ERDP_SITE_PRED) && k++ == next)
+                break;
+        c->map[i++] &= (uint8_t)~ERDP_SITE_PRED;
+        next++;
+        if (j + 1 < nrem && next >= npred)
+            return bad(c, "removal beyond the dithered points");
+    }
+    npred -= nrem;
+    if (npred > remaining)
+        return bad(c, "the grid places more vertices than the vertex count");
+    nadd = remaining - npred; /* implied by the vertex count */
+    for (j = 0, prev = 0; j < nadd; j++) {
+        if ((uint64_t)prev >= npix ||
+            erdp_get_eg(&c->rc, &c->m.fix_gap, (uint32_t)(npix - 1 - prev), &v) != 0)
+            return bad(c, "added vertex outside the lattice");
+        prev += v;
+        if (c->map[prev] & (ERDP_SITE_OCC | ERDP_SITE_PRED))
+            return bad(c, "added vertex on an existing vertex");
+        c->map[prev++] |= ERDP_SITE_OCC;
+    }
+    for (i = 0; i < npix; i++)
+        if (c->map[i] & ERDP_SITE_PRED)
+            c->map[i] |= ERDP_SITE_OCC;
+    if (c->info != NULL) {
+        c->info->points_mode = 1;
+        c->info->grid_block = 1u << g->log2b;
+        c->info->grid_removed = nrem;
+        c->info->grid_added = nadd;
+    }
+    return ERD_OK;
+}
+
 static erd_status get_occupancy(dec_ctx *c, uint32_t remaining)
 {
     erdp_occ_scan s;
     uint32_t x, y;
+    if (erdp_get_bits(&c->rc, 1) != 0)
+        return get_grid(c, remaining);
     erdp_occ_begin(&s, c->map, c->w, c->h, c->colsum);
     for (y = 0; y < c->h && remaining > 0; y++) {
         uint8_t *row = c->map + (size_t)y * c->w;
@@ -323,6 +407,7 @@ static void release(dec_ctx *c)
     erdp_free(&c->a, c->idx);
     erdp_free(&c->a, c->order);
     erdp_free(&c->a, c->values);
+    erdp_grid_free(&c->grid, &c->a);
 }
 
 static erd_status build_mesh(dec_ctx *c, const erd_allocator *user, erd_mesh **mesh)
@@ -389,6 +474,8 @@ erd_status erdp_payload_read(const uint8_t *data, size_t size, uint32_t width,
         c.map = NULL;
         st = build_mesh(&c, alloc, &mesh);
     }
+    if (st == ERD_OK && c.grid.level != NULL && erdp_mesh_set_grid(mesh, &c.grid) != ERD_OK)
+        st = erdp_fail(err, ERD_E_NOMEM, "out of memory");
     if (st == ERD_OK)
         st = get_values(&c, mesh);
     if (st == ERD_OK && !erdp_rc_dec_exact(&c.rc))

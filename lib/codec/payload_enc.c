@@ -6,6 +6,7 @@
 #include "codec/model.h"
 #include "codec/predict.h"
 #include "codec/payload.h"
+#include "model/mesh_impl.h"
 #include "util/util.h"
 
 typedef struct rank_id {
@@ -75,10 +76,57 @@ static void put_polylines(enc_ctx *c)
     }
 }
 
+/* Points mode 1: the grid, its dither, then the sites where the mesh
+ * differs from the dither (removed predictions, added vertices). */
+static erd_status put_grid(enc_ctx *c, const erdp_grid *g)
+{
+    uint32_t cx, cy, npred = 0, nrem = 0, nadd = 0, k, prev;
+    size_t npix = (size_t)c->w * c->h, i;
+    erd_status st;
+    erdp_put_bits(&c->rc, 1, 1);
+    erdp_put_eg(&c->rc, &c->m.grid_size, g->log2b - ERDP_GRID_MIN_LOG2);
+    erdp_put_eg(&c->rc, &c->m.threshold, g->threshold - 1);
+    for (cy = 0; cy < g->gh; cy++)
+        for (cx = 0; cx < g->gw; cx++) {
+            int cls;
+            uint32_t pred = erdp_level_predict(g->level, g->gw, cx, cy, &cls);
+            erdp_put_signed(&c->rc, &c->m.level[cls],
+                            (int32_t)g->level[(size_t)cy * g->gw + cx] - (int32_t)pred);
+        }
+    st = erdp_grid_dither(g, c->w, c->h, c->map, ERDP_SITE_OCC, ERDP_SITE_PRED, &c->a, &npred);
+    if (st != ERD_OK)
+        return st;
+    for (i = 0; i < npix; i++) {
+        uint8_t s = c->map[i];
+        nrem += (s & ERDP_SITE_PRED) && !(s & SITE_TARGET);
+        nadd += (s & SITE_TARGET) && !(s & (ERDP_SITE_PRED | ERDP_SITE_OCC));
+    }
+    erdp_put_eg(&c->rc, &c->m.fix_count, nrem);
+    for (i = 0, k = 0, prev = 0; i < npix; i++)
+        if (c->map[i] & ERDP_SITE_PRED) {
+            if (!(c->map[i] & SITE_TARGET)) {
+                erdp_put_eg(&c->rc, &c->m.fix_gap, k - prev);
+                prev = k + 1;
+            }
+            k++;
+        }
+    (void)nadd; /* implied by the vertex count */
+    for (i = 0, prev = 0; i < npix; i++)
+        if ((c->map[i] & SITE_TARGET) && !(c->map[i] & (ERDP_SITE_PRED | ERDP_SITE_OCC))) {
+            erdp_put_eg(&c->rc, &c->m.fix_gap, (uint32_t)i - prev);
+            prev = (uint32_t)i + 1;
+        }
+    for (i = 0; i < npix; i++)
+        if (c->map[i] & SITE_TARGET)
+            c->map[i] |= ERDP_SITE_OCC;
+    return ERD_OK;
+}
+
 static void put_occupancy(enc_ctx *c, uint32_t remaining)
 {
     erdp_occ_scan s;
     uint32_t x, y;
+    erdp_put_bits(&c->rc, 0, 1);
     erdp_occ_begin(&s, c->map, c->w, c->h, c->colsum);
     for (y = 0; y < c->h && remaining > 0; y++) {
         uint8_t *row = c->map + (size_t)y * c->w;
@@ -178,8 +226,10 @@ static void release(enc_ctx *c)
     erdp_codec_chains_free(&c->chains, &c->a);
 }
 
-erd_status erdp_payload_write(const erd_mesh *mesh, uint32_t value_step, erd_buffer *out,
-                              erd_error *err)
+/* One payload with the points in `mode` (0: occupancy map, 1: the mesh's
+ * grid), appended to out. */
+static erd_status write_mode(const erd_mesh *mesh, uint32_t value_step, int mode,
+                             erd_buffer *out, erd_error *err)
 {
     enc_ctx c;
     uint32_t corners[4], nc, placed, i;
@@ -221,14 +271,54 @@ erd_status erdp_payload_write(const erd_mesh *mesh, uint32_t value_step, erd_buf
         }
     }
     erdp_mark_near_all(c.map, c.w, c.h, c.segs, c.nsegs);
-    put_occupancy(&c, c.nv - placed);
-    st = put_values(&c);
+    st = ERD_OK;
+    if (mode == 1)
+        st = put_grid(&c, erdp_mesh_grid(mesh));
+    else
+        put_occupancy(&c, c.nv - placed);
+    if (st == ERD_OK)
+        st = put_values(&c);
     if (st == ERD_OK)
         st = erdp_rc_enc_finish(&c.rc);
     release(&c);
     if (st != ERD_OK) {
         out->size = old_size;
         return erdp_fail(err, st, "encoding failed");
+    }
+    return ERD_OK;
+}
+
+/* A mesh made by the grid dither whose lattice matches its grid. */
+static int has_grid(const erd_mesh *mesh)
+{
+    const erdp_grid *g = erdp_mesh_grid(mesh);
+    uint32_t w = erd_mesh_width(mesh), h = erd_mesh_height(mesh), b;
+    if (g == NULL || g->log2b < ERDP_GRID_MIN_LOG2 || g->log2b > ERDP_GRID_MAX_LOG2 ||
+        g->threshold == 0 || w == 0 || h == 0)
+        return 0;
+    b = 1u << g->log2b;
+    return g->gw == (w - 1) / b + 1 && g->gh == (h - 1) / b + 1;
+}
+
+erd_status erdp_payload_write(const erd_mesh *mesh, uint32_t value_step, erd_buffer *out,
+                              erd_error *err)
+{
+    size_t base = out->size, n0;
+    erd_status st = write_mode(mesh, value_step, 0, out, err);
+    if (st != ERD_OK || !has_grid(mesh))
+        return st;
+    /* Both ways; keep the shorter (the grid's corrections can outgrow the map). */
+    n0 = out->size - base;
+    st = write_mode(mesh, value_step, 1, out, err);
+    if (st != ERD_OK) {
+        out->size = base + n0;
+        return st;
+    }
+    if (out->size - base - n0 < n0) {
+        memmove(out->data + base, out->data + base + n0, out->size - base - n0);
+        out->size -= n0;
+    } else {
+        out->size = base + n0;
     }
     return ERD_OK;
 }

@@ -14,6 +14,7 @@
 #include "generate/generate_impl.h"
 #include "generate/refine.h"
 #include "generate/sample.h"
+#include "model/mesh_impl.h"
 
 /* Defaults: one set for every method and image, chosen by the mean PSNR of
  * the erded, paper and joint methods over camera, boat, barbara, man and
@@ -97,10 +98,18 @@ void erd_generate_options_init(erd_generate_options *o)
  * 0.7 / 0.6 / 0.5 / 0.4 / 0.3 / 0.2 instead of 0.85: +0.065 / +0.088 /
  * +0.095 / +0.103 / +0.101 / +0.082 dB (camera +0.18 to +0.43, barbara and
  * the synthetic images, where the budget does not bind, +0.00 to +0.02).
- * 0.4 is the largest of these. (0.5 was used first, as the middle of the
- * flat top; 0.4 is the measured optimum and was adopted after seeing that it
- * also gives fewer bits per vertex on the test images at 1 %.) */
-#define DEF_CODEC_EDGE_BUDGET 0.4
+ * 0.4 was the largest of these with the occupancy map; the grid dither
+ * below moved the optimum. */
+#define DEF_CODEC_EDGE_BUDGET 0.15
+/* Grid dither for the error-diffusion points (formats/erd.md 5.3, mode 1):
+ * measured the same way, with tests/edges/tune.sh BUILD rd, BD-PSNR against
+ * the per-vertex defaults (the occupancy-map codec at budget 0.4 gave
+ * +0.553 dB): blocks of 8 / 16 / 32 pixels +0.633 / +1.009 / +0.919 dB at
+ * budget 0.4. The grid makes the error-diffusion points cost about 1 bit
+ * each instead of 7, so polyline vertices (about 10 bits) pay less often:
+ * with blocks of 16, budget 0.3 / 0.2 / 0.15 / 0.1 gave +1.114 / +1.223 /
+ * +1.279 / +1.218 dB (blocks of 32 at 0.2: +1.132). */
+#define DEF_CODEC_GRID_BLOCK 16u
 
 void erd_generate_options_init_codec(erd_generate_options *o)
 {
@@ -109,6 +118,7 @@ void erd_generate_options_init_codec(erd_generate_options *o)
     erd_generate_options_init(o);
     o->value_step = 0;
     o->edge_budget = DEF_CODEC_EDGE_BUDGET;
+    o->ed_grid_block = DEF_CODEC_GRID_BLOCK;
 }
 
 void erd_generate_report_init(erd_generate_report *r)
@@ -117,6 +127,16 @@ void erd_generate_report_init(erd_generate_report *r)
         return;
     memset(r, 0, sizeof *r);
     r->size = sizeof *r;
+}
+
+/* log2 of a valid ed_grid_block, 0 for any other value. */
+static uint32_t grid_log2(uint32_t block)
+{
+    uint32_t k;
+    for (k = ERDP_GRID_MIN_LOG2; k <= ERDP_GRID_MAX_LOG2; k++)
+        if (block == 1u << k)
+            return k;
+    return 0;
 }
 
 /* Copy the caller's options over the defaults, honouring an older, shorter
@@ -168,7 +188,24 @@ static erd_status resolve_options(const erd_generate_options *o, erd_generate_op
     if (use->ed_refine_radius > MAX_REFINE_RADIUS)
         return erdp_fail(err, ERD_E_INVALID_ARG, "ed_refine_radius %u is not in 0..%u",
                          use->ed_refine_radius, MAX_REFINE_RADIUS);
+    if (use->ed_grid_block != 0 && grid_log2(use->ed_grid_block) == 0)
+        return erdp_fail(err, ERD_E_INVALID_ARG,
+                         "ed_grid_block %u is not 0, 4, 8, 16, 32 or 64", use->ed_grid_block);
     return ERD_OK;
+}
+
+/* The error-diffusion points: the dither of every pixel's density, or of
+ * the grid (ed_grid_block), whose levels then go to *grid. */
+static erd_status sample_set(const float *dens, uint32_t w, uint32_t h,
+                             const erd_generate_options *use, const erdp_sample_params *sp,
+                             const int32_t *fixed, uint32_t nfixed, const uint32_t *segs,
+                             uint32_t nsegs, uint32_t n, const erd_allocator *a, int32_t **xy,
+                             uint32_t *nd, uint32_t *np, erdp_grid *grid)
+{
+    if (use->ed_grid_block == 0)
+        return erdp_sample_points(dens, w, h, sp, fixed, nfixed, segs, nsegs, n, a, xy, nd, np);
+    return erdp_sample_points_grid(dens, w, h, sp, fixed, nfixed, segs, nsegs, n,
+                                   grid_log2(use->ed_grid_block), a, xy, nd, np, grid);
 }
 
 /* The distinct corners of the w x h lattice, in CDT order. */
@@ -290,8 +327,9 @@ static erd_status refine_points(const erd_image *image, const erd_generate_optio
                                 const float *mm, const erdp_sample_params *sp,
                                 const int32_t *fixed, uint32_t nfixed, const uint32_t *segs,
                                 uint32_t nsegs, uint32_t n, const erd_allocator *a,
-                                erd_mesh **mesh, uint32_t *kept, uint32_t *passes,
-                                int *joint_fitted, uint64_t *se, erd_error *err)
+                                erd_mesh **mesh, erdp_grid *grid, uint32_t *kept,
+                                uint32_t *passes, int *joint_fitted, uint64_t *se,
+                                erd_error *err)
 {
     uint32_t w = erd_image_width(image), h = erd_image_height(image), pass, np = 0, nd = 0;
     erd_fit_options fo;
@@ -316,11 +354,13 @@ static erd_status refine_points(const erd_image *image, const erd_generate_optio
     for (pass = 0; pass < use->ed_refine_passes; pass++) {
         erd_mesh *next = NULL;
         int32_t *xy = NULL;
+        erdp_grid g2;
+        g2.level = NULL;
         st = erdp_refine_density(*mesh, image, mm, use->ed_refine_weight,
                                  use->ed_refine_radius, a, dens);
         if (st == ERD_OK)
-            st = erdp_sample_points(dens, w, h, sp, fixed, nfixed, segs, nsegs, n, a, &xy, &nd,
-                                    &np);
+            st = sample_set(dens, w, h, use, sp, fixed, nfixed, segs, nsegs, n, a, &xy, &nd,
+                            &np, &g2);
         if (st != ERD_OK) {
             erdp_fail(err, st, "refinement: error diffusion failed");
             break;
@@ -328,21 +368,26 @@ static erd_status refine_points(const erd_image *image, const erd_generate_optio
         *passes += np;
         st = erd_mesh_create(w, h, erd_image_bits(image), n, xy, nsegs, segs, NULL, &next, err);
         erdp_free(a, xy);
-        if (st != ERD_OK)
-            break;
-        st = fit_se(next, image, &fo, &se2);
+        if (st == ERD_OK) {
+            st = fit_se(next, image, &fo, &se2);
+            if (st != ERD_OK)
+                erdp_fail(err, st, "refinement fit: %s", erd_mesh_last_error(next));
+        }
         if (st != ERD_OK) {
-            erdp_fail(err, st, "refinement fit: %s", erd_mesh_last_error(next));
             erd_mesh_destroy(next);
+            erdp_grid_free(&g2, a);
             break;
         }
         if (se2 >= *se) { /* no better: keep the current set and stop */
             erd_mesh_destroy(next);
+            erdp_grid_free(&g2, a);
             break;
         }
         erd_mesh_destroy(*mesh);
         *mesh = next;
         *se = se2;
+        erdp_grid_free(grid, a);
+        *grid = g2;
         (*kept)++;
     }
     erdp_free(a, dens);
@@ -367,9 +412,11 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     uint64_t se = 0;
     int joint_fitted = 0;
     size_t np;
+    erdp_grid grid;
     erd_status st;
 
     memset(&g, 0, sizeof g);
+    grid.level = NULL;
     if (image == NULL || out == NULL)
         return erdp_fail(err, ERD_E_INVALID_ARG, "image and out must not be NULL");
     if (report != NULL && report->size < sizeof *report) /* 0.1 is the smallest layout */
@@ -444,8 +491,8 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
                        nfixed, n);
         goto done;
     }
-    st = erdp_sample_points(mm, w, h, &sp, fixed, nfixed, segs, nsegs, n, &a, &xy, &ndist,
-                            &passes);
+    st = sample_set(mm, w, h, &use, &sp, fixed, nfixed, segs, nsegs, n, &a, &xy, &ndist,
+                    &passes, &grid);
     if (st != ERD_OK) {
         erdp_fail(err, st, "error diffusion failed");
         goto done;
@@ -464,7 +511,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     }
     if (use.method != ERD_METHOD_ED) {
         st = refine_points(image, &use, mm, &sp, fixed, nfixed, segs, nsegs, n, &a, &mesh,
-                           &kept, &passes, &joint_fitted, &se, err);
+                           &grid, &kept, &passes, &joint_fitted, &se, err);
         if (st != ERD_OK)
             goto done;
     }
@@ -487,6 +534,10 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         erdp_fail(err, st, "wedge values: %s", erd_mesh_last_error(mesh));
         goto done;
     }
+    if (grid.level != NULL && erdp_mesh_set_grid(mesh, &grid) != ERD_OK) {
+        st = erdp_fail(err, ERD_E_NOMEM, "out of memory");
+        goto done;
+    }
     if (report != NULL) {
         /* Write no more than the caller's struct holds (it may be older). */
         erd_generate_report r;
@@ -504,6 +555,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     mesh = NULL;
 done:
     erd_mesh_destroy(mesh);
+    erdp_grid_free(&grid, &a);
     erdp_free(&a, mm);
     erdp_free(&a, fixed);
     erdp_free(&a, segs);

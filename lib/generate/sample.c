@@ -35,11 +35,45 @@ static void mark_segment(uint8_t *near, uint32_t w, uint32_t h, const int32_t *a
     }
 }
 
-erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
-                              const erdp_sample_params *p, const int32_t *fixed,
-                              uint32_t nfixed, const uint32_t *segs, uint32_t nsegs,
-                              uint32_t total, const erd_allocator *a, int32_t **xy,
-                              uint32_t *nfixed_distinct, uint32_t *passes)
+/* The grid dither of `density` for `target` new points into chosen[]
+ * (1 = chosen), exact count included; `taken` marks the fixed sites. */
+static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint8_t *taken,
+                              uint32_t target, uint32_t log2b, const erd_allocator *a,
+                              uint8_t *chosen, uint32_t *passes, erdp_grid *grid)
+{
+    size_t npix = (size_t)w * h, i;
+    float *site = NULL;
+    uint32_t count = 0;
+    erd_status st = erdp_grid_alloc(grid, w, h, log2b, a);
+    if (st != ERD_OK)
+        return st;
+    erdp_grid_set_levels(grid, density, w, h);
+    /* taken sites are bit 1 of chosen[], the dither marks bit 2 */
+    for (i = 0; i < npix; i++)
+        chosen[i] = taken[i] ? 1u : 0u;
+    st = erdp_grid_search(grid, w, h, chosen, 1u, 2u, target, a, &count);
+    if (st != ERD_OK)
+        return st;
+    for (i = 0; i < npix; i++)
+        chosen[i] = (uint8_t)((chosen[i] >> 1) & 1u);
+    if (passes != NULL)
+        *passes = 1; /* the search's passes are not counted separately */
+    if (count == target)
+        return ERD_OK;
+    site = erdp_malloc_array(a, npix, sizeof *site);
+    if (site == NULL)
+        return ERD_E_NOMEM;
+    erdp_grid_site_density(grid, w, h, site);
+    st = erdp_ed_exact_count(site, w, h, taken, chosen, count, target, a);
+    erdp_free(a, site);
+    return st;
+}
+
+static erd_status sample(const float *density, uint32_t w, uint32_t h,
+                         const erdp_sample_params *p, const int32_t *fixed, uint32_t nfixed,
+                         const uint32_t *segs, uint32_t nsegs, uint32_t total, uint32_t log2b,
+                         const erd_allocator *a, int32_t **xy, uint32_t *nfixed_distinct,
+                         uint32_t *passes, erdp_grid *grid)
 {
     size_t npix, i;
     uint8_t *taken = NULL, *chosen = NULL;
@@ -97,8 +131,12 @@ erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
         for (i = 0; i < npix; i++)
             dens[i] = near[i] ? (float)(density[i] * p->edge_density_scale) : density[i];
     }
-    st = erdp_error_diffusion(dens != NULL ? dens : density, w, h, &p->ed, taken,
-                              total - ndist, a, chosen, passes);
+    if (grid != NULL)
+        st = grid_choose(dens != NULL ? dens : density, w, h, taken, total - ndist, log2b, a,
+                         chosen, passes, grid);
+    else
+        st = erdp_error_diffusion(dens != NULL ? dens : density, w, h, &p->ed, taken,
+                                  total - ndist, a, chosen, passes);
     if (st != ERD_OK)
         goto fail;
     for (i = 0; i < npix && out < total; i++)
@@ -123,5 +161,30 @@ fail:
     erdp_free(a, chosen);
     erdp_free(a, dens);
     erdp_free(a, pts);
+    erdp_grid_free(grid, a);
     return st;
+}
+
+erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
+                              const erdp_sample_params *p, const int32_t *fixed,
+                              uint32_t nfixed, const uint32_t *segs, uint32_t nsegs,
+                              uint32_t total, const erd_allocator *a, int32_t **xy,
+                              uint32_t *nfixed_distinct, uint32_t *passes)
+{
+    return sample(density, w, h, p, fixed, nfixed, segs, nsegs, total, 0, a, xy,
+                  nfixed_distinct, passes, NULL);
+}
+
+erd_status erdp_sample_points_grid(const float *density, uint32_t w, uint32_t h,
+                                   const erdp_sample_params *p, const int32_t *fixed,
+                                   uint32_t nfixed, const uint32_t *segs, uint32_t nsegs,
+                                   uint32_t total, uint32_t log2b, const erd_allocator *a,
+                                   int32_t **xy, uint32_t *nfixed_distinct, uint32_t *passes,
+                                   erdp_grid *grid)
+{
+    if (grid == NULL || log2b < ERDP_GRID_MIN_LOG2 || log2b > ERDP_GRID_MAX_LOG2)
+        return ERD_E_INVALID_ARG;
+    grid->level = NULL;
+    return sample(density, w, h, p, fixed, nfixed, segs, nsegs, total, log2b, a, xy,
+                  nfixed_distinct, passes, grid);
 }

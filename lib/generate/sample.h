@@ -6,6 +6,7 @@
 #define ERDP_SAMPLE_H
 
 #include "analysis/errdiff.h"
+#include "analysis/grid_dither.h"
 #include "util/util.h"
 
 typedef struct erdp_sample_params {
@@ -30,5 +31,21 @@ erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
                               uint32_t nfixed, const uint32_t *segs, uint32_t nsegs,
                               uint32_t total, const erd_allocator *a, int32_t **xy,
                               uint32_t *nfixed_distinct, uint32_t *passes);
+
+/*
+ * As erdp_sample_points, but the error-diffusion points come from the grid
+ * dither (grid_dither.h) of `density` averaged over blocks of 2^log2b
+ * pixels, so that a file can carry them as a grid. `grid` receives the
+ * levels and threshold (the caller frees it with erdp_grid_free); exact-N
+ * corrections, if any, are the points that differ from its dither. The
+ * taken-feedback setting of p->ed does not apply: the grid dither always
+ * feeds back.
+ */
+erd_status erdp_sample_points_grid(const float *density, uint32_t w, uint32_t h,
+                                   const erdp_sample_params *p, const int32_t *fixed,
+                                   uint32_t nfixed, const uint32_t *segs, uint32_t nsegs,
+                                   uint32_t total, uint32_t log2b, const erd_allocator *a,
+                                   int32_t **xy, uint32_t *nfixed_distinct, uint32_t *passes,
+                                   erdp_grid *grid);
 
 #endif

@@ -45,6 +45,18 @@ static void mesh_free_arrays(erd_mesh *m)
     erdp_wedge_graph_free(m->graph, a);
     erdp_free(a, m->span_first);
     erdp_free(a, m->spans);
+    erdp_grid_free(&m->grid, a);
+}
+
+erd_status erdp_mesh_set_grid(erd_mesh *m, const erdp_grid *g)
+{
+    erdp_grid_free(&m->grid, &m->alloc);
+    return erdp_grid_copy(&m->grid, g, &m->alloc);
+}
+
+const erdp_grid *erdp_mesh_grid(const erd_mesh *m)
+{
+    return m != NULL && m->grid.level != NULL ? &m->grid : NULL;
 }
 
 void erd_mesh_destroy(erd_mesh *mesh)
@@ -389,6 +401,9 @@ erd_status erd_mesh_clone(const erd_mesh *mesh, erd_mesh **out)
     m->span_first = NULL;
     m->spans = NULL;
     m->cdt = NULL;
+    m->grid.level = NULL;
+    if (mesh->grid.level != NULL && erdp_grid_copy(&m->grid, &mesh->grid, a) != ERD_OK)
+        fail = 1;
     n3 = (size_t)mesh->ntris * 3;
     m->vxy = dup_array(a, mesh->vxy, (size_t)mesh->nverts * 2, sizeof(int32_t), &fail);
     m->tri_v = dup_array(a, mesh->tri_v, n3, sizeof(uint32_t), &fail);

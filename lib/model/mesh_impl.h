@@ -8,6 +8,7 @@
 #ifndef ERDP_MODEL_MESH_IMPL_H
 #define ERDP_MODEL_MESH_IMPL_H
 
+#include "analysis/grid_dither.h"
 #include "util/util.h"
 
 typedef struct erdp_wedge_graph erdp_wedge_graph; /* fit_sparse.h */
@@ -50,6 +51,10 @@ struct erd_mesh {
      * spans[span_first[f] .. span_first[f+1]). NULL when absent. */
     uint32_t *span_first;
     uint64_t *spans;
+    /* The grid whose dither made the free vertices (grid.level NULL: none),
+     * from the generator or a decoded file: erd_encode stores it instead of
+     * an occupancy map. */
+    erdp_grid grid;
     char last_error[200];
 };
 
@@ -70,6 +75,12 @@ erd_status erdp_mesh_build(uint32_t width, uint32_t height, uint32_t bits,
  * reads whole stars through it instead of one erd_mesh_corner_wedge call per
  * corner. */
 const uint32_t *erdp_mesh_corner_wedges(const erd_mesh *m);
+
+/* Copy `g` into the mesh (its own allocator), replacing any grid it had.
+ * ERD_OK or ERD_E_NOMEM (the mesh then has none). */
+erd_status erdp_mesh_set_grid(erd_mesh *m, const erdp_grid *g);
+/* The mesh's grid, or NULL. */
+const erdp_grid *erdp_mesh_grid(const erd_mesh *m);
 
 /* Check that `image` matches the mesh's lattice (1 channel). */
 int erdp_mesh_image_ok(const erd_mesh *m, const erd_image *image);

@@ -2,7 +2,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/grid_dither.h"
 #include "meshgen.h"
+#include "model/mesh_impl.h"
 #include "testutil.h"
 
 typedef struct pts {
@@ -54,14 +56,56 @@ static void chain(pts *p, uint64_t *rng, uint32_t s, uint32_t w, int32_t ylo, in
     }
 }
 
+/* The grid points of the recipe (see meshgen.h) added to p; the grid goes
+ * to *g. Fixed points (already in p) and the corners are taken. */
+static erd_status grid_points(const tu_mesh_recipe *r, uint64_t *rng, pts *p, erdp_grid *g)
+{
+    erd_allocator a;
+    size_t npix = (size_t)r->width * r->height, i;
+    uint8_t *map = calloc(npix, 1);
+    uint32_t cells, k, count = 0, n = 0, added = 0, tries;
+    erd_status st;
+    erdp_allocator_resolve(NULL, &a);
+    st = erdp_grid_alloc(g, r->width, r->height, r->grid_log2, &a);
+    if (st != ERD_OK || map == NULL) {
+        free(map);
+        return st != ERD_OK ? st : ERD_E_NOMEM;
+    }
+    cells = g->gw * g->gh;
+    for (k = 0; k < cells; k++) { /* diagonal ramps with noise, and some empty cells */
+        uint32_t cx = k % g->gw, cy = k / g->gw;
+        g->level[k] = (uint8_t)(k % 11 == 5 ? 0
+                                            : 14 + 2 * ((cx + 2 * cy) % 12) + tu_rand_below(rng, 2));
+    }
+    for (k = 0; k < p->n; k++)
+        map[(size_t)p->xy[2 * k + 1] * r->width + (size_t)p->xy[2 * k]] = 1;
+    map[0] = map[r->width - 1] = map[npix - r->width] = map[npix - 1] = 1;
+    st = erdp_grid_search(g, r->width, r->height, map, 1, 2, r->points, &a, &count);
+    for (i = 0; st == ERD_OK && i < npix; i++)
+        if ((map[i] & 2) && n++ % 5 != 4)
+            add_pt(p, (int32_t)(i % r->width), (int32_t)(i / r->width));
+    for (tries = 0; st == ERD_OK && added < 2 && tries < 64; tries++) {
+        size_t s = tu_rand_below(rng, (uint32_t)npix);
+        if (map[s] == 0) {
+            map[s] = 4;
+            add_pt(p, (int32_t)(s % r->width), (int32_t)(s / r->width));
+            added++;
+        }
+    }
+    free(map);
+    return st;
+}
+
 erd_status tu_random_mesh(const tu_mesh_recipe *r, erd_mesh **out)
 {
     uint64_t rng = r->seed;
     pts p;
     uint32_t i, b;
     erd_status st;
+    erdp_grid g;
+    g.level = NULL;
     memset(&p, 0, sizeof p);
-    for (i = 0; i < r->points; i++) {
+    for (i = 0; i < (r->grid_log2 ? 0 : r->points); i++) {
         /* Two statements: argument evaluation order is unspecified. */
         int32_t x = (int32_t)tu_rand_below(&rng, r->width);
         int32_t y = (int32_t)tu_rand_below(&rng, r->height);
@@ -93,7 +137,12 @@ erd_status tu_random_mesh(const tu_mesh_recipe *r, erd_mesh **out)
             }
         }
     }
-    st = erd_mesh_create(r->width, r->height, r->bits, p.n, p.xy, p.ns, p.seg, NULL, out, NULL);
+    st = r->grid_log2 ? grid_points(r, &rng, &p, &g) : ERD_OK;
+    if (st == ERD_OK)
+        st = erd_mesh_create(r->width, r->height, r->bits, p.n, p.xy, p.ns, p.seg, NULL, out,
+                             NULL);
+    if (st == ERD_OK && g.level != NULL && (st = erdp_mesh_set_grid(*out, &g)) != ERD_OK)
+        erd_mesh_destroy(*out);
     if (st == ERD_OK) {
         uint32_t k = erd_mesh_wedge_count(*out), maxv = (1u << r->bits) - 1u, v;
         uint16_t *z = malloc((size_t)k * sizeof *z + 2);
@@ -119,6 +168,11 @@ erd_status tu_random_mesh(const tu_mesh_recipe *r, erd_mesh **out)
     }
     free(p.xy);
     free(p.seg);
+    if (g.level != NULL) {
+        erd_allocator a;
+        erdp_allocator_resolve(NULL, &a);
+        erdp_grid_free(&g, &a);
+    }
     return st;
 }
 

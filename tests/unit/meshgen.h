@@ -12,6 +12,11 @@ typedef struct tu_mesh_recipe {
     uint32_t points;  /* random points (duplicates merge) */
     uint32_t bands;   /* 0: no constraints */
     int smooth;       /* 1: values follow a ramp with jumps, 0: uniform noise */
+    /* > 0: the free points come from the grid dither (formats/erd.md 5.3,
+     * mode 1) of a random grid of 2^grid_log2-pixel cells, about `points` of
+     * them, with every fifth dropped and two random points added, and the
+     * mesh remembers the grid, so erd_encode can store it. */
+    uint32_t grid_log2;
 } tu_mesh_recipe;
 
 erd_status tu_random_mesh(const tu_mesh_recipe *r, erd_mesh **out);

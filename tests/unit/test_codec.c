@@ -9,6 +9,7 @@
 #include "codec/crc32.h"
 #include "codec/predict.h"
 #include "meshgen.h"
+#include "model/mesh_impl.h"
 #include "sha256.h"
 #include "testutil.h"
 #include "util/util.h"
@@ -74,6 +75,7 @@ START_TEST(round_trip_of_random_meshes_is_exact)
             r.points = (uint32_t)(area < 4 ? area : tu_rand_below(&rng, (uint32_t)(area / 4 + 1)));
             r.bands = tu_rand_below(&rng, 6);
             r.smooth = rep % 2;
+            r.grid_log2 = rep >= 4 ? 2 + tu_rand_below(&rng, 5) : 0;
             check_round_trip(&r);
         }
 }
@@ -81,7 +83,7 @@ END_TEST
 
 START_TEST(round_trip_of_dense_and_extreme_meshes)
 {
-    tu_mesh_recipe r = {7, 40, 30, 8, 1200, 3, 1}; /* every site a vertex */
+    tu_mesh_recipe r = {7, 40, 30, 8, 1200, 3, 1, 0}; /* every site a vertex */
     check_round_trip(&r);
     r.seed = 8; r.width = 65535; r.height = 2; r.points = 300; r.bands = 0; r.bits = 16;
     check_round_trip(&r);
@@ -94,7 +96,7 @@ END_TEST
 
 START_TEST(quantised_values_reconstruct_as_specified)
 {
-    tu_mesh_recipe r = {11, 50, 40, 10, 100, 3, 0};
+    tu_mesh_recipe r = {11, 50, 40, 10, 100, 3, 0, 0};
     erd_mesh *m = NULL, *d;
     erd_buffer b;
     uint32_t v, steps[] = {2, 5, 64, 1024}, s;
@@ -130,7 +132,7 @@ END_TEST
 
 START_TEST(headerless_payload_round_trips)
 {
-    tu_mesh_recipe r = {12, 70, 33, 8, 150, 4, 1};
+    tu_mesh_recipe r = {12, 70, 33, 8, 150, 4, 1, 0};
     erd_mesh *m = NULL, *d = NULL;
     erd_buffer p, f;
     ck_assert_status(tu_random_mesh(&r, &m), ERD_OK);
@@ -195,7 +197,7 @@ static int same_values_by_position(const erd_mesh *a, const erd_mesh *b)
 
 START_TEST(automatic_step_is_exact)
 {
-    tu_mesh_recipe r = {21, 40, 30, 8, 30, 0, 0};
+    tu_mesh_recipe r = {21, 40, 30, 8, 30, 0, 0, 0};
     erd_mesh *m = NULL, *d = NULL;
     uint32_t K, k, s;
     uint16_t *v;
@@ -227,7 +229,7 @@ END_TEST
 
 START_TEST(api_rejects_bad_arguments_and_keeps_outputs)
 {
-    tu_mesh_recipe r = {13, 20, 20, 8, 10, 0, 0};
+    tu_mesh_recipe r = {13, 20, 20, 8, 10, 0, 0, 0};
     erd_mesh *m = NULL, *d = NULL;
     erd_buffer b;
     erd_encode_options o;
@@ -270,7 +272,7 @@ END_TEST
 
 START_TEST(file_helpers_and_inspect)
 {
-    tu_mesh_recipe r = {14, 90, 60, 8, 200, 5, 1};
+    tu_mesh_recipe r = {14, 90, 60, 8, 200, 5, 1, 0};
     erd_mesh *m = NULL, *d = NULL;
     erd_file_info info;
     erd_buffer b;
@@ -423,21 +425,24 @@ END_TEST
 /* ------------------------------------------------------ golden vectors */
 
 static const tu_mesh_recipe vectors[] = {
-    {101, 1, 1, 8, 0, 0, 0},
-    {102, 9, 1, 8, 3, 0, 1},
-    {103, 16, 16, 8, 20, 1, 0},
-    {104, 64, 48, 12, 120, 4, 1},
-    {105, 40, 30, 8, 60, 3, 0},
-    {106, 33, 20, 1, 40, 2, 0},
+    {101, 1, 1, 8, 0, 0, 0, 0},
+    {102, 9, 1, 8, 3, 0, 1, 0},
+    {103, 16, 16, 8, 20, 1, 0, 0},
+    {104, 64, 48, 12, 120, 4, 1, 0},
+    {105, 40, 30, 8, 60, 3, 0, 0},
+    {106, 33, 20, 1, 40, 2, 0, 0},
+    {107, 48, 40, 8, 60, 2, 1, 3},
+    {108, 70, 21, 10, 150, 1, 0, 3},
 };
-static const uint32_t vector_steps[] = {1, 1, 1, 1, 4, 1};
+static const uint32_t vector_steps[] = {1, 1, 1, 1, 4, 1, 3, 1};
 #define NVECTORS (sizeof vectors / sizeof vectors[0])
 
 static void vector_name(size_t i, char *buf, size_t cap)
 {
     const tu_mesh_recipe *r = &vectors[i];
-    snprintf(buf, cap, "v%zu-%ux%u-%ubit%s.erd", i + 1, (unsigned)r->width, (unsigned)r->height,
-             (unsigned)r->bits, vector_steps[i] > 1 ? "-q" : "");
+    snprintf(buf, cap, "v%zu-%ux%u-%ubit%s%s.erd", i + 1, (unsigned)r->width,
+             (unsigned)r->height, (unsigned)r->bits, vector_steps[i] > 1 ? "-q" : "",
+             r->grid_log2 ? "-grid" : "");
 }
 
 static void make_vector(size_t i, erd_buffer *b)
@@ -562,6 +567,73 @@ START_TEST(golden_vectors_decode_to_their_hashes)
     if (out != NULL)
         fclose(out);
     free(sums);
+}
+END_TEST
+
+/* Points mode of an encoded buffer (erd_inspect). */
+static erd_file_info inspect_ok(const erd_buffer *b)
+{
+    erd_file_info fi;
+    memset(&fi, 0, sizeof fi);
+    fi.size = sizeof fi;
+    ck_assert_status(erd_inspect(b->data, b->size, NULL, NULL, &fi, NULL, NULL), ERD_OK);
+    return fi;
+}
+
+START_TEST(grid_meshes_are_stored_as_their_grid_and_keep_it)
+{
+    /* the last one is too small for its grid to pay: stored as a map */
+    static const tu_mesh_recipe rs[] = {
+        {201, 64, 64, 8, 300, 3, 1, 3}, {202, 100, 37, 8, 300, 2, 0, 4},
+        {203, 9, 130, 12, 40, 0, 1, 6}, {205, 200, 150, 8, 2000, 5, 1, 4},
+        {204, 5, 5, 8, 6, 0, 0, 2},
+    };
+    const size_t nr = sizeof rs / sizeof rs[0];
+    size_t i;
+    for (i = 0; i < nr; i++) {
+        erd_mesh *m = NULL, *d, *d2;
+        erd_buffer b, b2, plain;
+        erd_file_info fi;
+        const char *diff;
+        ck_assert_status(tu_random_mesh(&rs[i], &m), ERD_OK);
+        ck_assert_msg(erdp_mesh_grid(m) != NULL, "recipe %zu: no grid", i);
+        encode_ok(m, 1, &b);
+        fi = inspect_ok(&b);
+        if (i + 1 < nr) {
+            ck_assert_msg(fi.points_mode == 1 && fi.grid_block == 1u << rs[i].grid_log2,
+                          "recipe %zu: mode %u, block %u", i, fi.points_mode, fi.grid_block);
+            ck_assert_msg(fi.grid_added == 2 && fi.grid_removed > 0,
+                          "recipe %zu: %u added, %u removed", i, fi.grid_added,
+                          fi.grid_removed);
+        } else {
+            ck_assert_uint_eq(fi.points_mode, 0);
+        }
+        d = decode_ok(&b);
+        diff = tu_mesh_diff(m, d);
+        ck_assert_msg(diff == NULL, "recipe %zu: %s", i, diff);
+        /* the decoded mesh keeps the grid: re-encoding gives the same bytes */
+        ck_assert_status(erd_mesh_clone(d, &d2), ERD_OK);
+        encode_ok(d2, 1, &b2);
+        ck_assert_msg(b2.size == b.size && memcmp(b2.data, b.data, b.size) == 0,
+                      "recipe %zu: re-encoded decoded mesh differs", i);
+        /* and the grid saves bytes over the occupancy map of the same points */
+        {
+            erd_mesh *p = NULL;
+            ck_assert_status(erd_mesh_clone(m, &p), ERD_OK);
+            erdp_grid_free(&p->grid, &p->alloc);
+            encode_ok(p, 1, &plain);
+            ck_assert_uint_eq(inspect_ok(&plain).points_mode, 0);
+            ck_assert_msg(b.size <= plain.size, "recipe %zu: grid %zu bytes, map %zu", i,
+                          b.size, plain.size);
+            erd_mesh_destroy(p);
+            erd_buffer_free(&plain);
+        }
+        erd_mesh_destroy(m);
+        erd_mesh_destroy(d);
+        erd_mesh_destroy(d2);
+        erd_buffer_free(&b);
+        erd_buffer_free(&b2);
+    }
 }
 END_TEST
 
@@ -713,7 +785,7 @@ END_TEST
 
 START_TEST(header_fields_are_validated)
 {
-    tu_mesh_recipe r = {15, 12, 10, 8, 10, 0, 0};
+    tu_mesh_recipe r = {15, 12, 10, 8, 10, 0, 0, 0};
     erd_mesh *m = NULL, *d = NULL;
     erd_buffer b;
     erd_decode_limits l;
@@ -765,6 +837,7 @@ int main(void)
     tcase_add_test(tc, round_trip_of_generated_meshes_of_shared_images);
     tcase_add_test(tc, chains_go_on_through_junctions);
     tcase_add_test(tc, predictor_is_the_specified_weighted_mean);
+    tcase_add_test(tc, grid_meshes_are_stored_as_their_grid_and_keep_it);
     tcase_add_test(tc, golden_vectors_decode_to_their_hashes);
     tcase_add_test(tc, every_truncation_is_a_clean_error);
     tcase_add_test(tc, every_bit_flip_is_caught_by_the_crc_or_decodes_cleanly);

@@ -4,6 +4,7 @@
 
 #include "testutil.h"
 #include "analysis/errdiff.h"
+#include "analysis/grid_dither.h"
 #include "analysis/mmsodd.h"
 #include "generate/sample.h"
 
@@ -407,6 +408,169 @@ START_TEST(sampler_keeps_fixed_points_and_exact_total)
 }
 END_TEST
 
+/* ------------------------------------------------------- grid dither */
+
+START_TEST(grid_levels_are_four_per_octave)
+{
+    uint32_t q;
+    ck_assert_uint_eq(erdp_grid_level_density(0), 0);
+    ck_assert_uint_eq(erdp_grid_level_density(1), 4);
+    ck_assert_uint_eq(erdp_grid_level_density(4), 7);
+    ck_assert_uint_eq(erdp_grid_level_density(5), 8);
+    ck_assert_uint_eq(erdp_grid_level_density(48), 14336);
+    ck_assert_uint_eq(erdp_grid_level_density(49), 0);
+    for (q = 1; q < 48; q++) {
+        double r = (double)erdp_grid_level_density(q + 1) / erdp_grid_level_density(q);
+        ck_assert_msg(r > 1.13 && r < 1.26, "level %u -> %u ratio %g", q, q + 1, r);
+    }
+}
+END_TEST
+
+/* The interpolated density: 4 B^2 D on a uniform grid; along a ramp of
+ * two cells it is linear between the cell centres and flat outside. */
+START_TEST(grid_site_density_is_bilinear)
+{
+    erd_allocator a = std_alloc();
+    erdp_grid g;
+    float *d = malloc(40 * 9 * sizeof *d);
+    uint32_t x, y;
+    ck_assert_status(erdp_grid_alloc(&g, 40, 9, 4, &a), ERD_OK); /* B = 16: 3 x 1 cells */
+    ck_assert_uint_eq(g.gw, 3);
+    ck_assert_uint_eq(g.gh, 1);
+    g.level[0] = g.level[1] = g.level[2] = 9; /* D = 16 */
+    erdp_grid_site_density(&g, 40, 9, d);
+    for (y = 0; y < 9; y++)
+        for (x = 0; x < 40; x++)
+            ck_assert_float_eq(d[y * 40 + x], 4.0f * 256.0f * 16.0f);
+    g.level[1] = 13; /* D = 32 */
+    erdp_grid_site_density(&g, 40, 9, d);
+    ck_assert_float_eq(d[0], 4.0f * 256.0f * 16.0f);  /* left of the first centre */
+    ck_assert_float_eq(d[7], 4.0f * 256.0f * 16.0f);  /* x + 1/2 = 7.5 < 8 */
+    /* between the centres 8 and 24: linear, short of cell 1's value */
+    ck_assert(d[8] < d[12] && d[12] < d[16] && d[16] < d[23]);
+    ck_assert_float_eq(d[23], 32.0f * (1.0f * 16.0f + 31.0f * 32.0f));
+    ck_assert_float_eq(d[12] - d[8], d[16] - d[12]);
+    erdp_grid_free(&g, &a);
+    free(d);
+}
+END_TEST
+
+/* Mass conservation: every site's density ends up in an output level or in
+ * the error still in flight, so count * 2T stays within a row of sum(d). */
+START_TEST(grid_dither_conserves_mass_and_skips_taken)
+{
+    erd_allocator a = std_alloc();
+    const uint32_t w = 97, h = 61;
+    erdp_grid g;
+    uint8_t *map = calloc(w * h, 1);
+    float *d = malloc(w * h * sizeof *d);
+    uint32_t c, i, ntaken = 0;
+    uint64_t seed = 9;
+    double sum = 0.0;
+    ck_assert_status(erdp_grid_alloc(&g, w, h, 3, &a), ERD_OK);
+    for (i = 0; i < g.gw * g.gh; i++)
+        g.level[i] = (uint8_t)tu_rand_below(&seed, 49);
+    for (i = 0; i < w * h; i += 37) {
+        map[i] = 1;
+        ntaken++;
+    }
+    erdp_grid_site_density(&g, w, h, d);
+    for (i = 0; i < w * h; i++)
+        sum += d[i];
+    g.threshold = (uint32_t)(sum / (2.0 * 400.0));
+    ck_assert_status(erdp_grid_dither(&g, w, h, map, 1, 2, &a, &c), ERD_OK);
+    {
+        double emitted = 2.0 * g.threshold * (double)(c + ntaken);
+        double slack = 2.0 * g.threshold * (double)w;
+        ck_assert_msg(fabs(emitted - sum) < slack, "emitted %g, density %g", emitted, sum);
+    }
+    for (i = 0; i < w * h; i++) {
+        ck_assert_msg(!((map[i] & 1) && (map[i] & 2)), "taken site %u chosen", i);
+        if (i % 37 != 0)
+            ck_assert_uint_eq(map[i] & 1, 0);
+    }
+    /* the same input gives the same choice; marks from before are cleared */
+    {
+        uint8_t *again = malloc(w * h);
+        uint32_t c2;
+        for (i = 0; i < w * h; i++)
+            again[i] = (uint8_t)((map[i] & 1) | 2); /* stale marks everywhere */
+        ck_assert_status(erdp_grid_dither(&g, w, h, again, 1, 2, &a, &c2), ERD_OK);
+        ck_assert_uint_eq(c2, c);
+        ck_assert(memcmp(again, map, w * h) == 0);
+        free(again);
+    }
+    erdp_grid_free(&g, &a);
+    free(map);
+    free(d);
+}
+END_TEST
+
+START_TEST(grid_search_finds_the_target)
+{
+    erd_allocator a = std_alloc();
+    static const uint32_t targets[] = {0, 1, 7, 100, 1000, 5000};
+    const uint32_t w = 128, h = 100;
+    erdp_grid g;
+    uint8_t *map = calloc(w * h, 1), *again = malloc(w * h);
+    uint32_t i, t;
+    ck_assert_status(erdp_grid_alloc(&g, w, h, 4, &a), ERD_OK);
+    for (i = 0; i < g.gw * g.gh; i++)
+        g.level[i] = (uint8_t)(10 + (i * 7) % 38);
+    map[0] = map[w * h - 1] = 1;
+    for (t = 0; t < sizeof targets / sizeof targets[0]; t++) {
+        uint32_t c, c2, k;
+        ck_assert_status(erdp_grid_search(&g, w, h, map, 1, 4, targets[t], &a, &c), ERD_OK);
+        ck_assert_msg(c + 2 >= targets[t] && c <= targets[t] + 2 + targets[t] / 500,
+                      "target %u, got %u", targets[t], c);
+        for (i = 0, k = 0; i < w * h; i++)
+            k += (map[i] & 4) != 0;
+        ck_assert_uint_eq(k, c);
+        /* the decoder's single dither at the found threshold repeats it */
+        memcpy(again, map, w * h);
+        ck_assert_status(erdp_grid_dither(&g, w, h, again, 1, 4, &a, &c2), ERD_OK);
+        ck_assert_uint_eq(c2, c);
+        ck_assert(memcmp(again, map, w * h) == 0);
+    }
+    /* bad arguments */
+    ck_assert_status(erdp_grid_dither(&g, w + 16, h, map, 1, 4, &a, &t), ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_grid_dither(&g, w, h, map, 1, 1, &a, &t), ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_grid_dither(&g, w, h, map, 1, 0, &a, &t), ERD_E_INVALID_ARG);
+    g.threshold = 0;
+    ck_assert_status(erdp_grid_dither(&g, w, h, map, 1, 4, &a, &t), ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_grid_alloc(&g, w, h, 7, &a), ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_grid_alloc(&g, 0, h, 4, &a), ERD_E_INVALID_ARG);
+    erdp_grid_free(&g, &a);
+    free(map);
+    free(again);
+}
+END_TEST
+
+/* An all-zero density map becomes a uniform grid; otherwise the densest
+ * block gets the top level and the rest follow by ratio. */
+START_TEST(grid_levels_from_density)
+{
+    erd_allocator a = std_alloc();
+    const uint32_t w = 20, h = 12;
+    erdp_grid g;
+    float d[20 * 12];
+    uint32_t i;
+    ck_assert_status(erdp_grid_alloc(&g, w, h, 3, &a), ERD_OK); /* 3 x 2 cells */
+    memset(d, 0, sizeof d);
+    erdp_grid_set_levels(&g, d, w, h);
+    for (i = 0; i < 6; i++)
+        ck_assert_uint_eq(g.level[i], 48);
+    for (i = 0; i < w * h; i++)
+        d[i] = (i % w) < 8 ? 8.0f : (i % w) < 16 ? 1.0f : 0.0f;
+    erdp_grid_set_levels(&g, d, w, h);
+    ck_assert_uint_eq(g.level[0], 48);
+    ck_assert_uint_eq(g.level[1], 36); /* 1/8 of the top: three octaves down */
+    ck_assert_uint_eq(g.level[2], 0);
+    ck_assert_uint_eq(g.level[3], 48);
+    erdp_grid_free(&g, &a);
+}
+END_TEST
+
 static Suite *density_suite(void)
 {
     Suite *s = suite_create("density");
@@ -423,6 +587,11 @@ static Suite *density_suite(void)
     tcase_add_test(tc, ed_point_density_follows_mmsodd);
     tcase_add_test(tc, ed_tiny_constant_and_invalid);
     tcase_add_test(tc, sampler_keeps_fixed_points_and_exact_total);
+    tcase_add_test(tc, grid_levels_are_four_per_octave);
+    tcase_add_test(tc, grid_site_density_is_bilinear);
+    tcase_add_test(tc, grid_dither_conserves_mass_and_skips_taken);
+    tcase_add_test(tc, grid_search_finds_the_target);
+    tcase_add_test(tc, grid_levels_from_density);
     suite_add_tcase(s, tc);
     return s;
 }

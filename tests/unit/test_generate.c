@@ -518,7 +518,8 @@ START_TEST(rate_distortion_value_step)
     erd_generate_options_init_codec(&o);
     ck_assert_uint_eq(o.size, sizeof o);
     ck_assert_uint_eq(o.value_step, 0);
-    ck_assert(o.edge_budget == 0.4);
+    ck_assert(o.edge_budget == 0.15);
+    ck_assert_uint_eq(o.ed_grid_block, 16);
     erd_generate_options_init(&o);
     ck_assert_uint_eq(o.value_step, 1);
     o.points = 500;
@@ -559,6 +560,80 @@ START_TEST(rate_distortion_value_step)
 }
 END_TEST
 
+
+static int cmp_u32(const void *a, const void *b)
+{
+    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Sorted raster ranks of the vertices (caller frees). */
+static uint32_t *sorted_ranks(const erd_mesh *m)
+{
+    uint32_t n = erd_mesh_vertex_count(m), v;
+    uint32_t *r = malloc((size_t)n * sizeof *r + 4);
+    for (v = 0; v < n; v++) {
+        int32_t x, y;
+        ck_assert_status(erd_mesh_vertex(m, v, &x, &y), ERD_OK);
+        r[v] = (uint32_t)y * erd_mesh_width(m) + (uint32_t)x;
+    }
+    qsort(r, n, sizeof *r, cmp_u32);
+    return r;
+}
+
+/* ed_grid_block: the error-diffusion points are the decoder's grid dither
+ * (plus exact-count corrections), so the file stores them as the grid and
+ * the decoded mesh is the generated one. */
+START_TEST(grid_points_are_what_the_decoder_dithers)
+{
+    static const uint32_t bad[] = {1, 2, 3, 12, 128, 256};
+    erd_image *img = synthetic(160, 120, 8);
+    erd_generate_options o;
+    erd_mesh *m = NULL, *m2 = NULL, *back = NULL;
+    erd_buffer b;
+    erd_file_info fi;
+    uint32_t *ra, *rb, i;
+    uint64_t se_a, se_b;
+    erd_generate_options_init_codec(&o);
+    o.points = 700;
+    o.ed_grid_block = 8;
+    ck_assert_status(erd_generate(img, &o, &m, NULL), ERD_OK);
+    ck_assert_uint_eq(erd_mesh_vertex_count(m), 700);
+    ck_assert_status(erd_generate(img, &o, &m2, NULL), ERD_OK);
+    ra = sorted_ranks(m);
+    rb = sorted_ranks(m2);
+    ck_assert_msg(memcmp(ra, rb, 700 * sizeof *ra) == 0, "grid points are not deterministic");
+    free(rb);
+    ck_assert_status(erd_buffer_init(&b, NULL), ERD_OK);
+    ck_assert_status(erd_encode(m, NULL, &b, NULL), ERD_OK);
+    memset(&fi, 0, sizeof fi);
+    fi.size = sizeof fi;
+    ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &fi, &back, NULL), ERD_OK);
+    ck_assert_uint_eq(fi.points_mode, 1);
+    ck_assert_uint_eq(fi.grid_block, 8);
+    ck_assert_msg(fi.grid_removed + fi.grid_added <= 7, "%u removed, %u added",
+                  fi.grid_removed, fi.grid_added);
+    rb = sorted_ranks(back);
+    ck_assert_msg(memcmp(ra, rb, 700 * sizeof *ra) == 0, "decoded points differ");
+    ck_assert_status(erd_mesh_squared_error(m, img, &se_a), ERD_OK);
+    ck_assert_status(erd_mesh_squared_error(back, img, &se_b), ERD_OK);
+    ck_assert_uint_eq(se_a, se_b);
+    free(ra);
+    free(rb);
+    erd_buffer_free(&b);
+    erd_mesh_destroy(back);
+    erd_mesh_destroy(m2);
+    erd_mesh_destroy(m);
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        m = NULL;
+        o.ed_grid_block = bad[i];
+        ck_assert_status(erd_generate(img, &o, &m, NULL), ERD_E_INVALID_ARG);
+        ck_assert_ptr_null(m);
+    }
+    erd_image_destroy(img);
+}
+END_TEST
+
 static Suite *generate_suite(void)
 {
     Suite *s = suite_create("generate");
@@ -576,6 +651,7 @@ static Suite *generate_suite(void)
     tcase_add_test(tc, refinement_never_loses);
     tcase_add_test(tc, refinement_on_exactly_fitted_regions);
     tcase_add_test(tc, rate_distortion_value_step);
+    tcase_add_test(tc, grid_points_are_what_the_decoder_dithers);
     suite_add_tcase(s, tc);
     return s;
 }
