@@ -28,6 +28,8 @@ static void encode_ok(const erd_mesh *m, uint32_t step, erd_buffer *b)
     ck_assert_msg(st == ERD_OK, "encode: %s: %s", erd_status_name(st), e.message);
 }
 
+static erd_file_info inspect_ok(const erd_buffer *b);
+
 static erd_mesh *decode_ok(const erd_buffer *b)
 {
     erd_mesh *m = NULL;
@@ -398,23 +400,33 @@ START_TEST(round_trip_of_generated_meshes_of_shared_images)
         erd_buffer b;
         erd_error err;
         const char *diff;
+        int pass;
         if (n < 5 || strcmp(e->d_name + n - 4, ".png") != 0)
             continue;
         snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
         erd_read_options_init(&ro);
         ro.flags = ERD_READ_TO_GREY;
         ck_assert_status(erd_image_read_file(path, &ro, &img, NULL), ERD_OK);
-        erd_generate_options_init(&go);
-        go.density = 0.02;
-        ck_assert_msg(erd_generate(img, &go, &m, &err) == ERD_OK, "%s: %s", path, err.message);
-        encode_ok(m, 1, &b);
-        dm = decode_ok(&b);
-        diff = tu_mesh_diff(m, dm);
-        ck_assert_msg(diff == NULL, "%s: %s", e->d_name, diff);
-        erd_mesh_destroy(dm);
-        erd_mesh_destroy(m);
+        /* per-vertex defaults (points as a map), then the codec's (as a grid) */
+        for (pass = 0; pass < 2; pass++) {
+            if (pass == 0)
+                erd_generate_options_init(&go);
+            else
+                erd_generate_options_init_codec(&go);
+            go.density = 0.02;
+            ck_assert_msg(erd_generate(img, &go, &m, &err) == ERD_OK, "%s: %s", path,
+                          err.message);
+            encode_ok(m, pass == 0 ? 1 : 0, &b);
+            ck_assert_msg(inspect_ok(&b).points_mode == (uint32_t)pass, "%s: points mode %u",
+                          e->d_name, inspect_ok(&b).points_mode);
+            dm = decode_ok(&b);
+            diff = tu_mesh_diff(m, dm);
+            ck_assert_msg(diff == NULL, "%s (pass %d): %s", e->d_name, pass, diff);
+            erd_mesh_destroy(dm);
+            erd_mesh_destroy(m);
+            erd_buffer_free(&b);
+        }
         erd_image_destroy(img);
-        erd_buffer_free(&b);
         done++;
     }
     closedir(d);
