@@ -101,9 +101,9 @@ typedef struct erd_generate_options {
     /** Wedge values on the grid of this .erd quantiser step (see
      *  erd_fit_options.value_step; erd_encode's automatic step finds it):
      *  1 (default) every integer, up to 2^bits; 0: the step a codec wants,
-     *  chosen from the mesh's own error: s = round(sqrt(1.5 * MSE)) of the
-     *  step-1 fit (its value noise then costs about 0.2 dB, and the bytes
-     *  it saves buy more than that in extra vertices; see generate.c). */
+     *  chosen from the mesh's own error: s = round(sqrt(2.4 * MSE)) of the
+     *  step-1 fit (its value noise then costs 0.2-0.4 dB, and the
+     *  bytes it saves buy more than that in extra vertices; see generate.c). */
     uint32_t value_step;
     /** Error-diffusion points from a coarse density a file can carry: 0
      *  (default) dithers the density of every pixel; 4, 8, 16, 32 or 64

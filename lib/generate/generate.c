@@ -60,8 +60,13 @@
  * to the rate-distortion fronts of camera, boat, man and two synthetic
  * images over densities 1-5 % and steps 1-24 (erd-encode, the best PSNR
  * for a file size): the front's steps were 8-16 at MSE 80-130 (photos) and
- * 1-4 at MSE 3-6 (synthetic), both about sqrt(1.5 * MSE). */
-#define RD_STEP_K 1.5
+ * 1-4 at MSE 3-6 (synthetic), both about sqrt(1.5 * MSE). With the grid
+ * points (DEF_CODEC_GRID_BLOCK) the values are a larger share of a file and
+ * a coarser step pays: tests/edges/tune.sh BUILD rd gave, for K = 1.0 / 1.5 /
+ * 1.8 / 2.2 / 2.4 / 2.6 / 3.0 / 4.0, BD-PSNR +1.244 / +1.279 / +1.324 /
+ * +1.341 / +1.338 / +1.345 / +1.319 / +1.276 dB: a flat top from 2.2 to
+ * 2.6, whose middle is taken. */
+#define RD_STEP_K 2.4
 #define MAX_REFINE_PASSES 8u
 #define MAX_REFINE_RADIUS 64u
 
