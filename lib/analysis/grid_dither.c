@@ -72,6 +72,12 @@ static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
     return (a % b != 0 && a < 0) ? q - 1 : q;
 }
 
+/* floor(a / 16) without a division (the interior sites' common case). */
+static int64_t floor_div16(int64_t a)
+{
+    return a >= 0 ? a / 16 : -((15 - a) / 16);
+}
+
 /* Interpolation taps of one axis: site i lies between cells c0 and c1 with
  * weights w0 + w1 = 2B (cell centres at (c + 1/2) B, site centres at
  * i + 1/2; outside the outer centres both taps are the outer cell). */
@@ -140,6 +146,41 @@ static int64_t site_density(const dither_work *wk, uint32_t x)
     return t->w0 * wk->rowd[t->c0] + t->w1 * wk->rowd[t->c1];
 }
 
+/* The error e of a border site: only the targets that exist, in the order
+ * ahead, behind-below, below, ahead-below; each but the last gets
+ * floor(e * weight / S), the last the rest. */
+static void spread_border(int64_t *cur, int64_t *next, ptrdiff_t xi, int dir, int64_t e,
+                          int ahead, int behind, int below)
+{
+    int64_t *dst[4], wt[4], wsum = 0, given = 0;
+    int n = 0, k;
+    if (ahead) {
+        dst[n] = &cur[xi + dir];
+        wt[n++] = 7;
+    }
+    if (below) {
+        if (behind) {
+            dst[n] = &next[xi - dir];
+            wt[n++] = 3;
+        }
+        dst[n] = &next[xi];
+        wt[n++] = 5;
+        if (ahead) {
+            dst[n] = &next[xi + dir];
+            wt[n++] = 1;
+        }
+    }
+    for (k = 0; k < n; k++)
+        wsum += wt[k];
+    for (k = 0; k + 1 < n; k++) {
+        int64_t s = floor_div(e * wt[k], wsum);
+        *dst[k] += s;
+        given += s;
+    }
+    if (n > 0)
+        *dst[n - 1] += e - given;
+}
+
 static uint32_t dither_pass(const erdp_grid *g, const dither_work *wk, uint32_t w, uint32_t h,
                             uint8_t *map, uint8_t taken, uint8_t mark)
 {
@@ -154,10 +195,8 @@ static uint32_t dither_pass(const erdp_grid *g, const dither_work *wk, uint32_t 
         for (i = 0; i < w; i++) {
             uint32_t x = dir > 0 ? i : w - 1 - i;
             ptrdiff_t xi = (ptrdiff_t)x + 1;
-            int64_t f = site_density(wk, x) + cur[xi], e;
+            int64_t f = site_density(wk, x) + cur[xi], e = f;
             int tk = (row[x] & taken) != 0, ahead = i + 1 < w, behind = i > 0;
-            int64_t *dst[4], wt[4], wsum = 0, given = 0;
-            int n = 0, k;
             row[x] &= (uint8_t)~mark;
             if (tk || f >= (int64_t)g->threshold) {
                 if (!tk) {
@@ -165,34 +204,17 @@ static uint32_t dither_pass(const erdp_grid *g, const dither_work *wk, uint32_t 
                     count++;
                 }
                 e = f - level;
+            }
+            if (ahead && behind && below) { /* interior: S = 16, the same split */
+                int64_t s7 = floor_div16(e * 7), s3 = floor_div16(e * 3);
+                int64_t s5 = floor_div16(e * 5);
+                cur[xi + dir] += s7;
+                next[xi - dir] += s3;
+                next[xi] += s5;
+                next[xi + dir] += e - s7 - s3 - s5;
             } else {
-                e = f;
+                spread_border(cur, next, xi, dir, e, ahead, behind, below);
             }
-            if (ahead) {
-                dst[n] = &cur[xi + dir];
-                wt[n++] = 7;
-            }
-            if (below) {
-                if (behind) {
-                    dst[n] = &next[xi - dir];
-                    wt[n++] = 3;
-                }
-                dst[n] = &next[xi];
-                wt[n++] = 5;
-                if (ahead) {
-                    dst[n] = &next[xi + dir];
-                    wt[n++] = 1;
-                }
-            }
-            for (k = 0; k < n; k++)
-                wsum += wt[k];
-            for (k = 0; k + 1 < n; k++) {
-                int64_t s = floor_div(e * wt[k], wsum);
-                *dst[k] += s;
-                given += s;
-            }
-            if (n > 0)
-                *dst[n - 1] += e - given;
         }
         {
             int64_t *s = cur;
@@ -220,20 +242,30 @@ erd_status erdp_grid_dither(const erdp_grid *g, uint32_t w, uint32_t h, uint8_t 
     return ERD_OK;
 }
 
-void erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32_t h)
+/* Mean of density^gamma over cell (cx, cy). */
+static double cell_mean(const erdp_grid *g, const float *density, uint32_t w, uint32_t h,
+                        double gamma, uint32_t cx, uint32_t cy)
 {
-    uint32_t b = 1u << g->log2b, cx, cy, x, y, q;
+    uint32_t b = 1u << g->log2b, x, y, cnt = 0;
+    double s = 0.0;
+    for (y = cy * b; y < cy * b + b && y < h; y++)
+        for (x = cx * b; x < cx * b + b && x < w; x++, cnt++) {
+            double v = (double)density[(size_t)y * w + x];
+            s += gamma == 1.0 ? v : pow(v, gamma);
+        }
+    return s / (double)cnt;
+}
+
+void erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32_t h,
+                          double gamma)
+{
+    uint32_t cx, cy, q;
     size_t n = (size_t)g->gw * g->gh, i;
     double mx = 0.0;
-    /* two passes over the blocks: the largest mean, then the levels */
+    /* two passes over the cells: the largest mean, then the levels */
     for (cy = 0; cy < g->gh; cy++)
         for (cx = 0; cx < g->gw; cx++) {
-            double s = 0.0, m;
-            uint32_t cnt = 0;
-            for (y = cy * b; y < cy * b + b && y < h; y++)
-                for (x = cx * b; x < cx * b + b && x < w; x++, cnt++)
-                    s += (double)density[(size_t)y * w + x];
-            m = s / (double)cnt;
+            double m = cell_mean(g, density, w, h, gamma, cx, cy);
             if (m > mx)
                 mx = m;
         }
@@ -243,12 +275,9 @@ void erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32
         return; /* all zero: uniform */
     for (cy = 0; cy < g->gh; cy++)
         for (cx = 0; cx < g->gw; cx++) {
-            double s = 0.0, v;
-            uint32_t cnt = 0, best = 0;
-            for (y = cy * b; y < cy * b + b && y < h; y++)
-                for (x = cx * b; x < cx * b + b && x < w; x++, cnt++)
-                    s += (double)density[(size_t)y * w + x];
-            v = s / (double)cnt / mx * (double)erdp_grid_level_density(ERDP_GRID_MAX_LEVEL);
+            double v = cell_mean(g, density, w, h, gamma, cx, cy) / mx *
+                       (double)erdp_grid_level_density(ERDP_GRID_MAX_LEVEL);
+            uint32_t best = 0;
             /* nearest level by ratio; below half the smallest level: 0 */
             if (v >= 2.0) {
                 double bestr = 0.0;
@@ -285,12 +314,12 @@ void erdp_grid_site_density(const erdp_grid *g, uint32_t w, uint32_t h, float *o
 
 erd_status erdp_grid_search(erdp_grid *g, uint32_t w, uint32_t h, uint8_t *map, uint8_t taken,
                             uint8_t mark, uint32_t target, const erd_allocator *a,
-                            uint32_t *count)
+                            uint32_t *count, uint32_t *passes)
 {
     dither_work wk;
     erd_status st;
     double sum = 0.0, t;
-    uint32_t y, x, ntaken = 0, pass, best_t = 1, best_c = 0, diff_best = UINT32_MAX;
+    uint32_t y, x, ntaken = 0, pass, npass = 0, best_t = 1, best_c = 0, diff_best = UINT32_MAX;
     uint32_t lo = 0, hi = 0, c_lo = 0, c_hi = 0; /* lo: too many points, hi: too few */
     int last_side = 0;
     g->threshold = 1;
@@ -315,6 +344,7 @@ erd_status erdp_grid_search(erdp_grid *g, uint32_t w, uint32_t h, uint8_t *map, 
         int side;
         g->threshold = tt;
         c = dither_pass(g, &wk, w, h, map, taken, mark);
+        npass++;
         diff = c > target ? c - target : target - c;
         if (diff < diff_best || (diff == diff_best && c > best_c)) {
             diff_best = diff;
@@ -355,6 +385,8 @@ erd_status erdp_grid_search(erdp_grid *g, uint32_t w, uint32_t h, uint8_t *map, 
     }
     g->threshold = best_t;
     *count = dither_pass(g, &wk, w, h, map, taken, mark);
+    if (passes != NULL)
+        *passes = npass + 1; /* the search's passes and the final one */
     work_free(&wk, a);
     return *count == best_c ? ERD_OK : ERD_E_INTERNAL;
 }

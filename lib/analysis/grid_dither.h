@@ -47,10 +47,11 @@ erd_status erdp_grid_dither(const erdp_grid *g, uint32_t w, uint32_t h, uint8_t 
 
 /* Encoder side (not normative). */
 
-/* Levels from a w x h density map (any scale, non-negative): block means,
- * normalised to the largest, to the nearest level in the log domain. An
- * all-zero map becomes uniform. */
-void erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32_t h);
+/* Levels from a w x h density map (any scale, non-negative): block means
+ * of density^gamma, normalised to the largest, to the nearest level in the
+ * log domain. An all-zero map becomes uniform. */
+void erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32_t h,
+                          double gamma);
 
 /* The interpolated density of every site (what the dither diffuses), as
  * floats for the exact-count rules of errdiff.h. */
@@ -59,10 +60,11 @@ void erdp_grid_site_density(const erdp_grid *g, uint32_t w, uint32_t h, float *o
 /*
  * Search the threshold whose dither chooses closest to `target` sites (ties:
  * the larger count), set g->threshold to it and leave its choice in map as
- * for erdp_grid_dither (mark bits cleared first). *count receives the count.
+ * for erdp_grid_dither (mark bits cleared first). *count receives the count,
+ * *passes (optional) the number of dithering passes run.
  */
 erd_status erdp_grid_search(erdp_grid *g, uint32_t w, uint32_t h, uint8_t *map, uint8_t taken,
                             uint8_t mark, uint32_t target, const erd_allocator *a,
-                            uint32_t *count);
+                            uint32_t *count, uint32_t *passes);
 
 #endif

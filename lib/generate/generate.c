@@ -62,10 +62,12 @@
  * for a file size): the front's steps were 8-16 at MSE 80-130 (photos) and
  * 1-4 at MSE 3-6 (synthetic), both about sqrt(1.5 * MSE). With the grid
  * points (DEF_CODEC_GRID_BLOCK) the values are a larger share of a file and
- * a coarser step pays: tests/edges/tune.sh BUILD rd gave, for K = 1.0 / 1.5 /
- * 1.8 / 2.2 / 2.4 / 2.6 / 3.0 / 4.0, BD-PSNR +1.244 / +1.279 / +1.324 /
- * +1.341 / +1.338 / +1.345 / +1.319 / +1.276 dB: a flat top from 2.2 to
- * 2.6, whose middle is taken. */
+ * a coarser step pays a little: tests/edges/tune.sh BUILD rd (BD-PSNR
+ * against the per-vertex defaults), with the codec defaults otherwise, for
+ * K = 1.0 / 1.5 / 1.8 / 2.2 / 2.4 / 2.6 / 3.0: +1.353 / +1.415 / +1.417 /
+ * +1.428 / +1.433 / +1.440 / +1.419 dB, a flat top whose middle is taken
+ * (with the refinement of the per-vertex defaults: K 1.5 +1.279, 2.4
+ * +1.307). */
 #define RD_STEP_K 2.4
 #define MAX_REFINE_PASSES 8u
 #define MAX_REFINE_RADIUS 64u
@@ -106,15 +108,26 @@ void erd_generate_options_init(erd_generate_options *o)
  * 0.4 was the largest of these with the occupancy map; the grid dither
  * below moved the optimum. */
 #define DEF_CODEC_EDGE_BUDGET 0.15
-/* Grid dither for the error-diffusion points (formats/erd.md 5.3, mode 1):
- * measured the same way, with tests/edges/tune.sh BUILD rd, BD-PSNR against
- * the per-vertex defaults (the occupancy-map codec at budget 0.4 gave
+/* Grid dither for the error-diffusion points (formats/erd.md 5.3, mode 1),
+ * measured the same way, tests/edges/tune.sh BUILD rd, BD-PSNR against the
+ * per-vertex defaults (the occupancy-map codec, budget 0.4, K = 1.5:
  * +0.553 dB): blocks of 8 / 16 / 32 pixels +0.633 / +1.009 / +0.919 dB at
  * budget 0.4. The grid makes the error-diffusion points cost about 1 bit
  * each instead of 7, so polyline vertices (about 10 bits) pay less often:
  * with blocks of 16, budget 0.3 / 0.2 / 0.15 / 0.1 gave +1.114 / +1.223 /
  * +1.279 / +1.218 dB (blocks of 32 at 0.2: +1.132). */
 #define DEF_CODEC_GRID_BLOCK 16u
+/* Refinement for the grid, same measure and K = 2.4 (the per-vertex
+ * weight 0.5 and radius 6: +1.307 dB): weight 1 / 2 / 4 / 8 at radius 6:
+ * +1.380 / +1.398 / +1.427 / +1.406; weight 4 at radius 1 / 2 / 3 / 9:
+ * +1.463 / +1.448 / +1.433 / +1.393; weight 8 at radius 3: +1.429; two
+ * passes: +1.435; ed_gamma 0.8 / 1.2: +1.371 / +1.451. Radius 1-3 stayed
+ * within 0.03 dB of each other in this and an earlier sweep against another
+ * reference (where 3 came first), so 3 stays. A cell of 16 pixels averages
+ * the error anyway, so a sharper and stronger error term pays where the
+ * per-pixel density could not. */
+#define DEF_CODEC_REFINE_WEIGHT 4.0
+#define DEF_CODEC_REFINE_RADIUS 3u
 
 void erd_generate_options_init_codec(erd_generate_options *o)
 {
@@ -124,6 +137,8 @@ void erd_generate_options_init_codec(erd_generate_options *o)
     o->value_step = 0;
     o->edge_budget = DEF_CODEC_EDGE_BUDGET;
     o->ed_grid_block = DEF_CODEC_GRID_BLOCK;
+    o->ed_refine_weight = DEF_CODEC_REFINE_WEIGHT;
+    o->ed_refine_radius = DEF_CODEC_REFINE_RADIUS;
 }
 
 void erd_generate_report_init(erd_generate_report *r)

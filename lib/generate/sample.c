@@ -38,8 +38,9 @@ static void mark_segment(uint8_t *near, uint32_t w, uint32_t h, const int32_t *a
 /* The grid dither of `density` for `target` new points into chosen[]
  * (1 = chosen), exact count included; `taken` marks the fixed sites. */
 static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint8_t *taken,
-                              uint32_t target, uint32_t log2b, const erd_allocator *a,
-                              uint8_t *chosen, uint32_t *passes, erdp_grid *grid)
+                              uint32_t target, uint32_t log2b, double gamma,
+                              const erd_allocator *a, uint8_t *chosen, uint32_t *passes,
+                              erdp_grid *grid)
 {
     size_t npix = (size_t)w * h, i;
     float *site = NULL;
@@ -47,17 +48,15 @@ static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint
     erd_status st = erdp_grid_alloc(grid, w, h, log2b, a);
     if (st != ERD_OK)
         return st;
-    erdp_grid_set_levels(grid, density, w, h);
+    erdp_grid_set_levels(grid, density, w, h, gamma);
     /* taken sites are bit 1 of chosen[], the dither marks bit 2 */
     for (i = 0; i < npix; i++)
         chosen[i] = taken[i] ? 1u : 0u;
-    st = erdp_grid_search(grid, w, h, chosen, 1u, 2u, target, a, &count);
+    st = erdp_grid_search(grid, w, h, chosen, 1u, 2u, target, a, &count, passes);
     if (st != ERD_OK)
         return st;
     for (i = 0; i < npix; i++)
         chosen[i] = (uint8_t)((chosen[i] >> 1) & 1u);
-    if (passes != NULL)
-        *passes = 1; /* the search's passes are not counted separately */
     if (count == target)
         return ERD_OK;
     site = erdp_malloc_array(a, npix, sizeof *site);
@@ -132,8 +131,8 @@ static erd_status sample(const float *density, uint32_t w, uint32_t h,
             dens[i] = near[i] ? (float)(density[i] * p->edge_density_scale) : density[i];
     }
     if (grid != NULL)
-        st = grid_choose(dens != NULL ? dens : density, w, h, taken, total - ndist, log2b, a,
-                         chosen, passes, grid);
+        st = grid_choose(dens != NULL ? dens : density, w, h, taken, total - ndist, log2b,
+                         p->ed.gamma, a, chosen, passes, grid);
     else
         st = erdp_error_diffusion(dens != NULL ? dens : density, w, h, &p->ed, taken,
                                   total - ndist, a, chosen, passes);

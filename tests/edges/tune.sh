@@ -9,9 +9,10 @@
 #       all, and per method (erded, paper, joint).
 #   tune.sh BUILD rd [erd-encode options]...
 #       erd-encode at 0.7, 1, 1.5, 2, 3, 4 % on camera, boat, man, barbara,
-#       synth1-2, against the same runs with --step 1 --set edge_budget=0.85
-#       (the per-vertex defaults): the mean PSNR difference at equal file
-#       size (BD-PSNR, linear in log bytes over the overlap of the curves).
+#       synth1-2, against the same runs with the per-vertex defaults (step 1,
+#       edge_budget 0.85, no grid, refinement weight 0.5 and radius 6): the
+#       mean PSNR difference at equal file size (BD-PSNR, linear in log bytes
+#       over the overlap of the curves).
 #
 # BUILD is a meson build directory; images come from $ERD_SHARED_IMAGES or
 # ../shared/images next to the source tree. Single-threaded; takes 10-60 s.
@@ -37,10 +38,14 @@ mesh)
   ;;
 rd)
   new_opts="$*" # options are single words: split them again below
+  # the per-vertex defaults, spelled out so the reference never moves with
+  # erd_generate_options_init_codec()
+  ref_opts="--step 1 --set edge_budget=0.85 --set ed_grid_block=0 --set ed_refine_weight=0.5"
+  ref_opts="$ref_opts --set ed_refine_radius=6"
   for img in camera boat man barbara synth1 synth2; do
     for d in 0.7 1 1.5 2 3 4; do
       for variant in ref new; do
-        if [ $variant = ref ]; then opts="--step 1 --set edge_budget=0.85"; else opts=$new_opts; fi
+        if [ $variant = ref ]; then opts=$ref_opts; else opts=$new_opts; fi
         # shellcheck disable=SC2086
         "$build/tools/erd-encode" "$tmp/$img.png" -o "$tmp/x.erd" -d $d -v $opts 2>&1 |
           awk -v i=$img -v v=$variant '/^bytes/ { b = $2 } /^psnr/ { p = $2 } END { print v, i, b, p }'

@@ -80,7 +80,7 @@ static erd_status grid_points(const tu_mesh_recipe *r, uint64_t *rng, pts *p, er
     for (k = 0; k < p->n; k++)
         map[(size_t)p->xy[2 * k + 1] * r->width + (size_t)p->xy[2 * k]] = 1;
     map[0] = map[r->width - 1] = map[npix - r->width] = map[npix - 1] = 1;
-    st = erdp_grid_search(g, r->width, r->height, map, 1, 2, r->points, &a, &count);
+    st = erdp_grid_search(g, r->width, r->height, map, 1, 2, r->points, &a, &count, NULL);
     for (i = 0; st == ERD_OK && i < npix; i++)
         if ((map[i] & 2) && n++ % 5 != 4)
             add_pt(p, (int32_t)(i % r->width), (int32_t)(i / r->width));

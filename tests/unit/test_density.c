@@ -520,7 +520,10 @@ START_TEST(grid_search_finds_the_target)
     map[0] = map[w * h - 1] = 1;
     for (t = 0; t < sizeof targets / sizeof targets[0]; t++) {
         uint32_t c, c2, k;
-        ck_assert_status(erdp_grid_search(&g, w, h, map, 1, 4, targets[t], &a, &c), ERD_OK);
+        uint32_t np = 0;
+        ck_assert_status(erdp_grid_search(&g, w, h, map, 1, 4, targets[t], &a, &c, &np),
+                         ERD_OK);
+        ck_assert_msg(np >= 1 && np <= 49, "%u passes", np);
         ck_assert_msg(c + 2 >= targets[t] && c <= targets[t] + 2 + targets[t] / 500,
                       "target %u, got %u", targets[t], c);
         for (i = 0, k = 0; i < w * h; i++)
@@ -557,12 +560,12 @@ START_TEST(grid_levels_from_density)
     uint32_t i;
     ck_assert_status(erdp_grid_alloc(&g, w, h, 3, &a), ERD_OK); /* 3 x 2 cells */
     memset(d, 0, sizeof d);
-    erdp_grid_set_levels(&g, d, w, h);
+    erdp_grid_set_levels(&g, d, w, h, 1.0);
     for (i = 0; i < 6; i++)
         ck_assert_uint_eq(g.level[i], 48);
     for (i = 0; i < w * h; i++)
         d[i] = (i % w) < 8 ? 8.0f : (i % w) < 16 ? 1.0f : 0.0f;
-    erdp_grid_set_levels(&g, d, w, h);
+    erdp_grid_set_levels(&g, d, w, h, 1.0);
     ck_assert_uint_eq(g.level[0], 48);
     ck_assert_uint_eq(g.level[1], 36); /* 1/8 of the top: three octaves down */
     ck_assert_uint_eq(g.level[2], 0);

@@ -520,6 +520,8 @@ START_TEST(rate_distortion_value_step)
     ck_assert_uint_eq(o.value_step, 0);
     ck_assert(o.edge_budget == 0.15);
     ck_assert_uint_eq(o.ed_grid_block, 16);
+    ck_assert(o.ed_refine_weight == 4.0);
+    ck_assert_uint_eq(o.ed_refine_radius, 3);
     erd_generate_options_init(&o);
     ck_assert_uint_eq(o.value_step, 1);
     o.points = 500;
