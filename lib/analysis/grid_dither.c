@@ -225,16 +225,23 @@ static uint32_t dither_pass(const erdp_grid *g, const dither_work *wk, uint32_t 
     return count;
 }
 
+/* The checks and scratch space shared by the dither and the search. */
+static erd_status begin(const erdp_grid *g, uint32_t w, uint32_t h, const uint8_t *map,
+                        uint8_t taken, uint8_t mark, const erd_allocator *a,
+                        const uint32_t *count, dither_work *wk)
+{
+    if (!grid_ok(g, w, h) || map == NULL || a == NULL || count == NULL || mark == 0 ||
+        (taken & mark) != 0 || w > UINT32_MAX - 2)
+        return ERD_E_INVALID_ARG;
+    return work_alloc(wk, g, w, a);
+}
+
 erd_status erdp_grid_dither(const erdp_grid *g, uint32_t w, uint32_t h, uint8_t *map,
                             uint8_t taken, uint8_t mark, const erd_allocator *a,
                             uint32_t *count)
 {
     dither_work wk;
-    erd_status st;
-    if (!grid_ok(g, w, h) || map == NULL || a == NULL || count == NULL || mark == 0 ||
-        (taken & mark) != 0 || w > UINT32_MAX - 2)
-        return ERD_E_INVALID_ARG;
-    st = work_alloc(&wk, g, w, a);
+    erd_status st = begin(g, w, h, map, taken, mark, a, count, &wk);
     if (st != ERD_OK)
         return st;
     *count = dither_pass(g, &wk, w, h, map, taken, mark);
@@ -323,10 +330,7 @@ erd_status erdp_grid_search(erdp_grid *g, uint32_t w, uint32_t h, uint8_t *map, 
     uint32_t lo = 0, hi = 0, c_lo = 0, c_hi = 0; /* lo: too many points, hi: too few */
     int last_side = 0;
     g->threshold = 1;
-    if (!grid_ok(g, w, h) || map == NULL || a == NULL || count == NULL || mark == 0 ||
-        (taken & mark) != 0 || w > UINT32_MAX - 2)
-        return ERD_E_INVALID_ARG;
-    st = work_alloc(&wk, g, w, a);
+    st = begin(g, w, h, map, taken, mark, a, count, &wk);
     if (st != ERD_OK)
         return st;
     for (y = 0; y < h; y++) {
