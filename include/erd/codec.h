@@ -7,6 +7,12 @@
  * points and constraints, so decode(encode(mesh)) has the same points,
  * constrained edges and wedge values, and renders bit-identically.
  *
+ * The points other than polyline vertices are stored either as an occupancy
+ * map or, for a mesh that remembers the density grid it was dithered from
+ * (made with erd_generate_options.ed_grid_block, or decoded from such a
+ * file), as that grid plus corrections: the decoder repeats the grid's
+ * integer dither. The encoder writes whichever is shorter.
+ *
  * Decoding is hardened against hostile input: every count is checked against
  * the caller's erd_decode_limits before anything is allocated for it, every
  * loop is bounded by validated counts, and malformed data gives
