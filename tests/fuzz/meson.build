@@ -2,7 +2,7 @@
 # `meson test` (suite 'fuzz'); with -Dfuzz=enabled and clang, libFuzzer
 # binaries (fuzz_<name>) are built too, against a copy of the library
 # compiled with coverage instrumentation and ASan/UBSan.
-fuzz_harnesses = ['decode', 'payload', 'image', 'roundtrip']
+fuzz_harnesses = ['decode', 'payload', 'image', 'roundtrip', 'generate']
 corpus_root = meson.current_source_dir() / 'corpus'
 
 foreach h : fuzz_harnesses
