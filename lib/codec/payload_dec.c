@@ -220,6 +220,8 @@ static erd_status get_grid(dec_ctx *c, uint32_t remaining)
     /* removals: k-th dithered site in raster order */
     next = 0;
     for (j = 0, i = 0, k = 0; j < nrem; j++) {
+        if (erdp_rc_dec_overrun(&c->rc))
+            return bad(c, "payload truncated in the grid corrections");
         if (erdp_get_eg(&c->rc, &c->m.fix_gap, npred - 1 - next, &v) != 0)
             return bad(c, "removal beyond the dithered points");
         next += v; /* index of the site to remove among the dithered */
@@ -236,6 +238,8 @@ static erd_status get_grid(dec_ctx *c, uint32_t remaining)
         return bad(c, "the grid places more vertices than the vertex count");
     nadd = remaining - npred; /* implied by the vertex count */
     for (j = 0, prev = 0; j < nadd; j++) {
+        if (erdp_rc_dec_overrun(&c->rc))
+            return bad(c, "payload truncated in the grid corrections");
         if ((uint64_t)prev >= npix ||
             erdp_get_eg(&c->rc, &c->m.fix_gap, (uint32_t)(npix - 1 - prev), &v) != 0)
             return bad(c, "added vertex outside the lattice");
