@@ -156,7 +156,8 @@ typedef struct erd_file_info {
 
 /**
  * Decode a file fully and describe it. `info->size` must be set to
- * sizeof(erd_file_info). @param out_mesh optional: receives the decoded
+ * sizeof(erd_file_info); a struct of an older layout (one that ends before a
+ * field added later, e.g. points_mode) is filled up to its own size. @param out_mesh optional: receives the decoded
  * mesh (else it is freed). Return codes as erd_decode().
  */
 ERD_API erd_status erd_inspect(const void *data, size_t size,

@@ -1,6 +1,7 @@
 /* The .erd container (formats/erd.md, "File layout") and the public
  * encode/decode entry points. */
 #include <stdio.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "codec/crc32.h"
@@ -306,14 +307,17 @@ erd_status erd_inspect(const void *data, size_t size, const erd_decode_limits *l
     erd_file_info tmp;
     erd_mesh *mesh = NULL;
     erd_status st;
-    if (info == NULL || info->size != sizeof *info)
-        return erdp_fail(err, ERD_E_INVALID_ARG, "info->size must be sizeof(erd_file_info)");
+    /* 0.1's layout ended before points_mode; an older caller gets its part */
+    if (info == NULL || info->size < offsetof(erd_file_info, points_mode) ||
+        info->size > sizeof *info)
+        return erdp_fail(err, ERD_E_INVALID_ARG,
+                         "info->size must be sizeof(erd_file_info) (or an older layout's)");
     memset(&tmp, 0, sizeof tmp);
     tmp.size = sizeof tmp;
     st = decode_common(data, size, limits, alloc, &tmp, &mesh, err);
     if (st != ERD_OK)
         return st;
-    *info = tmp;
+    (void)erdp_output_write(info, &tmp, sizeof tmp, offsetof(erd_file_info, points_mode));
     if (out_mesh != NULL)
         *out_mesh = mesh;
     else

@@ -1,5 +1,6 @@
 /* The .erd codec: round trips, golden vectors, hostile input, limits. */
 #include <dirent.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
@@ -335,6 +336,22 @@ START_TEST(chains_go_on_through_junctions)
     ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &info, NULL, NULL), ERD_OK);
     ck_assert_uint_eq(info.polyline_segments, 6);
     ck_assert_msg(info.polylines == 3, "%u polylines, want 3", (unsigned)info.polylines);
+    { /* a caller of the older, shorter layout gets its part; bad sizes are refused */
+        erd_file_info old;
+        memset(&old, 0xA5, sizeof old);
+        old.size = offsetof(erd_file_info, points_mode);
+        ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &old, NULL, NULL), ERD_OK);
+        ck_assert_uint_eq(old.size, offsetof(erd_file_info, points_mode));
+        ck_assert_uint_eq(old.polyline_segments, 6);
+        ck_assert_uint_eq(old.bytes_values, info.bytes_values);
+        ck_assert_uint_eq(old.points_mode, 0xA5A5A5A5u); /* beyond its size: untouched */
+        old.size = offsetof(erd_file_info, points_mode) - 1;
+        ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &old, NULL, NULL),
+                         ERD_E_INVALID_ARG);
+        old.size = sizeof old + 8;
+        ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &old, NULL, NULL),
+                         ERD_E_INVALID_ARG);
+    }
     d = decode_ok(&b);
     ck_assert_ptr_null(tu_mesh_diff(m, d));
     erd_mesh_destroy(d);
