@@ -21,7 +21,7 @@ uint32_t erdp_grid_level_density(uint32_t q)
     return (4u + ((q - 1) & 3u)) << ((q - 1) >> 2);
 }
 
-static int grid_ok(const erdp_grid *g, uint32_t w, uint32_t h)
+int erdp_grid_fits(const erdp_grid *g, uint32_t w, uint32_t h)
 {
     uint32_t b;
     if (g == NULL || g->level == NULL || w == 0 || h == 0 || g->log2b < ERDP_GRID_MIN_LOG2 ||
@@ -230,7 +230,7 @@ static erd_status begin(const erdp_grid *g, uint32_t w, uint32_t h, const uint8_
                         uint8_t taken, uint8_t mark, const erd_allocator *a,
                         const uint32_t *count, dither_work *wk)
 {
-    if (!grid_ok(g, w, h) || map == NULL || a == NULL || count == NULL || mark == 0 ||
+    if (!erdp_grid_fits(g, w, h) || map == NULL || a == NULL || count == NULL || mark == 0 ||
         (taken & mark) != 0 || w > UINT32_MAX - 2)
         return ERD_E_INVALID_ARG;
     return work_alloc(wk, g, w, a);
@@ -263,60 +263,61 @@ static double cell_mean(const erdp_grid *g, const float *density, uint32_t w, ui
     return s / (double)cnt;
 }
 
-void erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32_t h,
-                          double gamma)
+erd_status erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32_t h,
+                                double gamma, const erd_allocator *a)
 {
-    uint32_t cx, cy, q;
     size_t n = (size_t)g->gw * g->gh, i;
-    double mx = 0.0;
-    /* two passes over the cells: the largest mean, then the levels */
+    double *mean = erdp_malloc_array(a, n, sizeof *mean), mx = 0.0;
+    uint32_t cx, cy, q;
+    if (mean == NULL)
+        return ERD_E_NOMEM;
     for (cy = 0; cy < g->gh; cy++)
         for (cx = 0; cx < g->gw; cx++) {
             double m = cell_mean(g, density, w, h, gamma, cx, cy);
+            mean[(size_t)cy * g->gw + cx] = m;
             if (m > mx)
                 mx = m;
         }
-    for (i = 0; i < n; i++)
-        g->level[i] = (uint8_t)ERDP_GRID_MAX_LEVEL;
-    if (!(mx > 0.0))
-        return; /* all zero: uniform */
-    for (cy = 0; cy < g->gh; cy++)
-        for (cx = 0; cx < g->gw; cx++) {
-            double v = cell_mean(g, density, w, h, gamma, cx, cy) / mx *
-                       (double)erdp_grid_level_density(ERDP_GRID_MAX_LEVEL);
-            uint32_t best = 0;
-            /* nearest level by ratio; below half the smallest level: 0 */
-            if (v >= 2.0) {
-                double bestr = 0.0;
-                for (q = 1; q <= ERDP_GRID_MAX_LEVEL; q++) {
-                    double d = (double)erdp_grid_level_density(q);
-                    double r = d > v ? d / v : v / d;
-                    if (best == 0 || r < bestr) {
-                        best = q;
-                        bestr = r;
-                    }
+    for (i = 0; i < n; i++) {
+        const double top = (double)erdp_grid_level_density(ERDP_GRID_MAX_LEVEL);
+        double v = mx > 0.0 ? mean[i] / mx * top : top; /* all zero: uniform */
+        uint32_t best = 0;
+        /* nearest level by ratio; below half the smallest level: 0 */
+        if (v >= 2.0) {
+            double bestr = 0.0;
+            for (q = 1; q <= ERDP_GRID_MAX_LEVEL; q++) {
+                double d = (double)erdp_grid_level_density(q);
+                double r = d > v ? d / v : v / d;
+                if (best == 0 || r < bestr) {
+                    best = q;
+                    bestr = r;
                 }
             }
-            g->level[(size_t)cy * g->gw + cx] = (uint8_t)best;
         }
+        g->level[i] = (uint8_t)best;
+    }
+    erdp_free(a, mean);
+    return ERD_OK;
 }
 
-void erdp_grid_site_density(const erdp_grid *g, uint32_t w, uint32_t h, float *out)
+erd_status erdp_grid_site_density(const erdp_grid *g, uint32_t w, uint32_t h,
+                                 const erd_allocator *a, float *out)
 {
+    dither_work wk;
     uint32_t x, y;
+    erd_status st;
+    if (!erdp_grid_fits(g, w, h) || out == NULL || a == NULL || w > UINT32_MAX - 2)
+        return ERD_E_INVALID_ARG;
+    st = work_alloc(&wk, g, w, a);
+    if (st != ERD_OK)
+        return st;
     for (y = 0; y < h; y++) {
-        taps ty = axis_taps(y, g->log2b, g->gh);
-        const uint8_t *l0 = g->level + (size_t)ty.c0 * g->gw;
-        const uint8_t *l1 = g->level + (size_t)ty.c1 * g->gw;
-        for (x = 0; x < w; x++) {
-            taps tx = axis_taps(x, g->log2b, g->gw);
-            int64_t a0 = ty.w0 * erdp_grid_level_density(l0[tx.c0]) +
-                         ty.w1 * erdp_grid_level_density(l1[tx.c0]);
-            int64_t a1 = ty.w0 * erdp_grid_level_density(l0[tx.c1]) +
-                         ty.w1 * erdp_grid_level_density(l1[tx.c1]);
-            out[(size_t)y * w + x] = (float)(tx.w0 * a0 + tx.w1 * a1);
-        }
+        grid_row(g, y, wk.rowd);
+        for (x = 0; x < w; x++)
+            out[(size_t)y * w + x] = (float)site_density(&wk, x);
     }
+    work_free(&wk, a);
+    return ERD_OK;
 }
 
 erd_status erdp_grid_search(erdp_grid *g, uint32_t w, uint32_t h, uint8_t *map, uint8_t taken,
@@ -387,10 +388,14 @@ erd_status erdp_grid_search(erdp_grid *g, uint32_t w, uint32_t h, uint8_t *map, 
         }
         last_side = side;
     }
-    g->threshold = best_t;
-    *count = dither_pass(g, &wk, w, h, map, taken, mark);
+    *count = best_c;
+    if (g->threshold != best_t) { /* the map holds the last pass: redo the best one */
+        g->threshold = best_t;
+        *count = dither_pass(g, &wk, w, h, map, taken, mark);
+        npass++;
+    }
     if (passes != NULL)
-        *passes = npass + 1; /* the search's passes and the final one */
+        *passes = npass;
     work_free(&wk, a);
     return *count == best_c ? ERD_OK : ERD_E_INTERNAL;
 }

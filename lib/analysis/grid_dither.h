@@ -29,6 +29,9 @@ typedef struct erdp_grid {
  * i.e. four steps per octave from 4 to 14336. */
 uint32_t erdp_grid_level_density(uint32_t q);
 
+/* 1 when g is a usable grid for a w x h lattice (size, cells, threshold). */
+int erdp_grid_fits(const erdp_grid *g, uint32_t w, uint32_t h);
+
 /* Allocate the (zeroed) levels for a w x h lattice; threshold 1. */
 erd_status erdp_grid_alloc(erdp_grid *g, uint32_t w, uint32_t h, uint32_t log2b,
                            const erd_allocator *a);
@@ -49,13 +52,15 @@ erd_status erdp_grid_dither(const erdp_grid *g, uint32_t w, uint32_t h, uint8_t 
 
 /* Levels from a w x h density map (any scale, non-negative): block means
  * of density^gamma, normalised to the largest, to the nearest level in the
- * log domain. An all-zero map becomes uniform. */
-void erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32_t h,
-                          double gamma);
+ * log domain. An all-zero map becomes uniform. ERD_OK or ERD_E_NOMEM. */
+erd_status erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32_t h,
+                                double gamma, const erd_allocator *a);
 
 /* The interpolated density of every site (what the dither diffuses), as
- * floats for the exact-count rules of errdiff.h. */
-void erdp_grid_site_density(const erdp_grid *g, uint32_t w, uint32_t h, float *out);
+ * floats for the exact-count rules of errdiff.h. ERD_E_INVALID_ARG,
+ * ERD_E_NOMEM. */
+erd_status erdp_grid_site_density(const erdp_grid *g, uint32_t w, uint32_t h,
+                                  const erd_allocator *a, float *out);
 
 /*
  * Search the threshold whose dither chooses closest to `target` sites (ties:

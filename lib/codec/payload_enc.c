@@ -80,7 +80,7 @@ static void put_polylines(enc_ctx *c)
  * differs from the dither (removed predictions, added vertices). */
 static erd_status put_grid(enc_ctx *c, const erdp_grid *g)
 {
-    uint32_t cx, cy, npred = 0, nrem = 0, nadd = 0, k, prev;
+    uint32_t cx, cy, npred = 0, nrem = 0, k, prev;
     size_t npix = (size_t)c->w * c->h, i;
     erd_status st;
     erdp_put_bits(&c->rc, 1, 1);
@@ -96,11 +96,8 @@ static erd_status put_grid(enc_ctx *c, const erdp_grid *g)
     st = erdp_grid_dither(g, c->w, c->h, c->map, ERDP_SITE_OCC, ERDP_SITE_PRED, &c->a, &npred);
     if (st != ERD_OK)
         return st;
-    for (i = 0; i < npix; i++) {
-        uint8_t s = c->map[i];
-        nrem += (s & ERDP_SITE_PRED) && !(s & SITE_TARGET);
-        nadd += (s & SITE_TARGET) && !(s & (ERDP_SITE_PRED | ERDP_SITE_OCC));
-    }
+    for (i = 0; i < npix; i++)
+        nrem += (c->map[i] & ERDP_SITE_PRED) && !(c->map[i] & SITE_TARGET);
     erdp_put_eg(&c->rc, &c->m.fix_count, nrem);
     for (i = 0, k = 0, prev = 0; i < npix; i++)
         if (c->map[i] & ERDP_SITE_PRED) {
@@ -110,7 +107,7 @@ static erd_status put_grid(enc_ctx *c, const erdp_grid *g)
             }
             k++;
         }
-    (void)nadd; /* implied by the vertex count */
+    /* additions (their count is implied by the vertex count) */
     for (i = 0, prev = 0; i < npix; i++)
         if ((c->map[i] & SITE_TARGET) && !(c->map[i] & (ERDP_SITE_PRED | ERDP_SITE_OCC))) {
             erdp_put_eg(&c->rc, &c->m.fix_gap, (uint32_t)i - prev);
@@ -288,24 +285,13 @@ static erd_status write_mode(const erd_mesh *mesh, uint32_t value_step, int mode
     return ERD_OK;
 }
 
-/* A mesh made by the grid dither whose lattice matches its grid. */
-static int has_grid(const erd_mesh *mesh)
-{
-    const erdp_grid *g = erdp_mesh_grid(mesh);
-    uint32_t w = erd_mesh_width(mesh), h = erd_mesh_height(mesh), b;
-    if (g == NULL || g->log2b < ERDP_GRID_MIN_LOG2 || g->log2b > ERDP_GRID_MAX_LOG2 ||
-        g->threshold == 0 || w == 0 || h == 0)
-        return 0;
-    b = 1u << g->log2b;
-    return g->gw == (w - 1) / b + 1 && g->gh == (h - 1) / b + 1;
-}
-
 erd_status erdp_payload_write(const erd_mesh *mesh, uint32_t value_step, erd_buffer *out,
                               erd_error *err)
 {
     size_t base = out->size, n0;
     erd_status st = write_mode(mesh, value_step, 0, out, err);
-    if (st != ERD_OK || !has_grid(mesh))
+    if (st != ERD_OK ||
+        !erdp_grid_fits(erdp_mesh_grid(mesh), erd_mesh_width(mesh), erd_mesh_height(mesh)))
         return st;
     /* Both ways; keep the shorter (the grid's corrections can outgrow the map). */
     n0 = out->size - base;

@@ -48,7 +48,9 @@ static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint
     erd_status st = erdp_grid_alloc(grid, w, h, log2b, a);
     if (st != ERD_OK)
         return st;
-    erdp_grid_set_levels(grid, density, w, h, gamma);
+    st = erdp_grid_set_levels(grid, density, w, h, gamma, a);
+    if (st != ERD_OK)
+        return st;
     /* taken sites are bit 1 of chosen[], the dither marks bit 2 */
     for (i = 0; i < npix; i++)
         chosen[i] = taken[i] ? 1u : 0u;
@@ -62,8 +64,9 @@ static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint
     site = erdp_malloc_array(a, npix, sizeof *site);
     if (site == NULL)
         return ERD_E_NOMEM;
-    erdp_grid_site_density(grid, w, h, site);
-    st = erdp_ed_exact_count(site, w, h, taken, chosen, count, target, a);
+    st = erdp_grid_site_density(grid, w, h, a, site);
+    if (st == ERD_OK)
+        st = erdp_ed_exact_count(site, w, h, taken, chosen, count, target, a);
     erdp_free(a, site);
     return st;
 }

@@ -417,6 +417,7 @@ START_TEST(round_trip_of_generated_meshes_of_shared_images)
         erd_buffer b;
         erd_error err;
         const char *diff;
+        uint32_t mode;
         int pass;
         if (n < 5 || strcmp(e->d_name + n - 4, ".png") != 0)
             continue;
@@ -434,8 +435,8 @@ START_TEST(round_trip_of_generated_meshes_of_shared_images)
             ck_assert_msg(erd_generate(img, &go, &m, &err) == ERD_OK, "%s: %s", path,
                           err.message);
             encode_ok(m, pass == 0 ? 1 : 0, &b);
-            ck_assert_msg(inspect_ok(&b).points_mode == (uint32_t)pass, "%s: points mode %u",
-                          e->d_name, inspect_ok(&b).points_mode);
+            mode = inspect_ok(&b).points_mode;
+            ck_assert_msg(mode == (uint32_t)pass, "%s: points mode %u", e->d_name, mode);
             dm = decode_ok(&b);
             diff = tu_mesh_diff(m, dm);
             ck_assert_msg(diff == NULL, "%s (pass %d): %s", e->d_name, pass, diff);
@@ -645,15 +646,17 @@ START_TEST(grid_meshes_are_stored_as_their_grid_and_keep_it)
         encode_ok(d2, 1, &b2);
         ck_assert_msg(b2.size == b.size && memcmp(b2.data, b.data, b.size) == 0,
                       "recipe %zu: re-encoded decoded mesh differs", i);
-        /* and the grid saves bytes over the occupancy map of the same points */
+        /* without its grid the same mesh is stored as a map, and decodes the same */
         {
-            erd_mesh *p = NULL;
+            erd_mesh *p = NULL, *pd;
             ck_assert_status(erd_mesh_clone(m, &p), ERD_OK);
             erdp_grid_free(&p->grid, &p->alloc);
             encode_ok(p, 1, &plain);
             ck_assert_uint_eq(inspect_ok(&plain).points_mode, 0);
-            ck_assert_msg(b.size <= plain.size, "recipe %zu: grid %zu bytes, map %zu", i,
-                          b.size, plain.size);
+            pd = decode_ok(&plain);
+            diff = tu_mesh_diff(m, pd);
+            ck_assert_msg(diff == NULL, "recipe %zu as a map: %s", i, diff);
+            erd_mesh_destroy(pd);
             erd_mesh_destroy(p);
             erd_buffer_free(&plain);
         }

@@ -438,12 +438,12 @@ START_TEST(grid_site_density_is_bilinear)
     ck_assert_uint_eq(g.gw, 3);
     ck_assert_uint_eq(g.gh, 1);
     g.level[0] = g.level[1] = g.level[2] = 9; /* D = 16 */
-    erdp_grid_site_density(&g, 40, 9, d);
+    ck_assert_status(erdp_grid_site_density(&g, 40, 9, &a, d), ERD_OK);
     for (y = 0; y < 9; y++)
         for (x = 0; x < 40; x++)
             ck_assert_float_eq(d[y * 40 + x], 4.0f * 256.0f * 16.0f);
     g.level[1] = 13; /* D = 32 */
-    erdp_grid_site_density(&g, 40, 9, d);
+    ck_assert_status(erdp_grid_site_density(&g, 40, 9, &a, d), ERD_OK);
     ck_assert_float_eq(d[0], 4.0f * 256.0f * 16.0f);  /* left of the first centre */
     ck_assert_float_eq(d[7], 4.0f * 256.0f * 16.0f);  /* x + 1/2 = 7.5 < 8 */
     /* between the centres 8 and 24: linear, short of cell 1's value */
@@ -474,7 +474,7 @@ START_TEST(grid_dither_conserves_mass_and_skips_taken)
         map[i] = 1;
         ntaken++;
     }
-    erdp_grid_site_density(&g, w, h, d);
+    ck_assert_status(erdp_grid_site_density(&g, w, h, &a, d), ERD_OK);
     for (i = 0; i < w * h; i++)
         sum += d[i];
     g.threshold = (uint32_t)(sum / (2.0 * 400.0));
@@ -560,12 +560,12 @@ START_TEST(grid_levels_from_density)
     uint32_t i;
     ck_assert_status(erdp_grid_alloc(&g, w, h, 3, &a), ERD_OK); /* 3 x 2 cells */
     memset(d, 0, sizeof d);
-    erdp_grid_set_levels(&g, d, w, h, 1.0);
+    ck_assert_status(erdp_grid_set_levels(&g, d, w, h, 1.0, &a), ERD_OK);
     for (i = 0; i < 6; i++)
         ck_assert_uint_eq(g.level[i], 48);
     for (i = 0; i < w * h; i++)
         d[i] = (i % w) < 8 ? 8.0f : (i % w) < 16 ? 1.0f : 0.0f;
-    erdp_grid_set_levels(&g, d, w, h, 1.0);
+    ck_assert_status(erdp_grid_set_levels(&g, d, w, h, 1.0, &a), ERD_OK);
     ck_assert_uint_eq(g.level[0], 48);
     ck_assert_uint_eq(g.level[1], 36); /* 1/8 of the top: three octaves down */
     ck_assert_uint_eq(g.level[2], 0);
