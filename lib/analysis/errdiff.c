@@ -68,7 +68,28 @@ static void spread(double *cur, double *next, size_t xi, int dir, double e, int 
     }
 }
 
-/* One dithering pass; returns the number of chosen pixels that are not taken. */
+/* The pixel at padded index xi (image column x) of a row; returns whether it
+ * is a new point. Any pixel: the weights of missing targets renormalised. */
+static int ed_pixel(const ed_ctx *c, double *cur, double *next, const float *drow,
+                    const uint8_t *trow, uint8_t *orow, uint32_t x, uint32_t i, int dir,
+                    int below, double t, double level)
+{
+    size_t xi = (size_t)x + 1;
+    double f = (double)drow[x] + cur[xi];
+    int tk = trow != NULL && trow[x];
+    int b = f >= t || (c->feedback && tk);
+    orow[x] = (uint8_t)(b && !tk);
+    spread(cur, next, xi, dir, b ? f - level : f, i + 1 < c->w, i > 0, below);
+    return b && !tk;
+}
+
+/* One dithering pass; returns the number of chosen pixels that are not taken.
+ *
+ * Interior pixels of every row but the last use the fixed weights, and the
+ * error sent ahead stays in a register (`carry`) instead of a round trip
+ * through cur[]: the next pixel adds it to cur[] exactly as the store would
+ * have, so the result is bit-identical and the serial dependency chain, which
+ * bounds the speed of error diffusion, is shorter. */
 static uint32_t ed_pass(const ed_ctx *c, double t, uint8_t *out)
 {
     uint32_t y, i, count = 0;
@@ -82,24 +103,36 @@ static uint32_t ed_pass(const ed_ctx *c, double t, uint8_t *out)
         const uint8_t *trow = c->taken != NULL ? c->taken + (size_t)y * c->w : NULL;
         uint8_t *orow = out + (size_t)y * c->w;
         memset(next, 0, (c->w + 2) * sizeof *next);
-        for (i = 0; i < c->w; i++) {
-            uint32_t x = dir > 0 ? i : c->w - 1 - i;
-            size_t xi = (size_t)x + 1; /* padded index */
-            double f = (double)drow[x] + cur[xi], e;
-            int tk = trow != NULL && trow[x];
-            int b = f >= t || (c->feedback && tk);
-            orow[x] = (uint8_t)(b && !tk);
-            count += (uint32_t)(b && !tk);
-            e = b ? f - level : f;
-            if (below && i > 0 && i + 1 < c->w) { /* interior: the fixed weights */
-                e *= 1.0 / 16.0;
-                cur[(ptrdiff_t)xi + dir] += 7.0 * e;
+        if (!below || c->w < 3) {
+            for (i = 0; i < c->w; i++)
+                count += (uint32_t)ed_pixel(c, cur, next, drow, trow, orow,
+                                            dir > 0 ? i : c->w - 1 - i, i, dir, below, t, level);
+        } else {
+            uint32_t x = dir > 0 ? 0 : c->w - 1;
+            double carry = 0.0;
+            const int feedback = c->feedback;
+            count += (uint32_t)ed_pixel(c, cur, next, drow, trow, orow, x, 0, dir, 1, t, level);
+            for (i = 1; i + 1 < c->w; i++) {
+                size_t xi;
+                double f, e;
+                int tk, b;
+                x = (uint32_t)((int32_t)x + dir);
+                xi = (size_t)x + 1;
+                f = (double)drow[x] + (cur[xi] + carry);
+                tk = trow != NULL && trow[x];
+                b = f >= t || (feedback && tk);
+                orow[x] = (uint8_t)(b && !tk);
+                count += (uint32_t)(b && !tk);
+                e = (b ? f - level : f) * (1.0 / 16.0);
+                carry = 7.0 * e;
                 next[(ptrdiff_t)xi - dir] += 3.0 * e;
                 next[xi] += 5.0 * e;
                 next[(ptrdiff_t)xi + dir] += e;
-            } else {
-                spread(cur, next, xi, dir, e, i + 1 < c->w, i > 0, below);
             }
+            x = (uint32_t)((int32_t)x + dir);
+            cur[(size_t)x + 1] += carry; /* what the last interior pixel sent ahead */
+            count += (uint32_t)ed_pixel(c, cur, next, drow, trow, orow, x, c->w - 1, dir, 1, t,
+                                        level);
         }
         {
             double *s = cur;
