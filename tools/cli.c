@@ -87,6 +87,7 @@ int cli_set_generate_option(erd_generate_options *o, const char *arg)
     OPT(ed_refine_passes, o->ed_refine_passes = (uint32_t)v)
     OPT(ed_refine_weight, o->ed_refine_weight = v)
     OPT(ed_refine_radius, o->ed_refine_radius = (uint32_t)v)
+    OPT(ed_refine_oversample, o->ed_refine_oversample = v)
     OPT(value_step, o->value_step = (uint32_t)v)
     OPT(ed_grid_block, o->ed_grid_block = (uint32_t)v)
 #undef OPT

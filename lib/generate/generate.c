@@ -11,6 +11,7 @@
 
 #include "analysis/mmsodd.h"
 #include "analysis/polylines.h"
+#include "generate/decimate.h"
 #include "generate/generate_impl.h"
 #include "generate/refine.h"
 #include "generate/sample.h"
@@ -56,6 +57,16 @@
 #define DEF_REFINE_PASSES 1u
 #define DEF_REFINE_WEIGHT 0.5
 #define DEF_REFINE_RADIUS 6u
+/* Oversampling with decimation (decimate.h) in the refinement pass, same
+ * images and measure (mean dB of erded / paper / joint over all 8 images):
+ * off 27.733 / 29.331 / 31.236; ed_refine_oversample 0.3 / 0.45 / 0.6 /
+ * 0.8 / 1.0: 28.001 / 29.628 / 31.530; 28.164 / 29.778 / 31.627; 28.191 /
+ * 29.841 / 31.701; 28.228 / 29.870 / 31.725; 28.272 / 29.902 / 31.748.
+ * Joint on the photos at 2 and 3 % peaks at 0.6 (+0.13 and +0.23 dB; 1.0:
+ * +0.10 and +0.13), larger values helping only the synthetic images. Two
+ * rounds of decimation with a fit between (one more fit) gave +0.01 to
+ * +0.03 dB at 0.6; oversampling the first dither as well, +-0.03. */
+#define DEF_REFINE_OVERSAMPLE 0.6
 /* value_step 0: s = round(sqrt(RD_STEP_K * MSE)) of the step-1 mesh. Fitted
  * to the rate-distortion fronts of camera, boat, man and two synthetic
  * images over densities 1-5 % and steps 1-24 (erd-encode, the best PSNR
@@ -71,6 +82,7 @@
 #define RD_STEP_K 2.4
 #define MAX_REFINE_PASSES 8u
 #define MAX_REFINE_RADIUS 64u
+#define MAX_OVERSAMPLE 4.0
 
 void erd_generate_options_init(erd_generate_options *o)
 {
@@ -96,6 +108,7 @@ void erd_generate_options_init(erd_generate_options *o)
     o->ed_refine_passes = DEF_REFINE_PASSES;
     o->ed_refine_weight = DEF_REFINE_WEIGHT;
     o->ed_refine_radius = DEF_REFINE_RADIUS;
+    o->ed_refine_oversample = DEF_REFINE_OVERSAMPLE;
     o->value_step = 1;
 }
 
@@ -139,6 +152,7 @@ void erd_generate_options_init_codec(erd_generate_options *o)
     o->ed_grid_block = DEF_CODEC_GRID_BLOCK;
     o->ed_refine_weight = DEF_CODEC_REFINE_WEIGHT;
     o->ed_refine_radius = DEF_CODEC_REFINE_RADIUS;
+    o->ed_refine_oversample = 0.0; /* decimated points would be grid removals in a file */
 }
 
 void erd_generate_report_init(erd_generate_report *r)
@@ -208,6 +222,9 @@ static erd_status resolve_options(const erd_generate_options *o, erd_generate_op
     if (use->ed_refine_radius > MAX_REFINE_RADIUS)
         return erdp_fail(err, ERD_E_INVALID_ARG, "ed_refine_radius %u is not in 0..%u",
                          use->ed_refine_radius, MAX_REFINE_RADIUS);
+    if (!(use->ed_refine_oversample >= 0.0 && use->ed_refine_oversample <= MAX_OVERSAMPLE))
+        return erdp_fail(err, ERD_E_INVALID_ARG, "ed_refine_oversample %g is not in [0, %g]",
+                         use->ed_refine_oversample, MAX_OVERSAMPLE);
     if (use->ed_grid_block != 0 && grid_log2(use->ed_grid_block) == 0)
         return erdp_fail(err, ERD_E_INVALID_ARG,
                          "ed_grid_block %u is not 0, 4, 8, 16, 32 or 64", use->ed_grid_block);
@@ -339,6 +356,34 @@ static erd_status fit_se(erd_mesh *mesh, const erd_image *image, const erd_fit_o
     return st;
 }
 
+/* *xy holds the n distinct points of an over-complete set, the first nfixed
+ * fixed: fit their mesh and replace *xy by the n - drop points that
+ * erdp_decimate_points keeps (on failure *xy is freed and NULL). */
+static erd_status oversampled_set(const erd_image *image, const erd_fit_options *fo,
+                                  uint32_t n, uint32_t nfixed, uint32_t drop, uint32_t nsegs,
+                                  const uint32_t *segs, const erd_allocator *a, int32_t **xy,
+                                  erd_error *err)
+{
+    erd_mesh *m = NULL;
+    int32_t *kept = NULL;
+    erd_status st = erd_mesh_create(erd_image_width(image), erd_image_height(image),
+                                    erd_image_bits(image), n, *xy, nsegs, segs, NULL, &m, err);
+    if (st == ERD_OK && (st = erd_mesh_fit(m, image, fo)) != ERD_OK)
+        erdp_fail(err, st, "oversampled fit: %s", erd_mesh_last_error(m));
+    if (st == ERD_OK) {
+        kept = erdp_malloc_array(a, n - drop, 2 * sizeof *kept);
+        st = kept == NULL ? ERD_E_NOMEM : erdp_decimate_points(m, *xy, n, nfixed, drop, a, kept);
+        if (st != ERD_OK)
+            erdp_fail(err, st, "decimation failed");
+    }
+    erd_mesh_destroy(m);
+    erdp_free(a, *xy);
+    *xy = st == ERD_OK ? kept : NULL;
+    if (st != ERD_OK)
+        erdp_free(a, kept);
+    return st;
+}
+
 /* Error-driven refinement of the error-diffusion points (ed_refine_passes in
  * generate.h). On return *mesh holds the best point set found; when
  * *joint_fitted is set it has joint least-squares values of squared error
@@ -352,6 +397,7 @@ static erd_status refine_points(const erd_image *image, const erd_generate_optio
                                 erd_error *err)
 {
     uint32_t w = erd_image_width(image), h = erd_image_height(image), pass, np = 0, nd = 0;
+    uint32_t extra;
     erd_fit_options fo;
     uint64_t se2;
     float *dens = NULL;
@@ -371,6 +417,12 @@ static erd_status refine_points(const erd_image *image, const erd_generate_optio
     dens = erdp_malloc_array(a, (size_t)w * h, sizeof *dens);
     if (dens == NULL)
         return erdp_fail(err, ERD_E_NOMEM, "out of memory");
+    {
+        /* extra = round(oversample * error-diffusion points), within the image */
+        double e = floor(use->ed_refine_oversample * (double)(n - nfixed) + 0.5);
+        double room = (double)w * (double)h - (double)n;
+        extra = e > room ? (uint32_t)room : (uint32_t)e;
+    }
     for (pass = 0; pass < use->ed_refine_passes; pass++) {
         erd_mesh *next = NULL;
         int32_t *xy = NULL;
@@ -379,13 +431,20 @@ static erd_status refine_points(const erd_image *image, const erd_generate_optio
         st = erdp_refine_density(*mesh, image, mm, use->ed_refine_weight,
                                  use->ed_refine_radius, a, dens);
         if (st == ERD_OK)
-            st = sample_set(dens, w, h, use, sp, fixed, nfixed, segs, nsegs, n, a, &xy, &nd,
-                            &np, &g2);
+            st = sample_set(dens, w, h, use, sp, fixed, nfixed, segs, nsegs, n + extra, a, &xy,
+                            &nd, &np, &g2);
         if (st != ERD_OK) {
             erdp_fail(err, st, "refinement: error diffusion failed");
             break;
         }
         *passes += np;
+        if (extra > 0) {
+            st = oversampled_set(image, &fo, n + extra, nd, extra, nsegs, segs, a, &xy, err);
+            if (st != ERD_OK) {
+                erdp_grid_free(&g2, a);
+                break;
+            }
+        }
         st = erd_mesh_create(w, h, erd_image_bits(image), n, xy, nsegs, segs, NULL, &next, err);
         erdp_free(a, xy);
         if (st == ERD_OK) {

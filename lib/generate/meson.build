@@ -2,3 +2,4 @@
 lib_sources += files('sample.c')
 lib_sources += files('generate.c')
 lib_sources += files('refine.c')
+lib_sources += files('decimate.c')

@@ -41,7 +41,7 @@ rd)
   # the per-vertex defaults, spelled out so the reference never moves with
   # erd_generate_options_init_codec()
   ref_opts="--step 1 --set edge_budget=0.85 --set ed_grid_block=0 --set ed_refine_weight=0.5"
-  ref_opts="$ref_opts --set ed_refine_radius=6"
+  ref_opts="$ref_opts --set ed_refine_radius=6 --set ed_refine_oversample=0"
   for img in camera boat man barbara synth1 synth2; do
     for d in 0.7 1 1.5 2 3 4; do
       for variant in ref new; do

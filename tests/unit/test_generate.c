@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "generate/decimate.h"
 #include "generate/generate_impl.h"
 
 static erd_image *make_image(uint32_t w, uint32_t h, uint32_t bits)
@@ -362,6 +363,15 @@ START_TEST(invalid_options_and_images)
     o.ed_refine_radius = 65;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     erd_generate_options_init(&o);
+    o.ed_refine_oversample = 4.5;
+    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
+    ck_assert_msg(strstr(err.message, "ed_refine_oversample") != NULL, "message: %s",
+                  err.message);
+    o.ed_refine_oversample = -0.1;
+    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
+    o.ed_refine_oversample = NAN;
+    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
+    erd_generate_options_init(&o);
     o.size = 4;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     ck_assert_ptr_null(mesh);
@@ -377,10 +387,151 @@ START_TEST(invalid_options_and_images)
 }
 END_TEST
 
+/* decimate.h: a planar image with one narrow bump, sampled on a coarse
+ * lattice plus one point on the bump, listed last (so the tie rule, which
+ * drops later points first, would drop it if it did not matter). */
+#define DEC_W 64u
+#define DEC_BUMP_X 37
+#define DEC_BUMP_Y 29
+static erd_image *bump_image(int with_bump)
+{
+    erd_image *img = make_image(DEC_W, DEC_W, 8);
+    uint16_t *d = erd_image_data(img);
+    uint32_t x, y;
+    for (y = 0; y < DEC_W; y++)
+        for (x = 0; x < DEC_W; x++) {
+            double dx = (double)x - DEC_BUMP_X, dy = (double)y - DEC_BUMP_Y;
+            double r = sqrt(dx * dx + dy * dy), v = 20.0 + x + 2.0 * y;
+            if (with_bump && r < 3.0)
+                v += 60.0 * (1.0 - r / 3.0);
+            d[y * DEC_W + x] = (uint16_t)v;
+        }
+    return img;
+}
+
+/* corners, an 8 x 8 lattice at 4 + 8i, then the bump point: 69 points */
+static uint32_t bump_points(int32_t *xy)
+{
+    uint32_t n = 0, i, j;
+    const int32_t c[8] = {0, 0, DEC_W - 1, 0, DEC_W - 1, DEC_W - 1, 0, DEC_W - 1};
+    for (i = 0; i < 8; i++)
+        xy[n++] = c[i];
+    for (j = 0; j < 8; j++)
+        for (i = 0; i < 8; i++) {
+            xy[n++] = (int32_t)(4 + 8 * i);
+            xy[n++] = (int32_t)(4 + 8 * j);
+        }
+    xy[n++] = DEC_BUMP_X;
+    xy[n++] = DEC_BUMP_Y;
+    return n / 2;
+}
+
+static erd_mesh *fitted_mesh(const erd_image *img, const int32_t *xy, uint32_t n,
+                             uint32_t nsegs, const uint32_t *segs)
+{
+    erd_mesh *m = NULL;
+    erd_fit_options fo;
+    ck_assert_status(erd_mesh_create(DEC_W, DEC_W, 8, n, xy, nsegs, segs, NULL, &m, NULL), ERD_OK);
+    erd_fit_options_init(&fo);
+    fo.method = ERD_WEDGES_JOINT_LS;
+    ck_assert_status(erd_mesh_fit(m, img, &fo), ERD_OK);
+    return m;
+}
+
+/* out must be xy without `k` points, in order, the first `nfixed` kept */
+static void check_subsequence(const int32_t *xy, uint32_t n, const int32_t *out, uint32_t k,
+                              uint32_t nfixed)
+{
+    uint32_t i, o = 0;
+    for (i = 0; i < n && o < n - k; i++)
+        if (xy[2 * i] == out[2 * o] && xy[2 * i + 1] == out[2 * o + 1])
+            o++;
+        else
+            ck_assert_msg(i >= nfixed, "fixed point %u (%d, %d) was dropped", i, xy[2 * i],
+                          xy[2 * i + 1]);
+    ck_assert_msg(o == n - k, "output is not the input without %u points (matched %u of %u)", k,
+                  o, n - k);
+}
+
+START_TEST(decimation_keeps_the_points_where_the_surface_bends)
+{
+    const erd_allocator *a = NULL;
+    erd_allocator al;
+    erd_image *img = bump_image(1);
+    int32_t xy[2 * 69], out[2 * 69], out2[2 * 69];
+    uint32_t n = bump_points(xy), i, found = 0;
+    erd_mesh *m;
+    ck_assert_uint_eq(n, 69);
+    ck_assert_status(erdp_allocator_resolve(a, &al), ERD_OK);
+    m = fitted_mesh(img, xy, n, 0, NULL);
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 20, &al, out), ERD_OK);
+    check_subsequence(xy, n, out, 20, 4);
+    for (i = 0; i < n - 20; i++)
+        found += out[2 * i] == DEC_BUMP_X && out[2 * i + 1] == DEC_BUMP_Y;
+    ck_assert_msg(found == 1, "the point on the bump was dropped");
+    /* deterministic */
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 20, &al, out2), ERD_OK);
+    ck_assert_mem_eq(out, out2, (size_t)(n - 20) * 2 * sizeof *out);
+    /* k = 0 copies; too many or a foreign mesh are refused */
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 0, &al, out2), ERD_OK);
+    ck_assert_mem_eq(xy, out2, (size_t)n * 2 * sizeof *out);
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, n - 3, &al, out2), ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_decimate_points(m, xy, n - 1, 4, 1, &al, out2), ERD_E_INVALID_ARG);
+    xy[2 * 10] += 1; /* vertex 10 no longer matches */
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 1, &al, out2), ERD_E_INVALID_ARG);
+    erd_mesh_destroy(m);
+    erd_image_destroy(img);
+}
+END_TEST
+
+/* A free vertex whose star has a constrained edge is never dropped while a
+ * vertex without one remains; all of them go last, later ones first. */
+START_TEST(decimation_spares_points_next_to_constraints)
+{
+    erd_allocator al;
+    erd_image *img = bump_image(0);
+    int32_t xy[2 * 69], out[2 * 69];
+    /* a constraint from corner 0 to the lattice point (36, 36) */
+    uint32_t n = bump_points(xy), segs[2] = {0, 4 + 4 * 8 + 4}, t, nt, i, nblocked = 0, ndrop;
+    uint8_t blocked[69] = {0}, kept[69] = {0};
+    erd_mesh *m;
+    ck_assert_int_eq(xy[2 * segs[1]], 36);
+    ck_assert_int_eq(xy[2 * segs[1] + 1], 36);
+    ck_assert_status(erdp_allocator_resolve(NULL, &al), ERD_OK);
+    m = fitted_mesh(img, xy, n, 1, segs);
+    nt = erd_mesh_triangle_count(m);
+    for (t = 0; t < nt; t++) {
+        uint32_t v[3];
+        uint8_t cons;
+        ck_assert_status(erd_mesh_triangle(m, t, v, &cons), ERD_OK);
+        if (cons)
+            blocked[v[0]] = blocked[v[1]] = blocked[v[2]] = 1;
+    }
+    for (i = 4; i < n; i++)
+        nblocked += blocked[i];
+    ck_assert_uint_gt(nblocked, 0);
+    ndrop = n - 4 - nblocked; /* exactly the unblocked free points */
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, ndrop, &al, out), ERD_OK);
+    check_subsequence(xy, n, out, ndrop, 4);
+    for (i = 0; i < n - ndrop; i++) {
+        uint32_t j;
+        for (j = 0; j < n; j++)
+            if (xy[2 * j] == out[2 * i] && xy[2 * j + 1] == out[2 * i + 1])
+                kept[j] = 1;
+    }
+    for (i = 4; i < n; i++)
+        ck_assert_msg(kept[i] == blocked[i], "point %u (%d, %d): %s", i, xy[2 * i],
+                      xy[2 * i + 1], blocked[i] ? "next to the constraint, dropped"
+                                                : "kept, but has no constraint");
+    erd_mesh_destroy(m);
+    erd_image_destroy(img);
+}
+END_TEST
+
 /* A guard against regressions, not a tuning target: a few tenths of a dB
  * below what the defaults measured on the committed sample image. */
-#define CAMERA_FLOOR_JOINT_2PCT 27.9 /* measured 28.24 dB */
-#define CAMERA_FLOOR_PAPER_2PCT 26.0 /* measured 26.32 dB */
+#define CAMERA_FLOOR_JOINT_2PCT 28.3 /* measured 28.69 dB */
+#define CAMERA_FLOOR_PAPER_2PCT 26.8 /* measured 27.18 dB */
 START_TEST(report_counts_the_pipeline)
 {
     erd_image *img = synthetic(96, 80, 8);
@@ -522,8 +673,10 @@ START_TEST(rate_distortion_value_step)
     ck_assert_uint_eq(o.ed_grid_block, 16);
     ck_assert(o.ed_refine_weight == 4.0);
     ck_assert_uint_eq(o.ed_refine_radius, 3);
+    ck_assert(o.ed_refine_oversample == 0.0);
     erd_generate_options_init(&o);
     ck_assert_uint_eq(o.value_step, 1);
+    ck_assert(o.ed_refine_oversample == 0.6);
     o.points = 500;
     o.value_step = 0;
     erd_generate_report_init(&r);
@@ -654,6 +807,8 @@ static Suite *generate_suite(void)
     tcase_add_test(tc, refinement_on_exactly_fitted_regions);
     tcase_add_test(tc, rate_distortion_value_step);
     tcase_add_test(tc, grid_points_are_what_the_decoder_dithers);
+    tcase_add_test(tc, decimation_keeps_the_points_where_the_surface_bends);
+    tcase_add_test(tc, decimation_spares_points_next_to_constraints);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -1,0 +1,30 @@
+/*
+ * Decimation of an over-complete point set: error diffusion places more
+ * points than wanted, the mesh of all of them is fitted, and the free points
+ * that matter least are dropped.
+ */
+#ifndef ERDP_DECIMATE_H
+#define ERDP_DECIMATE_H
+
+#include "erd.h"
+#include "util/util.h"
+
+/*
+ * `mesh` is the fitted mesh of the n distinct points xy (vertex i at xy[2i],
+ * xy[2i+1], as erd_mesh_create numbers them); the first nfixed are fixed.
+ * Writes to out (2*(n - k) coordinates, may not alias xy) the points without
+ * the k free points of smallest significance, in their order. Significance
+ * of a free vertex v: the squared error its removal would add if the mesh
+ * there were the least-squares plane through its neighbours' corner values,
+ * (z_v - plane(v))^2 * area(star of v) / 6 (the integral of the squared tent
+ * of height z_v - plane(v) over the star). Only vertices whose star has no
+ * constrained edge are candidates: across a constraint the neighbours' values
+ * describe two sides, not one surface. Ties go to the later point (the
+ * earlier one stays). ERD_E_INVALID_ARG when k exceeds the candidates or the
+ * mesh does not match xy; ERD_E_NOMEM.
+ */
+erd_status erdp_decimate_points(const erd_mesh *mesh, const int32_t *xy, uint32_t n,
+                                uint32_t nfixed, uint32_t k, const erd_allocator *a,
+                                int32_t *out);
+
+#endif
