@@ -65,7 +65,9 @@
  * Joint on the photos at 2 and 3 % peaks at 0.6 (+0.13 and +0.23 dB; 1.0:
  * +0.10 and +0.13), larger values helping only the synthetic images. Two
  * rounds of decimation with a fit between (one more fit) gave +0.01 to
- * +0.03 dB at 0.6; oversampling the first dither as well, +-0.03. */
+ * +0.03 dB at 0.6; oversampling the first dither as well, +-0.03. Without
+ * the integer refinement in the oversampled fit (as now): 28.198 / 29.853 /
+ * 31.706, and lena 2 % is 3-5 ms faster. */
 #define DEF_REFINE_OVERSAMPLE 0.6
 /* value_step 0: s = round(sqrt(RD_STEP_K * MSE)) of the step-1 mesh. Fitted
  * to the rate-distortion fronts of camera, boat, man and two synthetic
@@ -366,9 +368,11 @@ static erd_status oversampled_set(const erd_image *image, const erd_fit_options 
 {
     erd_mesh *m = NULL;
     int32_t *kept = NULL;
+    erd_fit_options f = *fo;
     erd_status st = erd_mesh_create(erd_image_width(image), erd_image_height(image),
                                     erd_image_bits(image), n, *xy, nsegs, segs, NULL, &m, err);
-    if (st == ERD_OK && (st = erd_mesh_fit(m, image, fo)) != ERD_OK)
+    f.refine = 0; /* the significance needs the fitted surface, not its best rounding */
+    if (st == ERD_OK && (st = erd_mesh_fit(m, image, &f)) != ERD_OK)
         erdp_fail(err, st, "oversampled fit: %s", erd_mesh_last_error(m));
     if (st == ERD_OK) {
         kept = erdp_malloc_array(a, n - drop, 2 * sizeof *kept);
