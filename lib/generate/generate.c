@@ -67,7 +67,7 @@
  * rounds of decimation with a fit between (one more fit) gave +0.01 to
  * +0.03 dB at 0.6; oversampling the first dither as well, +-0.03. Without
  * the integer refinement in the oversampled fit (as now): 28.198 / 29.853 /
- * 31.706, and lena 2 % is 3-5 ms faster. */
+ * 31.706. */
 #define DEF_REFINE_OVERSAMPLE 0.6
 /* value_step 0: s = round(sqrt(RD_STEP_K * MSE)) of the step-1 mesh. Fitted
  * to the rate-distortion fronts of camera, boat, man and two synthetic
