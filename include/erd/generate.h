@@ -7,7 +7,10 @@
  * -> a valid planar straight-line graph, at most `edge_budget` * N vertices)
  * -> error diffusion on the MMSODD density for the remaining N - N0 points
  * (pixels that are already vertices are skipped; the count is exact) -> the
- * canonical constrained Delaunay triangulation of all of them -> wedge values
+ * canonical constrained Delaunay triangulation of all of them -> one
+ * error-driven refinement of the error-diffusion points (ed_refine_passes:
+ * a denser dither where the first mesh fits badly, oversampled and decimated
+ * back to N, kept only if its fit is better) -> wedge values
  * by the chosen method on that final mesh. The methods share every step but
  * the last, except ERD_METHOD_ED, which has no constraints at all.
  *
@@ -91,7 +94,8 @@ typedef struct erd_generate_options {
      *  ed_refine_weight times its local squared error (normalised to mean 1,
      *  averaged over a box of radius ed_refine_radius) to the MMSODD density
      *  (normalised to mean 1), dithers the error-diffusion points again with
-     *  the same fixed points, and keeps the new set only if its joint fit has
+     *  the same fixed points (oversampled and decimated, see
+     *  ed_refine_oversample), and keeps the new set only if its joint fit has
      *  a smaller squared error; the first rejected pass ends refinement. The
      *  point set is the same for every method (only the wedge values
      *  differ). */

@@ -1,10 +1,12 @@
 /* libFuzzer harness: the input is a small grey image (first bytes: width,
- * height 1..40, bit depth 1..16, target density, grid cell size; then the
- * samples, repeated to fill the image). The generator's codec defaults, with grid cells of 4 to 16
- * pixels, make a mesh; it must have exactly the asked number of vertices and
- * come back from encode + decode with the same vertices and the same raster.
- * This fuzzes the generator on arbitrary images and the grid points of the
- * codec (format mode 1) from both sides. A mismatch aborts. */
+ * height 1..40, bit depth 1..16, target density, settings; then the
+ * samples, repeated to fill the image). The generator makes a mesh with the
+ * codec defaults and grid cells of 4, 8 or 16 pixels, or with the per-vertex
+ * defaults (oversampling and decimation, an occupancy map in the file); it
+ * must have exactly the asked number of vertices and come back from encode +
+ * decode with the same vertices and the same raster. This fuzzes the
+ * generator on arbitrary images and the grid points of the codec (format
+ * mode 1) from both sides. A mismatch aborts. */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -41,12 +43,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         uint32_t v = size > 5 ? data[5 + i % (size - 5)] : 0;
         px[i] = (uint16_t)((v * 257u) & maxv);
     }
-    erd_generate_options_init_codec(&o);
+    if (data[4] % 4 == 3) {
+        erd_generate_options_init(&o);
+    } else {
+        erd_generate_options_init_codec(&o);
+        o.ed_grid_block = 4u << (data[4] % 4); /* 4, 8, 16 */
+    }
     o.density = (double)(data[3] % 50 + 1) / 100.0; /* 1..50 % */
-    o.ed_grid_block = 4u << (data[4] % 3);          /* 4, 8, 16 */
     if (erd_generate(img, &o, &m, NULL) != ERD_OK) {
         erd_image_destroy(img);
         return 0; /* e.g. fewer pixels than corners need: a clean refusal */
+    }
+    {
+        uint32_t corners = npix == 1 ? 1 : (w == 1 || h == 1) ? 2 : 4;
+        uint32_t want = (uint32_t)(o.density * npix + 0.5);
+        check(erd_mesh_vertex_count(m) == (want < corners ? corners : want));
     }
     check(erd_buffer_init(&b, NULL) == ERD_OK);
     check(erd_encode(m, NULL, &b, NULL) == ERD_OK);
