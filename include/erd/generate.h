@@ -117,7 +117,7 @@ typedef struct erd_generate_options {
      *  grid instead of an occupancy map (fewer bytes, a slightly worse point
      *  set). The mesh remembers the grid (see erd_encode). */
     uint32_t ed_grid_block;
-    /** Oversampling of the refinement pass, in [0, 4]; default 0.6 (0: off;
+    /** Oversampling of the refinement pass, in [0, 4]; default 1 (0: off;
      *  erd_generate_options_init_codec() sets 0). Each refinement pass
      *  dithers (1 + ed_refine_oversample) times as many error-diffusion
      *  points as it keeps, fits their mesh by joint least squares, and drops

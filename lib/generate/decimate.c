@@ -109,7 +109,8 @@ erd_status erdp_decimate_points(const erd_mesh *mesh, const int32_t *xy, uint32_
         for (c = 0; c < 3; c++) {
             star_sums *s = &st[v[c]];
             uint32_t j;
-            s->blocked |= cons != 0;
+            /* edges c -> c+1 (bit c) and c+2 -> c (bit c+2) touch corner c */
+            s->blocked |= (cons >> c & 1u) | (cons >> ((c + 2) % 3) & 1u);
             s->area += area;
             s->z = (double)val[wd[c]];
             /* each neighbour appears in two faces of an interior star: equal

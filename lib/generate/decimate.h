@@ -17,10 +17,12 @@
  * of a free vertex v: the squared error its removal would add if the mesh
  * there were the least-squares plane through its neighbours' corner values,
  * (z_v - plane(v))^2 * area(star of v) / 6 (the integral of the squared tent
- * of height z_v - plane(v) over the star). Only vertices whose star has no
- * constrained edge are candidates: across a constraint the neighbours' values
- * describe two sides, not one surface. Ties go to the later point (the
- * earlier one stays). ERD_E_INVALID_ARG when k exceeds the candidates or the
+ * of height z_v - plane(v) over the star). A vertex on a constraint (a
+ * constrained edge ends at it: it has two wedges, and its neighbours' values
+ * describe two sides, not one surface) or with fewer than three neighbours
+ * counts as infinitely significant. A constrained edge across the star does
+ * not matter: every face of the star lies on the vertex's side of it. Ties
+ * drop the later point first. ERD_E_INVALID_ARG when k > n - nfixed or the
  * mesh does not match xy; ERD_E_NOMEM.
  */
 erd_status erdp_decimate_points(const erd_mesh *mesh, const int32_t *xy, uint32_t n,

@@ -59,16 +59,18 @@
 #define DEF_REFINE_RADIUS 6u
 /* Oversampling with decimation (decimate.h) in the refinement pass, same
  * images and measure (mean dB of erded / paper / joint over all 8 images):
- * off 27.733 / 29.331 / 31.236; ed_refine_oversample 0.3 / 0.45 / 0.6 /
- * 0.8 / 1.0: 28.001 / 29.628 / 31.530; 28.164 / 29.778 / 31.627; 28.191 /
- * 29.841 / 31.701; 28.228 / 29.870 / 31.725; 28.272 / 29.902 / 31.748.
- * Joint on the photos at 2 and 3 % peaks at 0.6 (+0.13 and +0.23 dB; 1.0:
- * +0.10 and +0.13), larger values helping only the synthetic images. Two
- * rounds of decimation with a fit between (one more fit) gave +0.01 to
- * +0.03 dB at 0.6; oversampling the first dither as well, +-0.03. Without
- * the integer refinement in the oversampled fit (as now): 28.198 / 29.853 /
- * 31.706. */
-#define DEF_REFINE_OVERSAMPLE 0.6
+ * off 27.733 / 29.331 / 31.236. ed_refine_oversample 0.45 / 0.6 / 0.8 /
+ * 1.0 / 1.4 / 2.0: 28.186 / 29.844 / 31.648; 28.245 / 29.962 / 31.751;
+ * 28.333 / 30.067 / 31.820; 28.363 / 30.076 / 31.875; 28.323 / 30.041 /
+ * 31.858; 28.122 / 29.792 / 31.797. Joint on the photos at 2 and 3 % gains
+ * +0.33 and +0.45 dB at 1.0 and keeps gaining up to 2.0 (+0.44, +0.59),
+ * where the synthetic images and the other methods lose. Measured before
+ * (with points next to a constraint never dropped, not only those on it):
+ * 0.6 gave 28.198 / 29.853 / 31.706, larger values lost on the photos; two
+ * rounds of decimation with a fit between (one more fit) +0.01 to +0.03 dB
+ * at 0.6; oversampling the first dither as well, +-0.03; without the
+ * integer refinement in the oversampled fit (as now) +0.005. */
+#define DEF_REFINE_OVERSAMPLE 1.0
 /* value_step 0: s = round(sqrt(RD_STEP_K * MSE)) of the step-1 mesh. Fitted
  * to the rate-distortion fronts of camera, boat, man and two synthetic
  * images over densities 1-5 % and steps 1-24 (erd-encode, the best PSNR

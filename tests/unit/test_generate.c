@@ -484,16 +484,19 @@ START_TEST(decimation_keeps_the_points_where_the_surface_bends)
 }
 END_TEST
 
-/* A free vertex whose star has a constrained edge is never dropped while a
- * vertex without one remains; all of them go last, later ones first. */
-START_TEST(decimation_spares_points_next_to_constraints)
+/* A free point on a constraint (it splits a segment, so it has two wedges)
+ * is never dropped while a point off the constraints remains; a point that
+ * only sees a constrained edge across its star is an ordinary candidate. */
+START_TEST(decimation_spares_points_on_constraints)
 {
     erd_allocator al;
     erd_image *img = bump_image(0);
     int32_t xy[2 * 69], out[2 * 69];
-    /* a constraint from corner 0 to the lattice point (36, 36) */
-    uint32_t n = bump_points(xy), segs[2] = {0, 4 + 4 * 8 + 4}, t, nt, i, nblocked = 0, ndrop;
-    uint8_t blocked[69] = {0}, kept[69] = {0};
+    /* a constraint from corner 0 to the lattice point (36, 36), through the
+     * lattice points (4, 4) .. (28, 28) */
+    uint32_t n = bump_points(xy), segs[2] = {0, 4 + 4 * 8 + 4}, t, nt, i, non = 0, nnear = 0;
+    uint32_t ndrop;
+    uint8_t on[69] = {0}, near[69] = {0}, kept[69] = {0};
     erd_mesh *m;
     ck_assert_int_eq(xy[2 * segs[1]], 36);
     ck_assert_int_eq(xy[2 * segs[1] + 1], 36);
@@ -501,16 +504,24 @@ START_TEST(decimation_spares_points_next_to_constraints)
     m = fitted_mesh(img, xy, n, 1, segs);
     nt = erd_mesh_triangle_count(m);
     for (t = 0; t < nt; t++) {
-        uint32_t v[3];
+        uint32_t v[3], c;
         uint8_t cons;
         ck_assert_status(erd_mesh_triangle(m, t, v, &cons), ERD_OK);
-        if (cons)
-            blocked[v[0]] = blocked[v[1]] = blocked[v[2]] = 1;
+        for (c = 0; c < 3; c++) {
+            /* edge c: v[c] -> v[c+1] */
+            if (cons >> c & 1u)
+                on[v[c]] = on[v[(c + 1) % 3]] = 1;
+            if (cons)
+                near[v[c]] = 1;
+        }
     }
-    for (i = 4; i < n; i++)
-        nblocked += blocked[i];
-    ck_assert_uint_gt(nblocked, 0);
-    ndrop = n - 4 - nblocked; /* exactly the unblocked free points */
+    for (i = 4; i < n; i++) {
+        non += on[i];
+        nnear += near[i] && !on[i];
+    }
+    ck_assert_uint_eq(non, 5); /* (4, 4) .. (28, 28) and the end (36, 36) */
+    ck_assert_uint_gt(nnear, 0);
+    ndrop = n - 4 - non; /* every free point off the constraint */
     ck_assert_status(erdp_decimate_points(m, xy, n, 4, ndrop, &al, out), ERD_OK);
     check_subsequence(xy, n, out, ndrop, 4);
     for (i = 0; i < n - ndrop; i++) {
@@ -520,9 +531,8 @@ START_TEST(decimation_spares_points_next_to_constraints)
                 kept[j] = 1;
     }
     for (i = 4; i < n; i++)
-        ck_assert_msg(kept[i] == blocked[i], "point %u (%d, %d): %s", i, xy[2 * i],
-                      xy[2 * i + 1], blocked[i] ? "next to the constraint, dropped"
-                                                : "kept, but has no constraint");
+        ck_assert_msg(kept[i] == on[i], "point %u (%d, %d): %s", i, xy[2 * i], xy[2 * i + 1],
+                      on[i] ? "on the constraint, dropped" : "off the constraint, kept");
     erd_mesh_destroy(m);
     erd_image_destroy(img);
 }
@@ -530,8 +540,8 @@ END_TEST
 
 /* A guard against regressions, not a tuning target: a few tenths of a dB
  * below what the defaults measured on the committed sample image. */
-#define CAMERA_FLOOR_JOINT_2PCT 28.3 /* measured 28.69 dB */
-#define CAMERA_FLOOR_PAPER_2PCT 26.8 /* measured 27.18 dB */
+#define CAMERA_FLOOR_JOINT_2PCT 28.5 /* measured 28.88 dB */
+#define CAMERA_FLOOR_PAPER_2PCT 27.0 /* measured 27.42 dB */
 START_TEST(report_counts_the_pipeline)
 {
     erd_image *img = synthetic(96, 80, 8);
@@ -676,7 +686,7 @@ START_TEST(rate_distortion_value_step)
     ck_assert(o.ed_refine_oversample == 0.0);
     erd_generate_options_init(&o);
     ck_assert_uint_eq(o.value_step, 1);
-    ck_assert(o.ed_refine_oversample == 0.6);
+    ck_assert(o.ed_refine_oversample == 1.0);
     o.points = 500;
     o.value_step = 0;
     erd_generate_report_init(&r);
@@ -808,7 +818,7 @@ static Suite *generate_suite(void)
     tcase_add_test(tc, rate_distortion_value_step);
     tcase_add_test(tc, grid_points_are_what_the_decoder_dithers);
     tcase_add_test(tc, decimation_keeps_the_points_where_the_surface_bends);
-    tcase_add_test(tc, decimation_spares_points_next_to_constraints);
+    tcase_add_test(tc, decimation_spares_points_on_constraints);
     suite_add_tcase(s, tc);
     return s;
 }
