@@ -14,6 +14,16 @@
 
 #include "generate/decimate.h"
 
+/* At most this many neighbours of a point may go in the same batch as it.
+ * A point's significance assumes its neighbours stay; without a bound, the
+ * runs of nearly coplanar points error diffusion lays along the image border
+ * went all at once on bull (1 %: 41.0 -> 37.5 dB), which no tuning image
+ * showed. Tuning images (generate.c), mean dB of erded / paper / joint at
+ * ed_refine_oversample 1: bound 1 / 2 / 4 / none: 28.256 / 29.914 / 31.595;
+ * 28.268 / 29.949 / 31.648; 28.322 / 30.062 / 31.815; 28.363 / 30.076 /
+ * 31.875; strict independence (0): 28.225 / 29.874 / 31.536. */
+#define DECIMATE_NEIGHBOURS 4u
+
 /* Per vertex: the sums of the least-squares plane through its neighbours'
  * corner values, in coordinates relative to the vertex, the star area and
  * the vertex's own value. */
@@ -61,17 +71,19 @@ static double significance(const star_sums *s)
 
 erd_status erdp_decimate_points(const erd_mesh *mesh, const int32_t *xy, uint32_t n,
                                 uint32_t nfixed, uint32_t k, const erd_allocator *a,
-                                int32_t *out)
+                                int32_t *out, uint32_t *removed)
 {
     const uint16_t *val = erd_mesh_wedge_values(mesh);
-    uint32_t nt = erd_mesh_triangle_count(mesh), t, i, nfree, o;
+    uint32_t nt = erd_mesh_triangle_count(mesh), t, i, nfree, o, done_k = 0, skipped = 0;
     star_sums *st = NULL;
     ranked *rk = NULL;
-    uint8_t *drop = NULL;
+    uint8_t *mark = NULL; /* 1: dropped, 2: a neighbour of a dropped point */
+    uint32_t *nb_start = NULL, *nb = NULL;
     erd_status status = ERD_OK;
     if (mesh == NULL || xy == NULL || out == NULL || a == NULL || val == NULL ||
-        nfixed > n || k > n - nfixed || erd_mesh_vertex_count(mesh) != n)
+        removed == NULL || nfixed > n || k > n - nfixed || erd_mesh_vertex_count(mesh) != n)
         return ERD_E_INVALID_ARG;
+    *removed = 0;
     if (k == 0) {
         memcpy(out, xy, (size_t)n * 2 * sizeof *out);
         return ERD_OK;
@@ -81,11 +93,15 @@ erd_status erdp_decimate_points(const erd_mesh *mesh, const int32_t *xy, uint32_
         if (erd_mesh_vertex(mesh, i, &x, &y) != ERD_OK || x != xy[2 * i] || y != xy[2 * i + 1])
             return ERD_E_INVALID_ARG;
     }
+    if ((size_t)nt * 6 > UINT32_MAX)
+        return ERD_E_LIMIT;
     nfree = n - nfixed;
     st = erdp_calloc(a, n, sizeof *st);
     rk = erdp_malloc_array(a, nfree, sizeof *rk);
-    drop = erdp_calloc(a, n, 1);
-    if (st == NULL || rk == NULL || drop == NULL) {
+    mark = erdp_calloc(a, n, 1);
+    nb_start = erdp_calloc(a, (size_t)n + 1, sizeof *nb_start);
+    nb = erdp_malloc_array(a, (size_t)nt * 6 + 1, sizeof *nb);
+    if (st == NULL || rk == NULL || mark == NULL || nb_start == NULL || nb == NULL) {
         status = ERD_E_NOMEM;
         goto done;
     }
@@ -109,6 +125,7 @@ erd_status erdp_decimate_points(const erd_mesh *mesh, const int32_t *xy, uint32_
         for (c = 0; c < 3; c++) {
             star_sums *s = &st[v[c]];
             uint32_t j;
+            nb_start[v[c] + 1] += 2;
             /* edges c -> c+1 (bit c) and c+2 -> c (bit c+2) touch corner c */
             s->blocked |= (cons >> c & 1u) | (cons >> ((c + 2) % 3) & 1u);
             s->area += area;
@@ -132,22 +149,58 @@ erd_status erdp_decimate_points(const erd_mesh *mesh, const int32_t *xy, uint32_
             }
         }
     }
+    /* neighbour lists (a neighbour is listed once per face it shares):
+     * nb_start[v + 1] counted 2 per corner above; prefix sums give the
+     * starts, and filling moves each start to the end of its list, so a
+     * shift by one entry restores them */
+    for (i = 0; i < n; i++)
+        nb_start[i + 1] += nb_start[i];
+    for (t = 0; t < nt; t++) {
+        uint32_t v[3], c;
+        (void)erd_mesh_triangle(mesh, t, v, NULL);
+        for (c = 0; c < 3; c++) {
+            nb[nb_start[v[c]]++] = v[(c + 1) % 3];
+            nb[nb_start[v[c]]++] = v[(c + 2) % 3];
+        }
+    }
+    memmove(nb_start + 1, nb_start, (size_t)n * sizeof *nb_start);
+    nb_start[0] = 0;
     for (i = 0; i < nfree; i++) {
         rk[i].idx = nfixed + i;
         rk[i].sig = significance(&st[nfixed + i]);
     }
     qsort(rk, nfree, sizeof *rk, rank_cmp);
-    for (i = 0; i < k; i++)
-        drop[rk[i].idx] = 1;
+    /* least significant first; a point is dropped only while at most
+     * DECIMATE_NEIGHBOURS of its neighbours have been dropped in this batch
+     * (mark: 1 dropped, else 0 or 1 + the count of dropped neighbours) */
+    for (i = 0; i < nfree && done_k < k; i++) {
+        uint32_t v = rk[i].idx, j;
+        if (mark[v] == 1 || mark[v] > DECIMATE_NEIGHBOURS + 1) {
+            skipped += rk[i].sig != HUGE_VAL;
+            continue;
+        }
+        if (rk[i].sig == HUGE_VAL && skipped > 0)
+            break; /* the skipped ones come first, in a later call */
+        mark[v] = 1;
+        done_k++;
+        for (j = nb_start[v]; j < nb_start[v + 1]; j++) {
+            uint8_t *q = &mark[nb[j]];
+            if (*q != 1 && *q <= DECIMATE_NEIGHBOURS + 1)
+                *q = *q == 0 ? 2 : (uint8_t)(*q + 1);
+        }
+    }
     for (i = 0, o = 0; i < n; i++)
-        if (!drop[i]) {
+        if (mark[i] != 1) {
             out[2 * o] = xy[2 * i];
             out[2 * o + 1] = xy[2 * i + 1];
             o++;
         }
+    *removed = done_k;
 done:
     erdp_free(a, st);
     erdp_free(a, rk);
-    erdp_free(a, drop);
+    erdp_free(a, mark);
+    erdp_free(a, nb_start);
+    erdp_free(a, nb);
     return status;
 }

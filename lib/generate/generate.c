@@ -87,6 +87,10 @@
 #define MAX_REFINE_PASSES 8u
 #define MAX_REFINE_RADIUS 64u
 #define MAX_OVERSAMPLE 4.0
+/* Rounds of independent decimation batches; each removes at least a
+ * fraction of the rest (a greedy independent set of a planar graph of
+ * degree d holds at least 1/(d+1) of its vertices), so they end. */
+#define MAX_DECIMATE_ROUNDS 64u
 
 void erd_generate_options_init(erd_generate_options *o)
 {
@@ -361,32 +365,46 @@ static erd_status fit_se(erd_mesh *mesh, const erd_image *image, const erd_fit_o
 }
 
 /* *xy holds the n distinct points of an over-complete set, the first nfixed
- * fixed: fit their mesh and replace *xy by the n - drop points that
- * erdp_decimate_points keeps (on failure *xy is freed and NULL). */
+ * fixed: replace it by the n - drop points that rounds of
+ * erdp_decimate_points keep, each round on the fitted mesh of the points the
+ * round before kept (on failure *xy is freed and NULL). */
 static erd_status oversampled_set(const erd_image *image, const erd_fit_options *fo,
                                   uint32_t n, uint32_t nfixed, uint32_t drop, uint32_t nsegs,
                                   const uint32_t *segs, const erd_allocator *a, int32_t **xy,
                                   erd_error *err)
 {
-    erd_mesh *m = NULL;
-    int32_t *kept = NULL;
     erd_fit_options f = *fo;
-    erd_status st = erd_mesh_create(erd_image_width(image), erd_image_height(image),
-                                    erd_image_bits(image), n, *xy, nsegs, segs, NULL, &m, err);
+    int32_t *kept = erdp_malloc_array(a, n, 2 * sizeof *kept);
+    erd_status st = kept == NULL ? ERD_E_NOMEM : ERD_OK;
+    uint32_t round;
     f.refine = 0; /* the significance needs the fitted surface, not its best rounding */
-    if (st == ERD_OK && (st = erd_mesh_fit(m, image, &f)) != ERD_OK)
-        erdp_fail(err, st, "oversampled fit: %s", erd_mesh_last_error(m));
-    if (st == ERD_OK) {
-        kept = erdp_malloc_array(a, n - drop, 2 * sizeof *kept);
-        st = kept == NULL ? ERD_E_NOMEM : erdp_decimate_points(m, *xy, n, nfixed, drop, a, kept);
-        if (st != ERD_OK)
+    for (round = 0; st == ERD_OK && drop > 0 && round < MAX_DECIMATE_ROUNDS; round++) {
+        erd_mesh *m = NULL;
+        uint32_t removed = 0;
+        int32_t *swap;
+        st = erd_mesh_create(erd_image_width(image), erd_image_height(image),
+                             erd_image_bits(image), n, *xy, nsegs, segs, NULL, &m, err);
+        if (st == ERD_OK && (st = erd_mesh_fit(m, image, &f)) != ERD_OK)
+            erdp_fail(err, st, "oversampled fit: %s", erd_mesh_last_error(m));
+        if (st == ERD_OK &&
+            (st = erdp_decimate_points(m, *xy, n, nfixed, drop, a, kept, &removed)) != ERD_OK)
             erdp_fail(err, st, "decimation failed");
+        erd_mesh_destroy(m);
+        if (st == ERD_OK && removed == 0)
+            st = erdp_fail(err, ERD_E_INTERNAL, "decimation made no progress");
+        swap = *xy;
+        *xy = kept;
+        kept = swap;
+        n -= removed;
+        drop -= removed;
     }
-    erd_mesh_destroy(m);
-    erdp_free(a, *xy);
-    *xy = st == ERD_OK ? kept : NULL;
-    if (st != ERD_OK)
-        erdp_free(a, kept);
+    if (st == ERD_OK && drop > 0)
+        st = erdp_fail(err, ERD_E_INTERNAL, "decimation left %u points", drop);
+    erdp_free(a, kept);
+    if (st != ERD_OK) {
+        erdp_free(a, *xy);
+        *xy = NULL;
+    }
     return st;
 }
 

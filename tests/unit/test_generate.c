@@ -453,34 +453,77 @@ static void check_subsequence(const int32_t *xy, uint32_t n, const int32_t *out,
                   o, n - k);
 }
 
+/* Rounds of erdp_decimate_points, each on the fitted mesh of what the round
+ * before kept, until k points are gone (as the generator does); returns the
+ * rounds. out must hold 2*n coordinates. */
+static uint32_t decimate_rounds(const erd_image *img, const int32_t *xy, uint32_t n,
+                                uint32_t nfixed, uint32_t k, uint32_t nsegs,
+                                const uint32_t *segs, int32_t *out)
+{
+    erd_allocator al;
+    int32_t *cur = malloc((size_t)n * 2 * sizeof *cur);
+    uint32_t rounds = 0;
+    ck_assert_ptr_nonnull(cur);
+    ck_assert_status(erdp_allocator_resolve(NULL, &al), ERD_OK);
+    memcpy(cur, xy, (size_t)n * 2 * sizeof *cur);
+    while (k > 0) {
+        erd_mesh *m = fitted_mesh(img, cur, n, nsegs, segs);
+        uint32_t removed = 0;
+        ck_assert_status(erdp_decimate_points(m, cur, n, nfixed, k, &al, out, &removed), ERD_OK);
+        ck_assert_msg(removed > 0 && removed <= k, "round %u removed %u of %u", rounds, removed,
+                      k);
+        erd_mesh_destroy(m);
+        n -= removed;
+        k -= removed;
+        memcpy(cur, out, (size_t)n * 2 * sizeof *cur);
+        rounds++;
+        ck_assert_uint_lt(rounds, 64);
+    }
+    free(cur);
+    return rounds;
+}
+
 START_TEST(decimation_keeps_the_points_where_the_surface_bends)
 {
-    const erd_allocator *a = NULL;
     erd_allocator al;
-    erd_image *img = bump_image(1);
+    erd_image *img = bump_image(1), *flat = bump_image(0);
     int32_t xy[2 * 69], out[2 * 69], out2[2 * 69];
-    uint32_t n = bump_points(xy), i, found = 0;
+    uint32_t n = bump_points(xy), i, found = 0, removed = 0;
     erd_mesh *m;
     ck_assert_uint_eq(n, 69);
-    ck_assert_status(erdp_allocator_resolve(a, &al), ERD_OK);
-    m = fitted_mesh(img, xy, n, 0, NULL);
-    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 20, &al, out), ERD_OK);
+    ck_assert_status(erdp_allocator_resolve(NULL, &al), ERD_OK);
+    decimate_rounds(img, xy, n, 4, 20, 0, NULL, out);
     check_subsequence(xy, n, out, 20, 4);
     for (i = 0; i < n - 20; i++)
         found += out[2 * i] == DEC_BUMP_X && out[2 * i + 1] == DEC_BUMP_Y;
     ck_assert_msg(found == 1, "the point on the bump was dropped");
     /* deterministic */
-    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 20, &al, out2), ERD_OK);
+    decimate_rounds(img, xy, n, 4, 20, 0, NULL, out2);
     ck_assert_mem_eq(out, out2, (size_t)(n - 20) * 2 * sizeof *out);
+    /* one call never drops a whole neighbourhood: on a plane every point is
+     * insignificant, yet asking for all of them leaves some for later */
+    m = fitted_mesh(flat, xy, n, 0, NULL);
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, n - 4, &al, out2, &removed), ERD_OK);
+    ck_assert_msg(removed > 0 && removed < n - 4, "one call removed %u of %u", removed, n - 4);
+    erd_mesh_destroy(m);
+    ck_assert_uint_gt(decimate_rounds(flat, xy, n, 4, n - 4, 0, NULL, out2), 1);
+    ck_assert_mem_eq(out2, xy, 4 * 2 * sizeof *out2); /* the corners stay */
     /* k = 0 copies; too many or a foreign mesh are refused */
-    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 0, &al, out2), ERD_OK);
+    m = fitted_mesh(img, xy, n, 0, NULL);
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 0, &al, out2, &removed), ERD_OK);
+    ck_assert_uint_eq(removed, 0);
     ck_assert_mem_eq(xy, out2, (size_t)n * 2 * sizeof *out);
-    ck_assert_status(erdp_decimate_points(m, xy, n, 4, n - 3, &al, out2), ERD_E_INVALID_ARG);
-    ck_assert_status(erdp_decimate_points(m, xy, n - 1, 4, 1, &al, out2), ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, n - 3, &al, out2, &removed),
+                     ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_decimate_points(m, xy, n - 1, 4, 1, &al, out2, &removed),
+                     ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 1, &al, out2, NULL), ERD_E_INVALID_ARG);
     xy[2 * 10] += 1; /* vertex 10 no longer matches */
-    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 1, &al, out2), ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_decimate_points(m, xy, n, 4, 1, &al, out2, &removed),
+                     ERD_E_INVALID_ARG);
     erd_mesh_destroy(m);
     erd_image_destroy(img);
+    erd_image_destroy(flat);
 }
 END_TEST
 
@@ -492,14 +535,15 @@ START_TEST(decimation_spares_points_on_constraints)
     erd_allocator al;
     erd_image *img = bump_image(0);
     int32_t xy[2 * 69], out[2 * 69];
-    /* a constraint from corner 0 to the lattice point (36, 36), through the
-     * lattice points (4, 4) .. (28, 28) */
-    uint32_t n = bump_points(xy), segs[2] = {0, 4 + 4 * 8 + 4}, t, nt, i, non = 0, nnear = 0;
+    /* a constraint along the diagonal, from corner 0 to corner 2, through
+     * the lattice points (4, 4) .. (60, 60) (the segments index fixed points,
+     * which keep their numbers, as in the generator) */
+    uint32_t n = bump_points(xy), segs[2] = {0, 2}, t, nt, i, non = 0, nnear = 0;
     uint32_t ndrop;
     uint8_t on[69] = {0}, near[69] = {0}, kept[69] = {0};
     erd_mesh *m;
-    ck_assert_int_eq(xy[2 * segs[1]], 36);
-    ck_assert_int_eq(xy[2 * segs[1] + 1], 36);
+    ck_assert_int_eq(xy[2 * segs[1]], 63);
+    ck_assert_int_eq(xy[2 * segs[1] + 1], 63);
     ck_assert_status(erdp_allocator_resolve(NULL, &al), ERD_OK);
     m = fitted_mesh(img, xy, n, 1, segs);
     nt = erd_mesh_triangle_count(m);
@@ -519,10 +563,10 @@ START_TEST(decimation_spares_points_on_constraints)
         non += on[i];
         nnear += near[i] && !on[i];
     }
-    ck_assert_uint_eq(non, 5); /* (4, 4) .. (28, 28) and the end (36, 36) */
+    ck_assert_uint_eq(non, 8); /* (4, 4) .. (60, 60) */
     ck_assert_uint_gt(nnear, 0);
     ndrop = n - 4 - non; /* every free point off the constraint */
-    ck_assert_status(erdp_decimate_points(m, xy, n, 4, ndrop, &al, out), ERD_OK);
+    decimate_rounds(img, xy, n, 4, ndrop, 1, segs, out);
     check_subsequence(xy, n, out, ndrop, 4);
     for (i = 0; i < n - ndrop; i++) {
         uint32_t j;
