@@ -59,17 +59,15 @@
 #define DEF_REFINE_RADIUS 6u
 /* Oversampling with decimation (decimate.h) in the refinement pass, same
  * images and measure (mean dB of erded / paper / joint over all 8 images):
- * off 27.733 / 29.331 / 31.236. ed_refine_oversample 0.45 / 0.6 / 0.8 /
- * 1.0 / 1.4 / 2.0: 28.186 / 29.844 / 31.648; 28.245 / 29.962 / 31.751;
- * 28.333 / 30.067 / 31.820; 28.363 / 30.076 / 31.875; 28.323 / 30.041 /
- * 31.858; 28.122 / 29.792 / 31.797. Joint on the photos at 2 and 3 % gains
- * +0.33 and +0.45 dB at 1.0 and keeps gaining up to 2.0 (+0.44, +0.59),
- * where the synthetic images and the other methods lose. Measured before
- * (with points next to a constraint never dropped, not only those on it):
- * 0.6 gave 28.198 / 29.853 / 31.706, larger values lost on the photos; two
- * rounds of decimation with a fit between (one more fit) +0.01 to +0.03 dB
- * at 0.6; oversampling the first dither as well, +-0.03; without the
- * integer refinement in the oversampled fit (as now) +0.005. */
+ * off 27.733 / 29.331 / 31.236; ed_refine_oversample 0.6 / 1.0 / 1.4:
+ * 28.226 / 29.943 / 31.731; 28.322 / 30.062 / 31.815; 28.327 / 30.011 /
+ * 31.748. At 1.0 joint gains +0.32 and +0.43 dB on the photos at 2 and 3 %.
+ * Earlier variants, same measure: unbounded batches (decimate.c) peaked at
+ * 1.0 too (28.363 / 30.076 / 31.875) and photos kept gaining up to 2.0,
+ * where the synthetic images and the other methods lost; sparing every point
+ * next to a constraint, not only those on one, peaked at 0.6 (28.198 /
+ * 29.853 / 31.706); oversampling the first dither as well, +-0.03; the
+ * integer refinement in the oversampled fit (now off), -0.005. */
 #define DEF_REFINE_OVERSAMPLE 1.0
 /* value_step 0: s = round(sqrt(RD_STEP_K * MSE)) of the step-1 mesh. Fitted
  * to the rate-distortion fronts of camera, boat, man and two synthetic
