@@ -55,7 +55,7 @@ erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
                                   erdp_wedge_graph **out)
 {
     erdp_wedge_graph *g;
-    uint32_t n = mesh->nwedges, nf = mesh->nfaces, f, k, *cnt = NULL, *tmp = NULL;
+    uint32_t n = mesh->nwedges, nf = mesh->nfaces, f, k, *cnt = NULL, *tmp = NULL, *stamp = NULL;
     size_t entries = (size_t)nf * 9, e;
     if (entries / 9 != nf || entries > UINT32_MAX)
         return ERD_E_LIMIT;
@@ -70,8 +70,9 @@ erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
     tmp = erdp_malloc_array(a, entries ? entries : 1, sizeof(uint32_t));
     if (g->row == NULL || g->diag == NULL || g->face_slot == NULL || cnt == NULL || tmp == NULL)
         goto nomem;
-    /* bucket the 9 entries of each face by row (counting sort), then sort
-     * and deduplicate each row */
+    /* bucket the 9 entries of each face by row (counting sort), keep the
+     * first of each column per row (a stamp per column says which row saw
+     * it last), then sort each row's few distinct columns */
     for (f = 0; f < nf; f++)
         for (k = 0; k < 3; k++)
             cnt[mesh->face_w[3 * (size_t)f + k] + 1] += 3;
@@ -85,14 +86,23 @@ erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
                 tmp[cnt[w[i]]++] = w[j];
     }
     /* cnt[k] now ends row k; rebuild starts */
+    stamp = erdp_malloc_array(a, n ? n : 1, sizeof(uint32_t));
+    if (stamp == NULL)
+        goto nomem;
+    for (k = 0; k < n; k++)
+        stamp[k] = UINT32_MAX;
     {
         uint32_t start = 0, total = 0;
         for (k = 0; k < n; k++) {
             uint32_t end = cnt[k], len = end - start, i, m = 0;
-            sort_small(tmp + start, len);
-            for (i = 0; i < len; i++)
-                if (m == 0 || tmp[start + i] != tmp[start + m - 1])
-                    tmp[start + m++] = tmp[start + i];
+            for (i = 0; i < len; i++) {
+                uint32_t c = tmp[start + i];
+                if (stamp[c] != k) {
+                    stamp[c] = k;
+                    tmp[start + m++] = c;
+                }
+            }
+            sort_small(tmp + start, m);
             g->row[k + 1] = g->row[k] + m;
             total += m;
             start = end;
@@ -119,11 +129,13 @@ erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
     }
     erdp_free(a, cnt);
     erdp_free(a, tmp);
+    erdp_free(a, stamp);
     *out = g;
     return ERD_OK;
 nomem:
     erdp_free(a, cnt);
     erdp_free(a, tmp);
+    erdp_free(a, stamp);
     erdp_wedge_graph_free(g, a);
     return ERD_E_NOMEM;
 }
