@@ -59,9 +59,11 @@
 #define DEF_REFINE_RADIUS 6u
 /* Oversampling with decimation (decimate.h) in the refinement pass, same
  * images and measure (mean dB of erded / paper / joint over all 8 images):
- * off 27.733 / 29.331 / 31.236; ed_refine_oversample 0.6 / 1.0 / 1.4:
- * 28.226 / 29.943 / 31.731; 28.322 / 30.062 / 31.815; 28.327 / 30.011 /
- * 31.748. At 1.0 joint gains +0.32 and +0.43 dB on the photos at 2 and 3 %.
+ * off 27.733 / 29.331 / 31.236; ed_refine_oversample 0.6 / 0.8 / 1.0 /
+ * 1.2 / 1.4: 28.226 / 29.943 / 31.731; 28.298 / 30.035 / 31.777; 28.322 /
+ * 30.062 / 31.815; 28.320 / 30.065 / 31.822; 28.327 / 30.011 / 31.748 (1.0
+ * and 1.2 tie; 1.0 is cheaper). At 1.0 joint gains +0.32 and +0.43 dB on
+ * the photos at 2 and 3 %.
  * Earlier variants, same measure: unbounded batches (decimate.c) peaked at
  * 1.0 too (28.363 / 30.076 / 31.875) and photos kept gaining up to 2.0,
  * where the synthetic images and the other methods lost; sparing every point
