@@ -5,8 +5,9 @@
  * where the fitted mesh turns out not to need them (a locally planar
  * surface); dithering some more points than wanted and dropping those the
  * fit shows to be nearly collinear with their neighbours leaves the points
- * where the surface bends. One batch, scored on one fit: cheap, and measured
- * on the tuning images (lib/generate/generate.c).
+ * where the surface bends. Scored on one fit per batch (one batch sufficed
+ * for all 20 Table II cases); measured on the tuning images
+ * (lib/generate/generate.c).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -17,8 +18,8 @@
 /* At most this many neighbours of a point may go in the same batch as it.
  * A point's significance assumes its neighbours stay; without a bound, the
  * runs of nearly coplanar points error diffusion lays along the image border
- * went all at once on bull (1 %: 41.0 -> 37.5 dB), which no tuning image
- * showed. Tuning images (generate.c), mean dB of erded / paper / joint at
+ * went all at once on bull (1 %, ed_refine_oversample 1: 37.49 dB, 40.92 with
+ * this bound), which no tuning image showed. Tuning images (generate.c), mean dB of erded / paper / joint at
  * ed_refine_oversample 1: bound 1 / 2 / 4 / none: 28.256 / 29.914 / 31.595;
  * 28.268 / 29.949 / 31.648; 28.322 / 30.062 / 31.815; 28.363 / 30.076 /
  * 31.875; strict independence (0): 28.225 / 29.874 / 31.536. */
@@ -77,7 +78,7 @@ erd_status erdp_decimate_points(const erd_mesh *mesh, const int32_t *xy, uint32_
     uint32_t nt = erd_mesh_triangle_count(mesh), t, i, nfree, o, done_k = 0, skipped = 0;
     star_sums *st = NULL;
     ranked *rk = NULL;
-    uint8_t *mark = NULL; /* 1: dropped, 2: a neighbour of a dropped point */
+    uint8_t *mark = NULL; /* 1: dropped; else 0, or 1 + its dropped neighbours */
     uint32_t *nb_start = NULL, *nb = NULL;
     erd_status status = ERD_OK;
     if (mesh == NULL || xy == NULL || out == NULL || a == NULL || val == NULL ||

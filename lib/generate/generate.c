@@ -87,9 +87,9 @@
 #define MAX_REFINE_PASSES 8u
 #define MAX_REFINE_RADIUS 64u
 #define MAX_OVERSAMPLE 4.0
-/* Rounds of independent decimation batches; each removes at least a
- * fraction of the rest (a greedy independent set of a planar graph of
- * degree d holds at least 1/(d+1) of its vertices), so they end. */
+/* Rounds of decimation batches: every batch drops at least the point it
+ * ranks first (and in practice far more: every Table II case needed one), so
+ * this bound only turns a runaway into a clean error. */
 #define MAX_DECIMATE_ROUNDS 64u
 
 void erd_generate_options_init(erd_generate_options *o)
