@@ -16,6 +16,15 @@ typedef struct erdp_png_base {
     char msg[160]; /* libpng's error message, when it raised one */
 } erdp_png_base;
 
+/* The largest block libpng may allocate. Nothing it needs for a valid image
+ * comes near: its row buffers hold at most 65535 pixels of 8 bytes, and its
+ * chunk buffers are capped at 8 MiB (png_set_chunk_malloc_max). Yet libpng
+ * 1.6.39 sizes the buffer of an ancillary chunk such as sPLT from the
+ * length the chunk declares, before that cap applies: fuzz_image found a
+ * 41-byte file that made it ask for 1.9 GB. Refused, an ancillary chunk is
+ * skipped; any other refusal makes libpng fail the read, a format error. */
+#define ERDP_PNG_MAX_ALLOC ((png_alloc_size_t)16 << 20)
+
 /* libpng's error callback must not return; it unwinds to the setjmp in the
  * guarded function of the reader or writer. */
 static inline void erdp_png_error_cb(png_structp png, png_const_charp msg)
@@ -34,7 +43,10 @@ static inline void erdp_png_warning_cb(png_structp png, png_const_charp msg)
 static inline png_voidp erdp_png_alloc_cb(png_structp png, png_alloc_size_t n)
 {
     erdp_png_base *b = png_get_mem_ptr(png);
-    void *p = erdp_malloc(b->alloc, n);
+    void *p;
+    if (n > ERDP_PNG_MAX_ALLOC)
+        return NULL;
+    p = erdp_malloc(b->alloc, n);
     if (p == NULL)
         b->nomem = 1;
     return p;

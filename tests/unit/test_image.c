@@ -1163,6 +1163,17 @@ START_TEST(absurd_dimensions_are_refused_before_allocating)
     ck_assert_status(erd_image_read_memory(hdr, n, &o, &img, &err), ERD_E_FORMAT);
     n = png_header_only(hdr, 5, 5, 8, 0); /* valid header, no image data */
     ck_assert_status(erd_image_read_memory(hdr, n, &o, &img, &err), ERD_E_FORMAT);
+    {
+        /* found by fuzz_image: a 2 x 2 palette image whose next chunk, sPLT,
+         * declares 1,929,401,606 bytes in a 41-byte file; libpng sized its
+         * buffer from that (the largest-allocation check below) */
+        static const uint8_t splt[41] = {
+            0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48,
+            0x44, 0x52, 0x00, 0x00, 0x00, 0x02, 0x00, 0x00, 0x00, 0x02, 0x08, 0x03, 0x00, 0x00,
+            0x00, 0x45, 0x68, 0xfd, 0x16, 0x73, 0x00, 0x55, 0x06, 0x73, 0x50, 0x4c, 0x54};
+        ck_assert_status(erd_image_read_memory(splt, sizeof splt, &o, &img, &err),
+                         ERD_E_FORMAT);
+    }
 #endif
 #if ERD_HAVE_TIFF
     n = tiff_header_only(hdr, 100000, 100000);
