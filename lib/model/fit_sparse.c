@@ -37,26 +37,13 @@ static void sort_small(uint32_t *v, uint32_t n)
     }
 }
 
-/* Slot of column c in row r (present by construction). */
-static uint32_t find_slot(const erdp_wedge_graph *g, uint32_t r, uint32_t c)
-{
-    uint32_t lo = g->row[r], hi = g->row[r + 1];
-    while (lo < hi) {
-        uint32_t mid = lo + (hi - lo) / 2;
-        if (g->col[mid] < c)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo;
-}
-
 erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
                                   erdp_wedge_graph **out)
 {
     erdp_wedge_graph *g;
-    uint32_t n = mesh->nwedges, nf = mesh->nfaces, f, k, *cnt = NULL, *tmp = NULL, *stamp = NULL;
-    size_t entries = (size_t)nf * 9, e;
+    uint32_t n = mesh->nwedges, nf = mesh->nfaces, f, k, *cnt = NULL, *tmp = NULL, *stamp = NULL,
+             *pos = NULL, *col;
+    size_t entries = (size_t)nf * 9;
     if (entries / 9 != nf || entries > UINT32_MAX)
         return ERD_E_LIMIT;
     g = erdp_calloc(a, 1, sizeof *g);
@@ -66,13 +53,18 @@ erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
     g->row = erdp_calloc(a, (size_t)n + 1, sizeof(uint32_t));
     g->diag = erdp_malloc_array(a, n ? n : 1, sizeof(uint32_t));
     g->face_slot = erdp_malloc_array(a, entries ? entries : 1, sizeof(uint32_t));
+    g->col = erdp_malloc_array(a, entries ? entries : 1, sizeof(uint32_t));
     cnt = erdp_calloc(a, (size_t)n + 1, sizeof(uint32_t));
     tmp = erdp_malloc_array(a, entries ? entries : 1, sizeof(uint32_t));
-    if (g->row == NULL || g->diag == NULL || g->face_slot == NULL || cnt == NULL || tmp == NULL)
+    stamp = erdp_malloc_array(a, n ? n : 1, sizeof(uint32_t));
+    pos = erdp_malloc_array(a, n ? n : 1, sizeof(uint32_t));
+    if (g->row == NULL || g->diag == NULL || g->face_slot == NULL || g->col == NULL ||
+        cnt == NULL || tmp == NULL || stamp == NULL || pos == NULL)
         goto nomem;
-    /* bucket the 9 entries of each face by row (counting sort), keep the
-     * first of each column per row (a stamp per column says which row saw
-     * it last), then sort each row's few distinct columns */
+    /* bucket the 9 entries e = 9f + 3i + j of each face by their row w[i]
+     * (counting sort); then per row: its distinct columns (a stamp per
+     * column says which row saw it last), sorted, give the slots, and a
+     * column -> slot table gives every entry its slot without a search */
     for (f = 0; f < nf; f++)
         for (k = 0; k < 3; k++)
             cnt[mesh->face_w[3 * (size_t)f + k] + 1] += 3;
@@ -83,59 +75,51 @@ erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
         uint32_t i, j;
         for (i = 0; i < 3; i++)
             for (j = 0; j < 3; j++)
-                tmp[cnt[w[i]]++] = w[j];
+                tmp[cnt[w[i]]++] = 9 * f + 3 * i + j;
     }
-    /* cnt[k] now ends row k; rebuild starts */
-    stamp = erdp_malloc_array(a, n ? n : 1, sizeof(uint32_t));
-    if (stamp == NULL)
-        goto nomem;
+    /* cnt[k] now ends row k */
     for (k = 0; k < n; k++)
         stamp[k] = UINT32_MAX;
     {
         uint32_t start = 0, total = 0;
         for (k = 0; k < n; k++) {
-            uint32_t end = cnt[k], len = end - start, i, m = 0;
-            for (i = 0; i < len; i++) {
-                uint32_t c = tmp[start + i];
+            uint32_t end = cnt[k], i, m = 0, *row = g->col + total;
+            for (i = start; i < end; i++) {
+                uint32_t e = tmp[i], c = mesh->face_w[3 * (size_t)(e / 9) + e % 3];
                 if (stamp[c] != k) {
                     stamp[c] = k;
-                    tmp[start + m++] = c;
+                    row[m++] = c;
                 }
             }
-            sort_small(tmp + start, m);
-            g->row[k + 1] = g->row[k] + m;
+            sort_small(row, m);
+            for (i = 0; i < m; i++)
+                pos[row[i]] = total + i;
+            for (i = start; i < end; i++) {
+                uint32_t e = tmp[i];
+                g->face_slot[e] = pos[mesh->face_w[3 * (size_t)(e / 9) + e % 3]];
+            }
+            /* a wedge without faces (1-D lone vertices never: each has a
+             * face) gets no diagonal; mark it so the solver keeps it fixed */
+            g->diag[k] = stamp[k] == k ? pos[k] : UINT32_MAX;
             total += m;
+            g->row[k + 1] = total;
             start = end;
         }
-        g->col = erdp_malloc_array(a, total ? total : 1, sizeof(uint32_t));
-        if (g->col == NULL)
-            goto nomem;
-        start = 0;
-        for (k = 0; k < n; k++) {
-            uint32_t len = g->row[k + 1] - g->row[k];
-            memcpy(g->col + g->row[k], tmp + start, (size_t)len * sizeof(uint32_t));
-            start = cnt[k];
-        }
-    }
-    for (k = 0; k < n; k++) {
-        uint32_t s = find_slot(g, k, k);
-        /* a wedge without faces (1-D lone vertices never: each has a face)
-         * gets no diagonal; mark it so the solver keeps it fixed */
-        g->diag[k] = (s < g->row[k + 1] && g->col[s] == k) ? s : UINT32_MAX;
-    }
-    for (e = 0; e < entries; e++) {
-        const uint32_t *w = mesh->face_w + 3 * (e / 9);
-        g->face_slot[e] = find_slot(g, w[(e % 9) / 3], w[e % 3]);
+        col = erdp_realloc_array(a, g->col, total ? total : 1, sizeof(uint32_t));
+        if (col != NULL)
+            g->col = col; /* else keep the larger block */
     }
     erdp_free(a, cnt);
     erdp_free(a, tmp);
     erdp_free(a, stamp);
+    erdp_free(a, pos);
     *out = g;
     return ERD_OK;
 nomem:
     erdp_free(a, cnt);
     erdp_free(a, tmp);
     erdp_free(a, stamp);
+    erdp_free(a, pos);
     erdp_wedge_graph_free(g, a);
     return ERD_E_NOMEM;
 }
