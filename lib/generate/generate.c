@@ -15,6 +15,7 @@
 #include "generate/generate_impl.h"
 #include "generate/refine.h"
 #include "generate/sample.h"
+#include "model/fit.h"
 #include "model/mesh_impl.h"
 
 /* Defaults: one set for every method and image, chosen by the mean PSNR of
@@ -384,7 +385,8 @@ static erd_status oversampled_set(const erd_image *image, const erd_fit_options 
         int32_t *swap;
         st = erd_mesh_create(erd_image_width(image), erd_image_height(image),
                              erd_image_bits(image), n, *xy, nsegs, segs, NULL, &m, err);
-        if (st == ERD_OK && (st = erd_mesh_fit(m, image, &f)) != ERD_OK)
+        if (st == ERD_OK &&
+            (st = erdp_mesh_fit_core(m, image, &f, NULL, NULL, ERDP_FIT_VALUES_ONLY)) != ERD_OK)
             erdp_fail(err, st, "oversampled fit: %s", erd_mesh_last_error(m));
         if (st == ERD_OK &&
             (st = erdp_decimate_points(m, *xy, n, nfixed, drop, a, kept, &removed)) != ERD_OK)

@@ -31,13 +31,40 @@ static void box_line(const double *src, double *dst, uint32_t n, size_t stride, 
     }
 }
 
+/* box_line down every column at once, row by row (a column walk would
+ * touch one cache line per pixel): the same additions and subtractions in
+ * the same order per column, so the same values. colsum: w doubles. */
+static void box_columns(const double *src, double *dst, uint32_t w, uint32_t h, uint32_t r,
+                        double *colsum)
+{
+    uint32_t lo = 0, hi = 0, i, x; /* window [lo, hi) of rows */
+    memset(colsum, 0, (size_t)w * sizeof *colsum);
+    for (i = 0; i < h; i++) {
+        uint32_t want_hi = i + r + 1 < h ? i + r + 1 : h;
+        uint32_t want_lo = i > r ? i - r : 0;
+        double *d = dst + (size_t)i * w;
+        for (; hi < want_hi; hi++) {
+            const double *s = src + (size_t)hi * w;
+            for (x = 0; x < w; x++)
+                colsum[x] += s[x];
+        }
+        for (; lo < want_lo; lo++) {
+            const double *s = src + (size_t)lo * w;
+            for (x = 0; x < w; x++)
+                colsum[x] -= s[x];
+        }
+        for (x = 0; x < w; x++)
+            d[x] = colsum[x] > 0.0 ? colsum[x] / (double)(hi - lo) : 0.0;
+    }
+}
+
 erd_status erdp_refine_density(const erd_mesh *mesh, const erd_image *image, const float *mm,
                                double weight, uint32_t radius, const erd_allocator *a,
                                float *out)
 {
-    uint32_t w = erd_image_width(image), h = erd_image_height(image), x, y;
+    uint32_t w = erd_image_width(image), h = erd_image_height(image), y;
     size_t n, i;
-    double *e = NULL, *t = NULL, me = 0.0, mmean = 0.0;
+    double *e = NULL, *t = NULL, *e_col = NULL, me = 0.0, mmean = 0.0;
     const uint16_t *orig, *rec;
     erd_image *ren = NULL;
     erd_status st;
@@ -48,7 +75,8 @@ erd_status erdp_refine_density(const erd_mesh *mesh, const erd_image *image, con
         return ERD_E_LIMIT;
     e = erdp_malloc_array(a, n, sizeof *e);
     t = erdp_malloc_array(a, n, sizeof *t);
-    if (e == NULL || t == NULL) {
+    e_col = erdp_malloc_array(a, w, sizeof *e_col);
+    if (e == NULL || t == NULL || e_col == NULL) {
         st = ERD_E_NOMEM;
         goto done;
     }
@@ -65,8 +93,7 @@ erd_status erdp_refine_density(const erd_mesh *mesh, const erd_image *image, con
     }
     for (y = 0; y < h; y++)
         box_line(e + (size_t)y * w, t + (size_t)y * w, w, 1, radius);
-    for (x = 0; x < w; x++)
-        box_line(t + x, e + x, h, w, radius);
+    box_columns(t, e, w, h, radius, e_col);
     for (i = 0; i < n; i++) {
         me += e[i];
         mmean += (double)mm[i];
@@ -83,5 +110,6 @@ done:
     erd_image_destroy(ren);
     erdp_free(a, e);
     erdp_free(a, t);
+    erdp_free(a, e_col);
     return st;
 }

@@ -59,7 +59,7 @@ static int on_hull(const erd_mesh *m, uint32_t v)
 
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
                               const erd_fit_options *opts, erd_fit_report *report,
-                              double *u_out)
+                              double *u_out, unsigned flags)
 {
     erd_fit_options o;
     erd_fit_report rep;
@@ -93,8 +93,9 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "fit: bad CG tolerance");
     erd_fit_report_init(&rep);
     /* fits evaluate the mesh several times: keep the owned runs (a failure
-     * here only costs speed) */
-    (void)erdp_mesh_build_spans(mesh);
+     * here only costs speed); a values-only fit reads them once */
+    if (!(flags & ERDP_FIT_VALUES_ONLY))
+        (void)erdp_mesh_build_spans(mesh);
 
     memset(&c, 0, sizeof c);
     c.mesh = mesh;
@@ -103,6 +104,7 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
     c.o = &o;
     c.a = &mesh->alloc;
     c.mmsodd = o.mmsodd;
+    c.flags = flags;
     c.vert_multi = erdp_malloc_array(c.a, mesh->nverts, 1);
     u = erdp_malloc_array(c.a, (size_t)mesh->nwedges * 2 + 1, sizeof(double));
     vals = erdp_malloc_array(c.a, (size_t)mesh->nwedges + 1, sizeof(uint16_t));
@@ -159,10 +161,10 @@ done:
 erd_status erd_mesh_fit_report(erd_mesh *mesh, const erd_image *image,
                                const erd_fit_options *o, erd_fit_report *report)
 {
-    return erdp_mesh_fit_core(mesh, image, o, report, NULL);
+    return erdp_mesh_fit_core(mesh, image, o, report, NULL, 0);
 }
 
 erd_status erd_mesh_fit(erd_mesh *mesh, const erd_image *image, const erd_fit_options *o)
 {
-    return erdp_mesh_fit_core(mesh, image, o, NULL, NULL);
+    return erdp_mesh_fit_core(mesh, image, o, NULL, NULL, 0);
 }

@@ -19,7 +19,13 @@ typedef struct erdp_fit_ctx {
     float *mmsodd_owned;       /* computed here, freed by fit.c */
     uint8_t *vert_multi;       /* per vertex: its wedges are "multi-wedge" */
     erdp_moments mo;           /* per-face moments (FACE_LS, JOINT_LS) */
+    unsigned flags;            /* ERDP_FIT_* */
 } erdp_fit_ctx;
+
+/* erdp_mesh_fit_core flags. VALUES_ONLY: the caller needs the values, not
+ * the exact squared errors (the report's se_rounded and se_final are 0),
+ * which saves a pass over every pixel; JOINT_LS with refine = 0 only. */
+#define ERDP_FIT_VALUES_ONLY 1u
 
 /* phi at vertex v. */
 static inline double erdp_fit_phi_v(const erdp_fit_ctx *c, uint32_t v)
@@ -106,9 +112,9 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
 
 /* erd_mesh_fit_report() that also copies the real-valued wedge values
  * before rounding into u_out[0..K) (may be NULL; LINE_SEARCH: the values
- * themselves). For tests and analyses. */
+ * themselves), with ERDP_FIT_* flags. */
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
                               const erd_fit_options *opts, erd_fit_report *report,
-                              double *u_out);
+                              double *u_out, unsigned flags);
 
 #endif
