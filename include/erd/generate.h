@@ -117,14 +117,15 @@ typedef struct erd_generate_options {
      *  grid instead of an occupancy map (fewer bytes, a slightly worse point
      *  set). The mesh remembers the grid (see erd_encode). */
     uint32_t ed_grid_block;
-    /** Oversampling of the refinement pass, in [0, 4]; default 1 (0: off;
+    /** Oversampling of the refinement pass, in [0, 4]; default 2 (0: off;
      *  erd_generate_options_init_codec() sets 0). Each refinement pass
      *  dithers (1 + ed_refine_oversample) times as many error-diffusion
      *  points as it keeps, fits their mesh by joint least squares, and drops
      *  the surplus free points whose corner value lies closest to the plane
      *  through their neighbours' (weighted by the area of their faces), so the
-     *  points stay where the fitted surface bends. Costs one more
-     *  triangulation and fit per pass. In grid mode (ed_grid_block) every
+     *  points stay where the fitted surface bends: two thirds of the surplus
+     *  on that fit, the rest on a refit of the points kept. Costs two more
+     *  triangulations and fits per pass. In grid mode (ed_grid_block) every
      *  dropped point is a removal a file must store. */
     double ed_refine_oversample;
 } erd_generate_options;

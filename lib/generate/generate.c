@@ -60,18 +60,28 @@
 #define DEF_REFINE_RADIUS 6u
 /* Oversampling with decimation (decimate.h) in the refinement pass, same
  * images and measure (mean dB of erded / paper / joint over all 8 images):
- * off 27.733 / 29.331 / 31.236; ed_refine_oversample 0.6 / 0.8 / 1.0 /
- * 1.2 / 1.4: 28.226 / 29.943 / 31.731; 28.298 / 30.035 / 31.777; 28.322 /
- * 30.062 / 31.815; 28.320 / 30.065 / 31.822; 28.327 / 30.011 / 31.748 (1.0
- * and 1.2 tie; 1.0 is cheaper). At 1.0 joint gains +0.32 and +0.43 dB on
- * the photos at 2 and 3 %.
- * Earlier variants, same measure: unbounded batches (decimate.c) peaked at
- * 1.0 too (28.363 / 30.076 / 31.875) and photos kept gaining up to 2.0,
- * where the synthetic images and the other methods lost; sparing every point
- * next to a constraint, not only those on one, peaked at 0.6 (28.198 /
- * 29.853 / 31.706); oversampling the first dither as well, +-0.03; the
- * integer refinement in the oversampled fit (now off), -0.005. */
-#define DEF_REFINE_OVERSAMPLE 1.0
+ * off 27.733 / 29.331 / 31.236. With one decimation round,
+ * ed_refine_oversample 0.6 / 1.0 / 1.4: 28.226 / 29.943 / 31.731; 28.322 /
+ * 30.062 / 31.815; 28.327 / 30.011 / 31.748: larger sets lost, because a
+ * point's significance assumes its neighbours stay and one batch then drops
+ * too many of the same region. With two rounds (DECIMATE_FIRST_SHARE) the
+ * larger sets pay: oversampling 1.0 / 1.25 / 1.5 / 2.0 / 2.5: joint 31.944
+ * / 32.039 / 32.062 / 32.105 / 32.130 (erded 28.430 to 28.598, paper 30.207
+ * to 30.433); three rounds at 2.0 gave 32.177 and six at 3.0 32.343, for
+ * about 50 % and 150 % more generation time (lena 2 %). 2.0 with two rounds
+ * (measured with a first share of 0.67: 28.533 / 30.366 / 32.107) costs
+ * about 15 ms more than one round at 1.0 on lena 2 %, which stays within
+ * the 100 ms target.
+ * Earlier variants, same measure: unbounded batches (decimate.c) at 1.0,
+ * one round: 28.363 / 30.076 / 31.875, and at 2.0, two rounds, +0.035 over
+ * the bound; sparing every point next to a constraint, not only those on
+ * one, peaked at 0.6 (28.198 / 29.853 / 31.706); oversampling the first
+ * dither as well, +-0.03; the integer refinement in the oversampled fit (now
+ * off), -0.005; a significance from the pixels of the star retriangulated
+ * without the point (neighbours' values kept, no refit), -0.15 for joint
+ * at 1.0: the tent of the fitted surface predicts the refitted loss
+ * better. */
+#define DEF_REFINE_OVERSAMPLE 2.0
 /* value_step 0: s = round(sqrt(RD_STEP_K * MSE)) of the step-1 mesh. Fitted
  * to the rate-distortion fronts of camera, boat, man and two synthetic
  * images over densities 1-5 % and steps 1-24 (erd-encode, the best PSNR
@@ -89,9 +99,19 @@
 #define MAX_REFINE_RADIUS 64u
 #define MAX_OVERSAMPLE 4.0
 /* Rounds of decimation batches: every batch drops at least the point it
- * ranks first (and in practice far more: every Table II case needed one), so
- * this bound only turns a runaway into a clean error. */
+ * ranks first (and in practice far more), so this bound only turns a
+ * runaway into a clean error. */
 #define MAX_DECIMATE_ROUNDS 64u
+/* The first round drops at most this share of the surplus, the next ones
+ * the rest, each on a refit of the points the round before kept: the
+ * significances of the last points to go are then measured without the
+ * first ones (see DEF_REFINE_OVERSAMPLE; a first share of 0.5 measured the
+ * same, 0.75 0.02 dB lower, and 2/3 makes the second fit the smaller). */
+#define DECIMATE_FIRST_SHARE (2.0 / 3.0)
+/* CG tolerance of the oversampled fits: the significances need the values
+ * to well under one grey level, not to 1e-10 (tuning mean of joint at
+ * 1e-3: 32.068 against 32.062 at the default, oversampling 1.5). */
+#define DECIMATE_CG_TOLERANCE 1e-3
 
 void erd_generate_options_init(erd_generate_options *o)
 {
@@ -368,7 +388,8 @@ static erd_status fit_se(erd_mesh *mesh, const erd_image *image, const erd_fit_o
 /* *xy holds the n distinct points of an over-complete set, the first nfixed
  * fixed: replace it by the n - drop points that rounds of
  * erdp_decimate_points keep, each round on the fitted mesh of the points the
- * round before kept (on failure *xy is freed and NULL). */
+ * round before kept, the first dropping at most DECIMATE_FIRST_SHARE of the
+ * drop (on failure *xy is freed and NULL). */
 static erd_status oversampled_set(const erd_image *image, const erd_fit_options *fo,
                                   uint32_t n, uint32_t nfixed, uint32_t drop, uint32_t nsegs,
                                   const uint32_t *segs, const erd_allocator *a, int32_t **xy,
@@ -378,10 +399,13 @@ static erd_status oversampled_set(const erd_image *image, const erd_fit_options 
     int32_t *kept = erdp_malloc_array(a, n, 2 * sizeof *kept);
     erd_status st = kept == NULL ? ERD_E_NOMEM : ERD_OK;
     uint32_t round;
+    /* first round: at most the first share, and at least one point */
+    uint32_t cap = (uint32_t)ceil(DECIMATE_FIRST_SHARE * (double)drop);
     f.refine = 0; /* the significance needs the fitted surface, not its best rounding */
+    f.cg_tolerance = DECIMATE_CG_TOLERANCE;
     for (round = 0; st == ERD_OK && drop > 0 && round < MAX_DECIMATE_ROUNDS; round++) {
         erd_mesh *m = NULL;
-        uint32_t removed = 0;
+        uint32_t removed = 0, batch = round == 0 && cap < drop ? cap : drop;
         int32_t *swap;
         st = erd_mesh_create(erd_image_width(image), erd_image_height(image),
                              erd_image_bits(image), n, *xy, nsegs, segs, NULL, &m, err);
@@ -389,7 +413,7 @@ static erd_status oversampled_set(const erd_image *image, const erd_fit_options 
             (st = erdp_mesh_fit_core(m, image, &f, NULL, NULL, ERDP_FIT_VALUES_ONLY)) != ERD_OK)
             erdp_fail(err, st, "oversampled fit: %s", erd_mesh_last_error(m));
         if (st == ERD_OK &&
-            (st = erdp_decimate_points(m, *xy, n, nfixed, drop, a, kept, &removed)) != ERD_OK)
+            (st = erdp_decimate_points(m, *xy, n, nfixed, batch, a, kept, &removed)) != ERD_OK)
             erdp_fail(err, st, "decimation failed");
         erd_mesh_destroy(m);
         if (st == ERD_OK && removed == 0)

@@ -584,8 +584,8 @@ END_TEST
 
 /* A guard against regressions, not a tuning target: a few tenths of a dB
  * below what the defaults measured on the committed sample image. */
-#define CAMERA_FLOOR_JOINT_2PCT 28.5 /* measured 28.88 dB */
-#define CAMERA_FLOOR_PAPER_2PCT 27.0 /* measured 27.42 dB */
+#define CAMERA_FLOOR_JOINT_2PCT 28.7 /* measured 29.05 dB */
+#define CAMERA_FLOOR_PAPER_2PCT 27.2 /* measured 27.65 dB */
 START_TEST(report_counts_the_pipeline)
 {
     erd_image *img = synthetic(96, 80, 8);
@@ -730,7 +730,7 @@ START_TEST(rate_distortion_value_step)
     ck_assert(o.ed_refine_oversample == 0.0);
     erd_generate_options_init(&o);
     ck_assert_uint_eq(o.value_step, 1);
-    ck_assert(o.ed_refine_oversample == 1.0);
+    ck_assert(o.ed_refine_oversample == 2.0);
     o.points = 500;
     o.value_step = 0;
     erd_generate_report_init(&r);
