@@ -170,6 +170,15 @@ void erd_generate_options_init(erd_generate_options *o)
  * per-pixel density could not. */
 #define DEF_CODEC_REFINE_WEIGHT 4.0
 #define DEF_CODEC_REFINE_RADIUS 3u
+/* No oversampling for the grid: every dropped point is a removal the file
+ * stores. With the two-round decimation, same measure, oversampling 1 / 1.5
+ * / 2 / 2.5 / 3 / 4: +1.381 / +1.477 / +1.551 / +1.540 / +1.465 / +0.987 dB
+ * against +1.433 without; but the gain at 2 is rate-dependent (lena, at
+ * matched sizes, interpolating the other curve linearly in bytes: -0.09 and
+ * -0.06 dB at 2.3 and 3.9 kB, +0.11 at 5.7 kB) and a
+ * file of a given density grows by half (lena 2 %: 3691 -> 5741 bytes), so
+ * the codec keeps 0 until removals cost less. */
+#define DEF_CODEC_REFINE_OVERSAMPLE 0.0
 
 void erd_generate_options_init_codec(erd_generate_options *o)
 {
@@ -181,7 +190,7 @@ void erd_generate_options_init_codec(erd_generate_options *o)
     o->ed_grid_block = DEF_CODEC_GRID_BLOCK;
     o->ed_refine_weight = DEF_CODEC_REFINE_WEIGHT;
     o->ed_refine_radius = DEF_CODEC_REFINE_RADIUS;
-    o->ed_refine_oversample = 0.0; /* decimated points would be grid removals in a file */
+    o->ed_refine_oversample = DEF_CODEC_REFINE_OVERSAMPLE;
 }
 
 void erd_generate_report_init(erd_generate_report *r)

@@ -791,21 +791,21 @@ static uint32_t *sorted_ranks(const erd_mesh *m)
 }
 
 /* ed_grid_block: the error-diffusion points are the decoder's grid dither
- * (plus exact-count corrections), so the file stores them as the grid and
- * the decoded mesh is the generated one. */
-START_TEST(grid_points_are_what_the_decoder_dithers)
+ * (plus exact-count corrections, and the decimated points when oversampling),
+ * so the file stores them as the grid and the decoded mesh is the generated
+ * one. */
+static void check_grid_round_trip(erd_image *img, double oversample)
 {
-    static const uint32_t bad[] = {1, 2, 3, 12, 128, 256};
-    erd_image *img = synthetic(160, 120, 8);
     erd_generate_options o;
     erd_mesh *m = NULL, *m2 = NULL, *back = NULL;
     erd_buffer b;
     erd_file_info fi;
-    uint32_t *ra, *rb, i;
+    uint32_t *ra, *rb;
     uint64_t se_a, se_b;
     erd_generate_options_init_codec(&o);
     o.points = 700;
     o.ed_grid_block = 8;
+    o.ed_refine_oversample = oversample;
     ck_assert_status(erd_generate(img, &o, &m, NULL), ERD_OK);
     ck_assert_uint_eq(erd_mesh_vertex_count(m), 700);
     ck_assert_status(erd_generate(img, &o, &m2, NULL), ERD_OK);
@@ -820,8 +820,12 @@ START_TEST(grid_points_are_what_the_decoder_dithers)
     ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &fi, &back, NULL), ERD_OK);
     ck_assert_uint_eq(fi.points_mode, 1);
     ck_assert_uint_eq(fi.grid_block, 8);
-    ck_assert_msg(fi.grid_removed + fi.grid_added <= 7, "%u removed, %u added",
-                  fi.grid_removed, fi.grid_added);
+    if (oversample == 0.0)
+        ck_assert_msg(fi.grid_removed + fi.grid_added <= 7, "%u removed, %u added",
+                      fi.grid_removed, fi.grid_added);
+    else /* the surplus of the oversampled dither, about oversample * 600 */
+        ck_assert_msg(fi.grid_removed >= 300, "%u removed with oversampling %g",
+                      fi.grid_removed, oversample);
     rb = sorted_ranks(back);
     ck_assert_msg(memcmp(ra, rb, 700 * sizeof *ra) == 0, "decoded points differ");
     ck_assert_status(erd_mesh_squared_error(m, img, &se_a), ERD_OK);
@@ -833,6 +837,19 @@ START_TEST(grid_points_are_what_the_decoder_dithers)
     erd_mesh_destroy(back);
     erd_mesh_destroy(m2);
     erd_mesh_destroy(m);
+}
+
+START_TEST(grid_points_are_what_the_decoder_dithers)
+{
+    static const uint32_t bad[] = {1, 2, 3, 12, 128, 256};
+    erd_image *img = synthetic(160, 120, 8);
+    erd_generate_options o;
+    erd_mesh *m;
+    uint32_t i;
+    check_grid_round_trip(img, 0.0); /* the codec defaults */
+    check_grid_round_trip(img, 2.0); /* decimated grid points: stored removals */
+    erd_generate_options_init_codec(&o);
+    o.points = 700;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         m = NULL;
         o.ed_grid_block = bad[i];
