@@ -19,6 +19,15 @@ if "$bench" table2 --images "$root/tests/data" --tune-image camera --method join
   [ "$rows" -eq 4 ] && ok "table2 rows" || bad "table2: $rows good rows of 4: $(cat "$tmp/t2")"
 else bad "table2 (exit $?)"; cat "$tmp/err"; fi
 
+# table2 --summary: the targets go to stderr, the TSV stays clean; the
+# tuning image has no paper figures, which the summary says.
+if "$bench" table2 --images "$root/tests/data" --tune-image camera --method ed --summary \
+  >"$tmp/t2s" 2>"$tmp/err"; then
+  grep -q '^# summary: no case with a paper figure ran$' "$tmp/err" \
+    && ok "table2 --summary" || bad "table2 --summary: $(cat "$tmp/err")"
+  grep -q '^#' "$tmp/t2s" && bad "table2 --summary wrote to the TSV" || ok "table2 --summary TSV"
+else bad "table2 --summary (exit $?)"; cat "$tmp/err"; fi
+
 # rd without the external codecs: one liberd point.
 if "$bench" rd --images "$root/tests/data" --image camera --densities 1 --steps 0 --no-baselines >"$tmp/rd" 2>"$tmp/err"; then
   awk -F'\t' 'NR == 2 && $1 == "camera" && $2 == "erd" && $4 > 1000 && $6 > 24 {f = 1} END {exit !f}' "$tmp/rd" \

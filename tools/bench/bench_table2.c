@@ -83,6 +83,9 @@ static void usage(FILE *f)
             "  --tuning      run the tuning images instead (camera, boat, barbara, man,\n"
             "                mandrill at 0.5, 1, 2, 3 %%; no paper figures)\n"
             "  --tune-image S  tuning mode on DIR/S.png instead (repeatable, up to 8)\n"
+            "  --summary     after the table, print issue 5's targets as measured to\n"
+            "                stderr: erded and paper within 0.5 dB of the paper, joint\n"
+            "                at least 1 dB above Proposed, ed on lena at 2 %%\n"
             "Columns (TSV, one header row):\n"
             "  image        file stem (stand-ins say so in `note`)\n"
             "  density_pct  sampling density, percent of the pixels\n"
@@ -99,6 +102,60 @@ static void usage(FILE *f)
             "  segments     constrained segments given to the triangulation\n"
             "  note         \"stand-in for <paper image>\" or empty\n",
             ERD_SHARED_IMAGES_DEFAULT);
+}
+
+/* What --summary reports, gathered over the comparable rows. */
+typedef struct summary {
+    unsigned cases[NMETHODS], close[NMETHODS]; /* rows with a paper figure; |delta| <= 0.5 */
+    unsigned joint_ahead, joint_below;         /* joint: delta >= 1; delta < 0 */
+    double joint_min;                          /* smallest joint delta */
+    const table_case *joint_min_case;
+    double ed_lena2;                           /* NAN when not run */
+} summary;
+
+static void summary_add(summary *s, size_t m, const table_case *tc, double psnr, double paper)
+{
+    double d = psnr - paper;
+    if (methods[m].method == ERD_METHOD_ED && tc->paper == NULL &&
+        strcmp(tc->image, "lena") == 0 && tc->density_pct == 2.0)
+        s->ed_lena2 = psnr;
+    if (isnan(paper))
+        return;
+    s->cases[m]++;
+    s->close[m] += fabs(d) <= 0.5;
+    if (methods[m].method == ERD_METHOD_JOINT) {
+        s->joint_ahead += d >= 1.0;
+        s->joint_below += d < 0.0;
+        if (s->joint_min_case == NULL || d < s->joint_min) {
+            s->joint_min = d;
+            s->joint_min_case = tc;
+        }
+    }
+}
+
+static void summary_print(const summary *s)
+{
+    size_t m;
+    unsigned any = 0;
+    for (m = 0; m < NMETHODS; m++)
+        any += s->cases[m];
+    if (any == 0 && isnan(s->ed_lena2)) {
+        fprintf(stderr, "# summary: no case with a paper figure ran\n");
+        return;
+    }
+    for (m = 0; m < NMETHODS; m++)
+        if (s->cases[m] > 0 && methods[m].method != ERD_METHOD_JOINT)
+            fprintf(stderr, "# %s within 0.5 dB of the paper: %u of %u (target: 10 of 12)\n",
+                    methods[m].name, s->close[m], s->cases[m]);
+    for (m = 0; m < NMETHODS; m++)
+        if (s->cases[m] > 0 && methods[m].method == ERD_METHOD_JOINT)
+            fprintf(stderr,
+                    "# joint at least 1 dB above Proposed: %u of %u, below it: %u (target: 11 "
+                    "of 12, none below); smallest margin %+.2f dB (%s %g %%)\n",
+                    s->joint_ahead, s->cases[m], s->joint_below, s->joint_min,
+                    s->joint_min_case->image, s->joint_min_case->density_pct);
+    if (!isnan(s->ed_lena2))
+        fprintf(stderr, "# ed on lena at 2 %%: %.2f dB (target: 26.45 +- 0.3)\n", s->ed_lena2);
 }
 
 static int listed(const char *name, char **list, int n)
@@ -127,6 +184,11 @@ int bench_table2(int argc, char **argv)
     table_case tune_cases[8 * sizeof tuning_densities / sizeof tuning_densities[0]];
     const table_case *list = cases;
     size_t ncases = NCASES;
+    int want_summary = 0;
+    summary sum;
+
+    memset(&sum, 0, sizeof sum);
+    sum.ed_lena2 = NAN;
 
     erd_generate_options_init(&base);
 
@@ -150,6 +212,8 @@ int bench_table2(int argc, char **argv)
                 cli_error(argv[i], "--set needs NAME=VALUE with a known option name");
                 return 2;
             }
+        } else if (strcmp(argv[i], "--summary") == 0) {
+            want_summary = 1;
         } else if (strcmp(argv[i], "--tuning") == 0) {
             tuning = 1;
         } else if (strcmp(argv[i], "--tune-image") == 0 && i + 1 < argc && ntune < 8) {
@@ -238,6 +302,7 @@ int bench_table2(int argc, char **argv)
             paper = tc->paper != NULL || methods[m].method == ERD_METHOD_ED
                         ? NAN
                         : methods[m].method == ERD_METHOD_ERDED ? tc->erded : tc->proposed;
+            summary_add(&sum, m, tc, psnr, paper);
             printf("%s\t%g\t%u\t%s\t%.2f\t", tc->image, tc->density_pct,
                    erd_mesh_vertex_count(mesh), methods[m].name, psnr);
             if (isnan(paper))
@@ -253,6 +318,8 @@ int bench_table2(int argc, char **argv)
         }
     }
     erd_image_destroy(img);
+    if (want_summary)
+        summary_print(&sum);
     if (found == 0) {
         cli_error(dir, "no Table II image found");
         return 1;
