@@ -140,7 +140,8 @@ ERD_API void erd_generate_options_init(erd_generate_options *o);
  *  (error-diffusion points a file stores as a density grid, about 1 bit each
  *  instead of 7) and edge_budget 0.15 (polyline vertices cost about 10 bits
  *  each, so few of them pay), with a stronger, sharper refinement
- *  (ed_refine_weight 4, ed_refine_radius 3). NULL is a no-op. */
+ *  (ed_refine_weight 4, ed_refine_radius 3) and no oversampling
+ *  (ed_refine_oversample 0). NULL is a no-op. */
 ERD_API void erd_generate_options_init_codec(erd_generate_options *o);
 
 /** Diagnostics of one erd_generate_with_report() call. */

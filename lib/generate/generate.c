@@ -37,6 +37,15 @@
 #define DEF_EDGE_HIGH 0.05
 #define DEF_EDGE_LOW_RATIO 0.4
 #define DEF_EDGE_MIN_LENGTH 10u
+/* Douglas-Peucker tolerance. Retried with the two-round decimation (same
+ * images, mean dB of erded / paper / joint over all 8, refinement radius
+ * 4): 1.0: 28.573 / 30.409 / 32.147; 1.2: 28.657 / 30.422 / 32.147; 1.3:
+ * 28.701 / 30.442 / 32.174; 1.5: 28.703 / 30.377 / 32.140 (at radius 6,
+ * 0.8: 28.414 / 30.398 / 32.063; 1.3: 28.713 / 30.458 / 32.139; the codec's
+ * BD-PSNR at 1.3, tune.sh rd: -0.009 dB). 1.3 gains joint 0.03 dB and
+ * erded 0.13, but its fewer polyline vertices leave more error-diffusion
+ * points to oversample: lena 2 % joint took 97-98 ms instead of 91-94 (best
+ * of 10, same binary), too close to the 100 ms target for that. */
 #define DEF_DP_TOLERANCE 1.0
 #define DEF_EDGE_BUDGET 0.85
 #define DEF_EDGE_DENSITY_SCALE 1.0
@@ -57,6 +66,14 @@
  * images and, forced, lost 0.1-0.4 dB. */
 #define DEF_REFINE_PASSES 1u
 #define DEF_REFINE_WEIGHT 0.5
+/* Retried with the two-round decimation, same measure: radius 4 / 6 / 9
+ * 28.573 / 30.409 / 32.147; 28.532 / 30.366 / 32.106; 28.552 / 30.382 /
+ * 32.080; weight 0.35 / 0.75 moved the mean of the three by -0.01 / +0.04;
+ * edge_budget 0.75 / 0.95 +0.01 / -0.01, edge_high 0.04 / 0.065 +0.04 /
+ * +0.02, edge_sigma 1.3 / 1.7 +0.015 / +0.02. All within about the noise of
+ * this measure (neighbouring settings differ by 0.03), and radius 4 moved
+ * the Table II joint figures by -0.41 to +0.48 dB, -0.005 on their mean, so
+ * the defaults stay. */
 #define DEF_REFINE_RADIUS 6u
 /* Oversampling with decimation (decimate.h) in the refinement pass, same
  * images and measure (mean dB of erded / paper / joint over all 8 images):

@@ -9,8 +9,10 @@
 #       all, and per method (erded, paper, joint).
 #   tune.sh BUILD rd [erd-encode options]...
 #       erd-encode at 0.7, 1, 1.5, 2, 3, 4 % on camera, boat, man, barbara,
-#       synth1-2, against the same runs with the per-vertex defaults (step 1,
-#       edge_budget 0.85, no grid, refinement weight 0.5 and radius 6): the
+#       synth1-2, against the same runs with a fixed reference, the per-vertex
+#       defaults as they were when the codec was tuned
+#       (step 1, edge_budget 0.85, no grid, refinement weight 0.5 and radius
+#       6, no oversampling, Douglas-Peucker tolerance 1.0): the
 #       mean PSNR difference at equal file size (BD-PSNR, linear in log bytes
 #       over the overlap of the curves).
 #
@@ -41,7 +43,7 @@ rd)
   # the per-vertex defaults, spelled out so the reference never moves with
   # erd_generate_options_init_codec()
   ref_opts="--step 1 --set edge_budget=0.85 --set ed_grid_block=0 --set ed_refine_weight=0.5"
-  ref_opts="$ref_opts --set ed_refine_radius=6 --set ed_refine_oversample=0"
+  ref_opts="$ref_opts --set ed_refine_radius=6 --set ed_refine_oversample=0 --set dp_tolerance=1.0"
   for img in camera boat man barbara synth1 synth2; do
     for d in 0.7 1 1.5 2 3 4; do
       for variant in ref new; do
