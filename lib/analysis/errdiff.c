@@ -123,11 +123,14 @@ static uint32_t ed_pass(const ed_ctx *c, double t, uint8_t *out)
                 b = f >= t || (feedback && tk);
                 orow[x] = (uint8_t)(b && !tk);
                 count += (uint32_t)(b && !tk);
-                e = (b ? f - level : f) * (1.0 / 16.0);
-                carry = 7.0 * e;
-                next[(ptrdiff_t)xi - dir] += 3.0 * e;
-                next[xi] += 5.0 * e;
-                next[(ptrdiff_t)xi + dir] += e;
+                /* k/16 * g in one multiplication: g/16 is exact (a power
+                 * of two), so k * (g/16) and g * (k/16) round the same
+                 * exact value once; one multiplication less on the chain */
+                e = b ? f - level : f;
+                carry = e * (7.0 / 16.0);
+                next[(ptrdiff_t)xi - dir] += e * (3.0 / 16.0);
+                next[xi] += e * (5.0 / 16.0);
+                next[(ptrdiff_t)xi + dir] += e * (1.0 / 16.0);
             }
             x = (uint32_t)((int32_t)x + dir);
             cur[(size_t)x + 1] += carry; /* what the last interior pixel sent ahead */
