@@ -675,9 +675,12 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     fo.all_free = use.joint_all_free != 0;
     fo.mmsodd = mm;
     fo.value_step = use.value_step == 0 ? 1 : use.value_step;
-    /* the refinement's joint values are final unless a grid is wanted */
+    /* the refinement's joint values are final unless a grid is wanted; the
+     * squared error only serves the choice of a step (value_step 0) */
     if (!(joint_fitted && use.method == ERD_METHOD_JOINT && fo.value_step == 1))
-        st = fit_se(mesh, image, &fo, &se);
+        st = use.value_step == 0
+                 ? fit_se(mesh, image, &fo, &se)
+                 : erdp_mesh_fit_core(mesh, image, &fo, NULL, NULL, ERDP_FIT_VALUES_ONLY);
     if (st == ERD_OK && use.value_step == 0) {
         double s = floor(sqrt(RD_STEP_K * (double)se / (double)npix) + 0.5);
         double top = (double)(1u << bits);

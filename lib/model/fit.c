@@ -91,6 +91,8 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
                               o.value_step, 1u << mesh->bits);
     if (!(o.cg_tolerance >= 0.0))
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "fit: bad CG tolerance");
+    if (o.method == ERD_WEDGES_JOINT_LS && o.refine)
+        flags &= ~ERDP_FIT_VALUES_ONLY; /* the integer refinement needs the errors */
     erd_fit_report_init(&rep);
     /* fits evaluate the mesh several times: keep the owned runs (a failure
      * here only costs speed); a values-only fit reads them once */
@@ -140,7 +142,8 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
     if (o.method != ERD_WEDGES_JOINT_LS) {
         for (k = 0; k < mesh->nwedges; k++)
             vals[k] = erdp_round_grid(u[k], mesh->maxval, o.value_step);
-        rep.se_rounded = rep.se_final = erdp_squared_error(mesh, vals, c.img, NULL);
+        if (!(flags & ERDP_FIT_VALUES_ONLY))
+            rep.se_rounded = rep.se_final = erdp_squared_error(mesh, vals, c.img, NULL);
     }
     memcpy(mesh->values, vals, (size_t)mesh->nwedges * sizeof(uint16_t));
     if (u_out != NULL)

@@ -24,7 +24,8 @@ typedef struct erdp_fit_ctx {
 
 /* erdp_mesh_fit_core flags. VALUES_ONLY: the caller needs the values, not
  * the exact squared errors (the report's se_rounded and se_final are 0),
- * which saves a pass over every pixel; JOINT_LS with refine = 0 only. */
+ * which saves a pass over every pixel (JOINT_LS: only with refine = 0, whose
+ * refinement needs them), and no span cache is built for the fit. */
 #define ERDP_FIT_VALUES_ONLY 1u
 
 /* phi at vertex v. */
