@@ -411,6 +411,48 @@ static erd_status fit_se(erd_mesh *mesh, const erd_image *image, const erd_fit_o
     return st;
 }
 
+/* The triangulation of the fixed points and the segments, which every
+ * decimation round shares: built once, each round copies it and inserts its
+ * free points (the same CDT as erd_mesh_create builds, vertex ids
+ * included). */
+static erd_status skeleton_create(const erd_image *image, const int32_t *xy, uint32_t nfixed,
+                                  uint32_t nsegs, const uint32_t *segs, erd_cdt **out,
+                                  erd_error *err)
+{
+    erd_cdt *c = NULL;
+    uint32_t s;
+    erd_status st = erd_cdt_create(erd_image_width(image), erd_image_height(image), NULL, &c);
+    if (st == ERD_OK) /* distinct points: ids 0..nfixed-1 in order */
+        st = erd_cdt_insert_points(c, nfixed, xy, NULL);
+    if (st == ERD_DUPLICATE || (st == ERD_OK && erd_cdt_vertex_count(c) != nfixed))
+        st = ERD_E_INTERNAL;
+    for (s = 0; st == ERD_OK && s < nsegs; s++)
+        st = erd_cdt_insert_constraint(c, segs[2 * s], segs[2 * s + 1]);
+    if (st != ERD_OK) {
+        erd_cdt_destroy(c);
+        return erdp_fail(err, st, "decimation: the fixed triangulation failed");
+    }
+    *out = c;
+    return ERD_OK;
+}
+
+/* The mesh of the skeleton plus the free points xy[nfixed..n), numbered as
+ * erd_mesh_create numbers them. */
+static erd_status round_mesh(const erd_cdt *skel, const erd_image *image, const int32_t *xy,
+                             uint32_t n, uint32_t nfixed, erd_mesh **out, erd_error *err)
+{
+    erd_cdt *c = NULL;
+    erd_status st = erd_cdt_clone(skel, &c);
+    if (st == ERD_OK)
+        st = erd_cdt_insert_points(c, n - nfixed, xy + 2 * (size_t)nfixed, NULL);
+    if (st == ERD_DUPLICATE || (st == ERD_OK && erd_cdt_vertex_count(c) != n))
+        st = ERD_E_INTERNAL; /* the points are distinct */
+    if (st == ERD_OK && (st = erd_mesh_adopt_cdt(c, erd_image_bits(image), NULL, out, err)) == ERD_OK)
+        return ERD_OK;
+    erd_cdt_destroy(c);
+    return erdp_fail(err, st, "decimation: the round's triangulation failed");
+}
+
 /* *xy holds the n distinct points of an over-complete set, the first nfixed
  * fixed: replace it by the n - drop points that rounds of
  * erdp_decimate_points keep, each round on the fitted mesh of the points the
@@ -424,17 +466,19 @@ static erd_status oversampled_set(const erd_image *image, const erd_fit_options 
     erd_fit_options f = *fo;
     int32_t *kept = erdp_malloc_array(a, n, 2 * sizeof *kept);
     erd_status st = kept == NULL ? ERD_E_NOMEM : ERD_OK;
+    erd_cdt *skel = NULL;
     uint32_t round;
     /* first round: at most the first share, and at least one point */
     uint32_t cap = (uint32_t)ceil(DECIMATE_FIRST_SHARE * (double)drop);
     f.refine = 0; /* the significance needs the fitted surface, not its best rounding */
     f.cg_tolerance = DECIMATE_CG_TOLERANCE;
+    if (st == ERD_OK)
+        st = skeleton_create(image, *xy, nfixed, nsegs, segs, &skel, err);
     for (round = 0; st == ERD_OK && drop > 0 && round < MAX_DECIMATE_ROUNDS; round++) {
         erd_mesh *m = NULL;
         uint32_t removed = 0, batch = round == 0 && cap < drop ? cap : drop;
         int32_t *swap;
-        st = erd_mesh_create(erd_image_width(image), erd_image_height(image),
-                             erd_image_bits(image), n, *xy, nsegs, segs, NULL, &m, err);
+        st = round_mesh(skel, image, *xy, n, nfixed, &m, err);
         if (st == ERD_OK &&
             (st = erdp_mesh_fit_core(m, image, &f, NULL, NULL, ERDP_FIT_VALUES_ONLY)) != ERD_OK)
             erdp_fail(err, st, "oversampled fit: %s", erd_mesh_last_error(m));
@@ -452,6 +496,7 @@ static erd_status oversampled_set(const erd_image *image, const erd_fit_options 
     }
     if (st == ERD_OK && drop > 0)
         st = erdp_fail(err, ERD_E_INTERNAL, "decimation left %u points", drop);
+    erd_cdt_destroy(skel);
     erdp_free(a, kept);
     if (st != ERD_OK) {
         erdp_free(a, *xy);
