@@ -15,7 +15,11 @@
 
 #include "generate/decimate.h"
 
-/* At most this many neighbours of a point may go in the same batch as it.
+/* How much of a point's neighbourhood may go in the same batch before it
+ * cannot: a dropped neighbour counts once per face it shares with the point
+ * (the neighbour lists below hold it once per face), so twice across an
+ * interior edge, and 4 lets a point go while at most two interior
+ * neighbours have gone (the figures below were measured with this count).
  * A point's significance assumes its neighbours stay; without a bound, the
  * runs of nearly coplanar points error diffusion lays along the image border
  * went all at once on bull (1 %, ed_refine_oversample 1: 37.49 dB, 40.92 with
@@ -174,8 +178,8 @@ erd_status erdp_decimate_points(const erd_mesh *mesh, const int32_t *xy, uint32_
     }
     qsort(rk, nfree, sizeof *rk, rank_cmp);
     /* least significant first; a point is dropped only while at most
-     * DECIMATE_NEIGHBOURS of its neighbours have been dropped in this batch
-     * (mark: 1 dropped, else 0 or 1 + the count of dropped neighbours) */
+     * DECIMATE_NEIGHBOURS face-sharings with dropped neighbours have been
+     * counted in this batch (mark: 1 dropped, else 0 or 1 + that count) */
     for (i = 0; i < nfree && done_k < k; i++) {
         uint32_t v = rk[i].idx, j;
         if (mark[v] == 1 || mark[v] > DECIMATE_NEIGHBOURS + 1) {

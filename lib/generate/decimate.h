@@ -13,7 +13,8 @@
  * `mesh` is the fitted mesh of the n distinct points xy (vertex i at xy[2i],
  * xy[2i+1], as erd_mesh_create numbers them); the first nfixed are fixed.
  * Drops up to k free points, least significant first, a point only while
- * few of its neighbours have gone in the same call (a point's significance
+ * at most two of its interior neighbours have gone in the same call (see
+ * DECIMATE_NEIGHBOURS in decimate.c; a point's significance
  * assumes its neighbours stay, so a batch of neighbours could empty a region
  * that each alone would not), and writes the n - *removed others to out
  * (2*n coordinates of room, may not alias xy), in their order. Call it again

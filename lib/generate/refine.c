@@ -12,9 +12,8 @@
 
 #include "generate/refine.h"
 
-/* Box mean of src over [i - r, i + r] along one axis, with a running sum:
- * n values spaced `stride` apart starting at src[0]. */
-static void box_line(const double *src, double *dst, uint32_t n, size_t stride, uint32_t r)
+/* Box mean of src[0..n) over [i - r, i + r], with a running sum. */
+static void box_line(const double *src, double *dst, uint32_t n, uint32_t r)
 {
     double sum = 0.0;
     uint32_t lo = 0, hi = 0, i; /* window [lo, hi) */
@@ -22,12 +21,12 @@ static void box_line(const double *src, double *dst, uint32_t n, size_t stride, 
         uint32_t want_hi = i + r + 1 < n ? i + r + 1 : n;
         uint32_t want_lo = i > r ? i - r : 0;
         while (hi < want_hi)
-            sum += src[(size_t)hi++ * stride];
+            sum += src[hi++];
         while (lo < want_lo)
-            sum -= src[(size_t)lo++ * stride];
+            sum -= src[lo++];
         /* The running sum of non-negative values can drift a hair below
          * zero by cancellation; the density must not. */
-        dst[(size_t)i * stride] = sum > 0.0 ? sum / (double)(hi - lo) : 0.0;
+        dst[i] = sum > 0.0 ? sum / (double)(hi - lo) : 0.0;
     }
 }
 
@@ -64,7 +63,7 @@ erd_status erdp_refine_density(const erd_mesh *mesh, const erd_image *image, con
 {
     uint32_t w = erd_image_width(image), h = erd_image_height(image), y;
     size_t n, i;
-    double *e = NULL, *t = NULL, *e_col = NULL, me = 0.0, mmean = 0.0;
+    double *e = NULL, *t = NULL, *colsum = NULL, me = 0.0, mmean = 0.0;
     const uint16_t *orig, *rec;
     erd_image *ren = NULL;
     erd_status st;
@@ -75,8 +74,8 @@ erd_status erdp_refine_density(const erd_mesh *mesh, const erd_image *image, con
         return ERD_E_LIMIT;
     e = erdp_malloc_array(a, n, sizeof *e);
     t = erdp_malloc_array(a, n, sizeof *t);
-    e_col = erdp_malloc_array(a, w, sizeof *e_col);
-    if (e == NULL || t == NULL || e_col == NULL) {
+    colsum = erdp_malloc_array(a, w, sizeof *colsum);
+    if (e == NULL || t == NULL || colsum == NULL) {
         st = ERD_E_NOMEM;
         goto done;
     }
@@ -92,8 +91,8 @@ erd_status erdp_refine_density(const erd_mesh *mesh, const erd_image *image, con
         e[i] = d * d;
     }
     for (y = 0; y < h; y++)
-        box_line(e + (size_t)y * w, t + (size_t)y * w, w, 1, radius);
-    box_columns(t, e, w, h, radius, e_col);
+        box_line(e + (size_t)y * w, t + (size_t)y * w, w, radius);
+    box_columns(t, e, w, h, radius, colsum);
     for (i = 0; i < n; i++) {
         me += e[i];
         mmean += (double)mm[i];
@@ -110,6 +109,6 @@ done:
     erd_image_destroy(ren);
     erdp_free(a, e);
     erdp_free(a, t);
-    erdp_free(a, e_col);
+    erdp_free(a, colsum);
     return st;
 }

@@ -99,7 +99,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
     for (k = 0; k < K; k++)
         vals[k] = erdp_round_grid(u[k], m->maxval, o->value_step);
     rep->refined = 0;
-    if ((c->flags & ERDP_FIT_VALUES_ONLY) && !o->refine)
+    if (c->flags & ERDP_FIT_VALUES_ONLY) /* never set with o->refine (fit.c) */
         goto done;
     face_se = erdp_malloc_array(c->a, (size_t)m->nfaces + 1, sizeof(uint64_t));
     if (face_se == NULL) {
