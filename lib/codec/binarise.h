@@ -29,13 +29,20 @@ typedef struct erdp_signed {
     erdp_eg mag;
 } erdp_signed;
 
+/* Context of prefix decision i and of suffix bit j of an n-bit suffix
+ * (NULL: a bypass bit). */
+static inline erdp_bit *erdp_eg_prefix_ctx(erdp_eg *m, unsigned i)
+{
+    return &m->pre[i < ERDP_EG_CTX ? i : ERDP_EG_CTX - 1];
+}
+
+static inline erdp_bit *erdp_eg_suffix_ctx(erdp_eg *m, unsigned n, unsigned j)
+{
+    return j < ERDP_EG_SUF ? &m->suf[n < 16 ? n : 15][j] : NULL;
+}
+
 void erdp_eg_init(erdp_eg *m);
 void erdp_signed_init(erdp_signed *m);
-
-void erdp_put_eg(erdp_rc_enc *e, erdp_eg *m, uint32_t v);
-void erdp_put_signed(erdp_rc_enc *e, erdp_signed *m, int32_t r);
-/* n bypass bits of v, most significant first (n <= 32). */
-void erdp_put_bits(erdp_rc_enc *e, uint32_t v, unsigned n);
 
 /* Decode into *v; return 0, or -1 when the value would exceed `max` (the
  * prefix is abandoned as soon as no value <= max can follow). */

@@ -1,2 +1,5 @@
-lib_sources += files('binarise.c', 'chains.c', 'container.c', 'crc32.c', 'model.c',
-  'payload_dec.c', 'payload_enc.c', 'predict.c', 'rangecoder.c')
+# What the .erd writer and reader share, all normative: the adaptive models
+# and the arithmetic decoder, binarisation, context modelling, the value
+# predictor, the grid dither and the CRC.
+decoder_sources += files('rangecoder.c', 'binarise.c', 'contexts.c', 'value_predict.c',
+  'grid_dither.c', 'crc32.c')

@@ -20,6 +20,8 @@
 
 #include "erd.h"
 
+/* The encoder half lives in encode/range_encoder.h: a decoder never links it. */
+
 /* An adaptive binary context: p = P(bit = 1) in 1/65536 (1..65535) and the
  * number of updates so far (saturating), which sets the adaptation speed. */
 typedef struct erdp_bit {
@@ -65,20 +67,6 @@ static inline uint32_t erdp_rc_split(uint32_t x1, uint32_t x2, uint32_t p)
 {
     return x1 + (uint32_t)(((uint64_t)(x2 - x1) * p) >> 16);
 }
-
-typedef struct erdp_rc_enc {
-    uint32_t x1, x2;
-    erd_buffer *out;
-    erd_status status; /* sticky: first allocation failure */
-} erdp_rc_enc;
-
-/* Append the coded stream to `out` (already initialised). */
-void erdp_rc_enc_init(erdp_rc_enc *e, erd_buffer *out);
-void erdp_rc_put(erdp_rc_enc *e, erdp_bit *m, int bit);
-/* A bit with fixed probability 1/2 (no model). */
-void erdp_rc_put_bypass(erdp_rc_enc *e, int bit);
-/* Emit the flush byte; returns the sticky status. */
-erd_status erdp_rc_enc_finish(erdp_rc_enc *e);
 
 typedef struct erdp_rc_dec {
     uint32_t x1, x2, x;

@@ -15,7 +15,7 @@
 #include "generate/generate_impl.h"
 #include "generate/refine.h"
 #include "generate/sample.h"
-#include "model/fit.h"
+#include "fit/fit.h"
 #include "model/mesh_impl.h"
 
 /* Defaults: one set for every method and image, chosen by the mean PSNR of

@@ -1,5 +1,2 @@
-# Mesh generators: one line per file.
-lib_sources += files('sample.c')
-lib_sources += files('generate.c')
-lib_sources += files('refine.c')
-lib_sources += files('decimate.c')
+# Mesh generation: point selection and the erd_generate pipeline.
+encoder_sources += files('sample.c', 'grid_search.c', 'refine.c', 'decimate.c', 'generate.c')

@@ -6,7 +6,7 @@
 #define ERDP_SAMPLE_H
 
 #include "analysis/errdiff.h"
-#include "analysis/grid_dither.h"
+#include "generate/grid_search.h"
 #include "util/util.h"
 
 typedef struct erdp_sample_params {

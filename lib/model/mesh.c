@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model/fit_sparse.h"
+#include "fit/fit_sparse.h"
 #include "model/mesh_impl.h"
 #include "model/wedges.h"
 

@@ -8,7 +8,7 @@
 #ifndef ERDP_MODEL_MESH_IMPL_H
 #define ERDP_MODEL_MESH_IMPL_H
 
-#include "analysis/grid_dither.h"
+#include "model/density_grid.h"
 #include "util/util.h"
 
 typedef struct erdp_wedge_graph erdp_wedge_graph; /* fit_sparse.h */

@@ -1,12 +1,4 @@
-# The ERD model: wedges, ownership/rasteriser, metrics, wedge-value fitting.
-lib_sources += files('mesh.c')
-lib_sources += files('wedges.c')
-lib_sources += files('span.c')
-lib_sources += files('raster.c')
-lib_sources += files('metrics.c')
-lib_sources += files('fit.c')
-lib_sources += files('fit_moments.c')
-lib_sources += files('fit_sparse.c')
-lib_sources += files('fit_face_ls.c')
-lib_sources += files('fit_joint_ls.c')
-lib_sources += files('fit_line_search.c')
+# The ERD model: the mesh and its wedges, pixel ownership, the rasteriser,
+# the exact error, and the density grid a mesh's points may come from.
+decoder_sources += files('mesh.c', 'wedges.c', 'span.c', 'raster.c', 'mesh_metrics.c',
+  'density_grid.c')

@@ -1,1 +1,1 @@
-lib_sources += files('alloc.c', 'buffer.c', 'status.c', 'vec.c', 'versioned.c')
+decoder_sources += files('alloc.c', 'buffer.c', 'status.c', 'vec.c', 'versioned.c')

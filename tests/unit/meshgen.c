@@ -2,7 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "analysis/grid_dither.h"
+#include "generate/grid_search.h"
 #include "meshgen.h"
 #include "model/mesh_impl.h"
 #include "testutil.h"

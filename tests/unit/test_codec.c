@@ -8,7 +8,8 @@
 
 #include "codec/binarise.h"
 #include "codec/crc32.h"
-#include "codec/predict.h"
+#include "codec/value_predict.h"
+#include "encode/range_encoder.h"
 #include "meshgen.h"
 #include "model/mesh_impl.h"
 #include "sha256.h"

@@ -4,7 +4,8 @@
 
 #include "codec/binarise.h"
 #include "codec/crc32.h"
-#include "codec/model.h"
+#include "codec/contexts.h"
+#include "encode/range_encoder.h"
 #include "testutil.h"
 #include "util/util.h"
 

@@ -4,7 +4,7 @@
 
 #include "testutil.h"
 #include "analysis/errdiff.h"
-#include "analysis/grid_dither.h"
+#include "generate/grid_search.h"
 #include "analysis/mmsodd.h"
 #include "generate/sample.h"
 

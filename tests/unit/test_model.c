@@ -3,8 +3,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "model/fit.h"
-#include "model/fit_sparse.h"
+#include "fit/fit.h"
+#include "fit/fit_sparse.h"
 #include "model/raster.h"
 #include "model/wedges.h"
 #include "model_testmesh.h"

@@ -2,9 +2,10 @@
  * against the format's bounds and the caller's limits before use. */
 #include <string.h>
 
-#include "codec/model.h"
-#include "codec/predict.h"
-#include "codec/payload.h"
+#include "codec/contexts.h"
+#include "codec/grid_dither.h"
+#include "codec/value_predict.h"
+#include "decode/payload_read.h"
 #include "model/mesh_impl.h"
 #include "util/util.h"
 

@@ -2,8 +2,8 @@
  * 11.4): the CSR pattern of the wedge adjacency graph (wedges sharing a
  * face), the slot of every face's 3x3 block in it, and a Jacobi-
  * preconditioned conjugate-gradient solver restricted to the free unknowns. */
-#ifndef ERDP_MODEL_FIT_SPARSE_H
-#define ERDP_MODEL_FIT_SPARSE_H
+#ifndef ERDP_FIT_SPARSE_H
+#define ERDP_FIT_SPARSE_H
 
 #include "model/mesh_impl.h"
 

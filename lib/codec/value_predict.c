@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "codec/predict.h"
+#include "codec/value_predict.h"
 #include "model/mesh_impl.h"
 #include "util/util.h"
 

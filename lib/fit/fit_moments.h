@@ -3,8 +3,8 @@
  * iterator: M_f = sum lambda lambda^T, r_f = sum lambda phi, s_f = sum phi^2,
  * n_f = pixel count. They give every face's quadratic error in O(1):
  * SE_f(z) = z^T M_f z - 2 r_f^T z + s_f. */
-#ifndef ERDP_MODEL_FIT_MOMENTS_H
-#define ERDP_MODEL_FIT_MOMENTS_H
+#ifndef ERDP_FIT_MOMENTS_H
+#define ERDP_FIT_MOMENTS_H
 
 #include "model/mesh_impl.h"
 

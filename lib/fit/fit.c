@@ -4,7 +4,7 @@
 
 #include "analysis/mmsodd.h"
 #include "image/image_impl.h"
-#include "model/fit.h"
+#include "fit/fit.h"
 #include "model/raster.h"
 #include "model/span.h"
 

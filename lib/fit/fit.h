@@ -1,12 +1,12 @@
 /* Shared state of one erd_mesh_fit() call and the three wedge-value methods.
  * Each method writes real-valued wedge values u[0..K); fit.c rounds,
  * clamps and stores them. */
-#ifndef ERDP_MODEL_FIT_H
-#define ERDP_MODEL_FIT_H
+#ifndef ERDP_FIT_H
+#define ERDP_FIT_H
 
 #include <math.h>
 
-#include "model/fit_moments.h"
+#include "fit/fit_moments.h"
 #include "model/mesh_impl.h"
 
 typedef struct erdp_fit_ctx {

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model/fit_sparse.h"
+#include "fit/fit_sparse.h"
 
 void erdp_wedge_graph_free(erdp_wedge_graph *g, const erd_allocator *a)
 {

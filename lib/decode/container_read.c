@@ -1,40 +1,13 @@
-/* The .erd container (formats/erd.md, "File layout") and the public
- * encode/decode entry points. */
+/* The .erd reader (formats/erd.md, "File layout" and "Errors"): the public
+ * decode entry points around the payload reader. */
 #include <stdio.h>
 #include <stddef.h>
 #include <string.h>
 
+#include "codec/container.h"
 #include "codec/crc32.h"
-#include "codec/payload.h"
+#include "decode/payload_read.h"
 #include "util/util.h"
-
-#define HEADER_BYTES 28u
-#define VERSION_MAJOR 1u
-#define VERSION_MINOR 0u
-
-static const uint8_t signature[8] = {0x8A, 'E', 'R', 'D', 0x0D, 0x0A, 0x1A, 0x0A};
-
-static void put32(uint8_t *p, uint32_t v)
-{
-    p[0] = (uint8_t)(v >> 24);
-    p[1] = (uint8_t)(v >> 16);
-    p[2] = (uint8_t)(v >> 8);
-    p[3] = (uint8_t)v;
-}
-
-static uint32_t get32(const uint8_t *p)
-{
-    return ((uint32_t)p[0] << 24) | ((uint32_t)p[1] << 16) | ((uint32_t)p[2] << 8) | p[3];
-}
-
-void erd_encode_options_init(erd_encode_options *o)
-{
-    if (o == NULL)
-        return;
-    memset(o, 0, sizeof *o);
-    o->size = sizeof *o;
-    o->value_step = 0;
-}
 
 void erd_decode_limits_init(erd_decode_limits *l)
 {
@@ -48,20 +21,8 @@ void erd_decode_limits_init(erd_decode_limits *l)
     l->flags = 0;
 }
 
-/* Options and limits may come from an older caller with a smaller struct:
- * fields beyond its `size` take their defaults. */
-static erd_status resolve_options(const erd_encode_options *o, erd_encode_options *out)
-{
-    erd_encode_options_init(out);
-    if (o == NULL)
-        return ERD_OK;
-    if (o->size < sizeof(size_t) || o->size > sizeof *out)
-        return ERD_E_INVALID_ARG;
-    memcpy(out, o, o->size);
-    out->size = sizeof *out;
-    return ERD_OK;
-}
-
+/* Limits may come from an older caller with a smaller struct: fields beyond
+ * its `size` take their defaults. */
 static erd_status resolve_limits(const erd_decode_limits *l, erd_decode_limits *out)
 {
     erd_decode_limits_init(out);
@@ -74,136 +35,6 @@ static erd_status resolve_limits(const erd_decode_limits *l, erd_decode_limits *
     return ERD_OK;
 }
 
-static uint32_t gcd32(uint32_t a, uint32_t b)
-{
-    while (b != 0) { /* bounded: Euclid halves the pair every two steps */
-        uint32_t t = a % b;
-        a = b;
-        b = t;
-    }
-    return a;
-}
-
-/* value_step 0: the largest step at which every wedge value re-quantises to
- * itself. Grid values other than the top one are multiples of the step, so
- * the step divides their gcd; the gcd itself is tried, else 1. */
-static uint32_t exact_step(const erd_mesh *mesh)
-{
-    const uint16_t *v = erd_mesh_wedge_values(mesh);
-    uint32_t bits = erd_mesh_bits(mesh), maxv = (1u << bits) - 1u, g = 0, s, qmax, k;
-    uint32_t K = erd_mesh_wedge_count(mesh);
-    if (v == NULL)
-        return 1;
-    for (k = 0; k < K; k++)
-        if (v[k] != maxv)
-            g = gcd32(g, v[k]);
-    s = g == 0 || g > (1u << bits) ? (1u << bits) : g;
-    qmax = (maxv + s / 2) / s;
-    for (k = 0; k < K; k++) {
-        uint32_t q = (v[k] + s / 2) / s, z;
-        if (q > qmax)
-            q = qmax;
-        z = (uint64_t)q * s > maxv ? maxv : q * s;
-        if (z != v[k])
-            return 1;
-    }
-    return s;
-}
-
-static erd_status encode_common(const erd_mesh *mesh, const erd_encode_options *o,
-                                erd_buffer *out, int with_header, erd_error *err)
-{
-    erd_encode_options opt;
-    erd_buffer tmp;
-    erd_status st;
-    if (mesh == NULL || out == NULL || out->alloc.alloc == NULL)
-        return erdp_fail(err, ERD_E_INVALID_ARG, "NULL mesh or uninitialised buffer");
-    if (resolve_options(o, &opt) != ERD_OK)
-        return erdp_fail(err, ERD_E_INVALID_ARG, "bad options size");
-    if (opt.value_step > (1u << erd_mesh_bits(mesh)))
-        return erdp_fail(err, ERD_E_INVALID_ARG, "value_step must be 0..2^bits");
-    if (opt.value_step == 0)
-        opt.value_step = exact_step(mesh);
-    /* Build into a fresh buffer so that `out` stays unchanged on error. */
-    tmp = *out;
-    tmp.data = NULL;
-    tmp.size = 0;
-    tmp.capacity = 0;
-    if (with_header && (st = erdp_buffer_reserve(&tmp, HEADER_BYTES + 4096)) != ERD_OK)
-        return erdp_fail(err, st, "out of memory");
-    if (with_header)
-        tmp.size = HEADER_BYTES;
-    st = erdp_payload_write(mesh, opt.value_step, &tmp, err);
-    if (st == ERD_OK && with_header) {
-        size_t n = tmp.size - HEADER_BYTES;
-        uint8_t *h = tmp.data, crc[4];
-        if (n > UINT32_MAX - ERD_FILE_OVERHEAD) {
-            erd_buffer_free(&tmp);
-            return erdp_fail(err, ERD_E_UNSUPPORTED, "payload too large for the format");
-        }
-        memcpy(h, signature, 8);
-        h[8] = VERSION_MAJOR;
-        h[9] = VERSION_MINOR;
-        h[10] = 0;
-        h[11] = 0;
-        put32(h + 12, erd_mesh_width(mesh));
-        put32(h + 16, erd_mesh_height(mesh));
-        h[20] = 1; /* channels */
-        h[21] = (uint8_t)erd_mesh_bits(mesh);
-        h[22] = 0; /* colour tag */
-        h[23] = 0; /* reserved */
-        put32(h + 24, (uint32_t)n);
-        put32(crc, erdp_crc32(0, tmp.data, tmp.size));
-        st = erdp_buffer_append(&tmp, crc, 4);
-        if (st != ERD_OK)
-            erdp_fail(err, st, "out of memory");
-    }
-    if (st != ERD_OK) {
-        erd_buffer_free(&tmp);
-        return st;
-    }
-    erd_buffer_free(out);
-    *out = tmp;
-    return ERD_OK;
-}
-
-erd_status erd_encode(const erd_mesh *mesh, const erd_encode_options *o, erd_buffer *out,
-                      erd_error *err)
-{
-    return encode_common(mesh, o, out, 1, err);
-}
-
-erd_status erd_payload_encode(const erd_mesh *mesh, const erd_encode_options *o,
-                              erd_buffer *out, erd_error *err)
-{
-    return encode_common(mesh, o, out, 0, err);
-}
-
-erd_status erd_encode_file(const erd_mesh *mesh, const erd_encode_options *o,
-                           const char *path, erd_error *err)
-{
-    erd_buffer b;
-    erd_status st;
-    FILE *f;
-    if (path == NULL)
-        return erdp_fail(err, ERD_E_INVALID_ARG, "NULL path");
-    erd_buffer_init(&b, NULL);
-    st = erd_encode(mesh, o, &b, err);
-    if (st != ERD_OK)
-        return st;
-    f = fopen(path, "wb");
-    if (f == NULL) {
-        erd_buffer_free(&b);
-        return erdp_fail(err, ERD_E_IO, "cannot open for writing");
-    }
-    if (fwrite(b.data, 1, b.size, f) != b.size)
-        st = erdp_fail(err, ERD_E_IO, "write failed");
-    if (fclose(f) != 0 && st == ERD_OK)
-        st = erdp_fail(err, ERD_E_IO, "write failed");
-    erd_buffer_free(&b);
-    return st;
-}
-
 /* Container checks, in the order of formats/erd.md "Errors". */
 static erd_status parse_header(const uint8_t *p, size_t size, const erd_decode_limits *lim,
                                erd_file_info *info, erd_error *err)
@@ -211,14 +42,14 @@ static erd_status parse_header(const uint8_t *p, size_t size, const erd_decode_l
     uint32_t n, w, h, stored, computed;
     if (size < ERD_FILE_OVERHEAD)
         return erdp_fail(err, ERD_E_FORMAT, "file too short (%zu bytes)", size);
-    if (memcmp(p, signature, 8) != 0)
-        return erdp_fail(err, ERD_E_FORMAT, "not an .erd file (bad signature)");
-    n = get32(p + 24);
+    if (memcmp(p, erdp_signature, 8) != 0)
+        return erdp_fail(err, ERD_E_FORMAT, "not an .erd file (bad erdp_signature)");
+    n = erdp_get32(p + 24);
     if ((uint64_t)n + ERD_FILE_OVERHEAD != size)
         return erdp_fail(err, ERD_E_FORMAT, "payload length %u does not match the file size",
                          (unsigned)n);
-    stored = get32(p + HEADER_BYTES + n);
-    computed = erdp_crc32(0, p, HEADER_BYTES + (size_t)n);
+    stored = erdp_get32(p + ERDP_HEADER_BYTES + n);
+    computed = erdp_crc32(0, p, ERDP_HEADER_BYTES + (size_t)n);
     if (info != NULL) {
         info->crc_stored = stored;
         info->crc_computed = computed;
@@ -226,13 +57,13 @@ static erd_status parse_header(const uint8_t *p, size_t size, const erd_decode_l
     if (stored != computed && !(lim->flags & ERD_DECODE_IGNORE_CRC))
         return erdp_fail(err, ERD_E_CHECKSUM, "CRC-32 mismatch (stored %08x, computed %08x)",
                          (unsigned)stored, (unsigned)computed);
-    if (p[8] != VERSION_MAJOR)
+    if (p[8] != ERDP_VERSION_MAJOR)
         return erdp_fail(err, ERD_E_UNSUPPORTED, "major version %u", (unsigned)p[8]);
     if (p[10] != 0 || p[11] != 0)
         return erdp_fail(err, ERD_E_UNSUPPORTED, "unknown flags 0x%04x",
                          (unsigned)(p[10] << 8 | p[11]));
-    w = get32(p + 12);
-    h = get32(p + 16);
+    w = erdp_get32(p + 12);
+    h = erdp_get32(p + 16);
     if (w < 1 || w > ERD_MAX_DIMENSION || h < 1 || h > ERD_MAX_DIMENSION)
         return erdp_fail(err, ERD_E_FORMAT, "size %ux%u outside 1..65535", (unsigned)w,
                          (unsigned)h);
@@ -275,8 +106,8 @@ static erd_status decode_common(const void *data, size_t size, const erd_decode_
     st = parse_header(p, size, &lim, info, err);
     if (st != ERD_OK)
         return st;
-    return erdp_payload_read(p + HEADER_BYTES, size - ERD_FILE_OVERHEAD, get32(p + 12),
-                             get32(p + 16), p[21], &lim, alloc, out, info, err);
+    return erdp_payload_read(p + ERDP_HEADER_BYTES, size - ERD_FILE_OVERHEAD, erdp_get32(p + 12),
+                             erdp_get32(p + 16), p[21], &lim, alloc, out, info, err);
 }
 
 erd_status erd_decode(const void *data, size_t size, const erd_decode_limits *limits,

@@ -12,8 +12,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "model/fit.h"
-#include "model/fit_sparse.h"
+#include "fit/fit.h"
+#include "fit/fit_sparse.h"
 #include "model/raster.h"
 
 erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,

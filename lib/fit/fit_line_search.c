@@ -3,7 +3,7 @@
  * doubles (not normative) in a fixed, deterministic order. */
 #include <math.h>
 
-#include "model/fit.h"
+#include "fit/fit.h"
 
 double erdp_line_search_wedge(const erdp_fit_ctx *c, const float *map, uint32_t k)
 {

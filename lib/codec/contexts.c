@@ -1,7 +1,7 @@
 /* Context modelling shared by the payload encoder and decoder. */
 #include <string.h>
 
-#include "codec/model.h"
+#include "codec/contexts.h"
 #include "util/util.h"
 
 void erdp_models_init(erdp_models *m)

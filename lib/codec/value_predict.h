@@ -5,8 +5,8 @@
  * edge), with the context class and fallbacks of formats/erd.md, "Wedge
  * values".
  */
-#ifndef ERDP_CODEC_PREDICT_H
-#define ERDP_CODEC_PREDICT_H
+#ifndef ERDP_CODEC_VALUE_PREDICT_H
+#define ERDP_CODEC_VALUE_PREDICT_H
 
 #include "erd.h"
 

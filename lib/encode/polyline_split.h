@@ -8,8 +8,8 @@
  * their first vertex (stable), so the coded start deltas are >= 0. This is an
  * encoder choice: the decoder accepts any decomposition.
  */
-#ifndef ERDP_CODEC_CHAINS_H
-#define ERDP_CODEC_CHAINS_H
+#ifndef ERDP_ENCODE_POLYLINE_SPLIT_H
+#define ERDP_ENCODE_POLYLINE_SPLIT_H
 
 #include "erd.h"
 

@@ -4,10 +4,10 @@
  * the wedge-value predictor. Everything here is normative (formats/erd.md);
  * encoder and decoder call the same code so they cannot drift apart.
  */
-#ifndef ERDP_CODEC_MODEL_H
-#define ERDP_CODEC_MODEL_H
+#ifndef ERDP_CODEC_CONTEXTS_H
+#define ERDP_CODEC_CONTEXTS_H
 
-#include "analysis/grid_dither.h"
+#include "model/density_grid.h"
 #include "codec/binarise.h"
 #include "erd.h"
 

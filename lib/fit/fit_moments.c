@@ -5,7 +5,7 @@
  * sum k*phi (exact 64-bit integers) and sum phi^2 need the pixels. */
 #include <string.h>
 
-#include "model/fit_moments.h"
+#include "fit/fit_moments.h"
 #include "model/span.h"
 
 void erdp_moments_free(erdp_moments *mo, const erd_allocator *a)

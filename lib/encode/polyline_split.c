@@ -2,8 +2,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "codec/chains.h"
-#include "codec/model.h"
+#include "encode/polyline_split.h"
+#include "codec/contexts.h"
 #include "util/util.h"
 
 typedef struct graph {

@@ -5,7 +5,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "model/fit.h"
+#include "fit/fit.h"
 
 /* Solve the n x n (n <= 3) SPD system A x = b by Gaussian elimination
  * with partial pivoting; 0 if singular. */

@@ -2,10 +2,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "codec/chains.h"
-#include "codec/model.h"
-#include "codec/predict.h"
-#include "codec/payload.h"
+#include "codec/contexts.h"
+#include "codec/grid_dither.h"
+#include "codec/value_predict.h"
+#include "encode/payload_write.h"
+#include "encode/polyline_split.h"
+#include "encode/range_encoder.h"
 #include "model/mesh_impl.h"
 #include "util/util.h"
 

@@ -1,0 +1,179 @@
+/*
+ * Grid dither: bilinear density from the grid and serpentine Floyd-Steinberg
+ * in 64-bit integers (formats/erd.md 5.3.2).
+ *
+ * Integers, not floating point, because the decoder must repeat the dither
+ * bit for bit on every platform (a fused multiply-add or an x87 register
+ * would move a point). The error e of a site is split with the weights
+ * 7 (ahead), 3 (behind-below), 5 (below), 1 (ahead-below) over the targets
+ * that exist, each share floor(e * w / wsum) except the last existing
+ * target's, which takes the remainder: the dither conserves mass exactly.
+ */
+#include <string.h>
+
+#include "codec/grid_dither.h"
+
+static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
+{
+    int64_t q = a / b;
+    return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
+/* floor(a / 16) without a division (the interior sites' common case). */
+static int64_t floor_div16(int64_t a)
+{
+    return a >= 0 ? a / 16 : -((15 - a) / 16);
+}
+
+/* Interpolation taps of one axis (grid_dither.h). */
+static erdp_grid_taps axis_taps(uint32_t i, uint32_t log2b, uint32_t cells)
+{
+    int64_t b2 = (int64_t)2 << log2b, num = 2 * (int64_t)i + 1 - ((int64_t)1 << log2b);
+    int64_t c = floor_div(num, b2), r = num - c * b2;
+    erdp_grid_taps t;
+    t.c0 = c < 0 ? 0 : (uint32_t)c;
+    t.c1 = c + 1 >= (int64_t)cells ? cells - 1 : (uint32_t)(c + 1);
+    if (c < 0)
+        t.c1 = 0;
+    t.w0 = b2 - r;
+    t.w1 = r;
+    return t;
+}
+
+void erdp_grid_work_free(erdp_grid_work *wk, const erd_allocator *a)
+{
+    erdp_free(a, wk->xt);
+    erdp_free(a, wk->rowd);
+    erdp_free(a, wk->e0);
+    erdp_free(a, wk->e1);
+}
+
+erd_status erdp_grid_work_alloc(erdp_grid_work *wk, const erdp_grid *g, uint32_t w,
+                             const erd_allocator *a)
+{
+    uint32_t x;
+    wk->xt = erdp_malloc_array(a, w, sizeof *wk->xt);
+    wk->rowd = erdp_malloc_array(a, g->gw, sizeof *wk->rowd);
+    wk->e0 = erdp_malloc_array(a, (size_t)w + 2, sizeof *wk->e0);
+    wk->e1 = erdp_malloc_array(a, (size_t)w + 2, sizeof *wk->e1);
+    if (wk->xt == NULL || wk->rowd == NULL || wk->e0 == NULL || wk->e1 == NULL) {
+        erdp_grid_work_free(wk, a);
+        return ERD_E_NOMEM;
+    }
+    for (x = 0; x < w; x++)
+        wk->xt[x] = axis_taps(x, g->log2b, g->gw);
+    return ERD_OK;
+}
+
+void erdp_grid_work_row(const erdp_grid *g, uint32_t y, erdp_grid_work *wk)
+{
+    erdp_grid_taps t = axis_taps(y, g->log2b, g->gh);
+    int64_t *rowd = wk->rowd;
+    const uint8_t *l0 = g->level + (size_t)t.c0 * g->gw, *l1 = g->level + (size_t)t.c1 * g->gw;
+    uint32_t c;
+    for (c = 0; c < g->gw; c++)
+        rowd[c] = t.w0 * erdp_grid_level_density(l0[c]) + t.w1 * erdp_grid_level_density(l1[c]);
+}
+
+/* The error e of a border site: only the targets that exist, in the order
+ * ahead, behind-below, below, ahead-below; each but the last gets
+ * floor(e * weight / S), the last the rest. */
+static void spread_border(int64_t *cur, int64_t *next, ptrdiff_t xi, int dir, int64_t e,
+                          int ahead, int behind, int below)
+{
+    int64_t *dst[4], wt[4], wsum = 0, given = 0;
+    int n = 0, k;
+    if (ahead) {
+        dst[n] = &cur[xi + dir];
+        wt[n++] = 7;
+    }
+    if (below) {
+        if (behind) {
+            dst[n] = &next[xi - dir];
+            wt[n++] = 3;
+        }
+        dst[n] = &next[xi];
+        wt[n++] = 5;
+        if (ahead) {
+            dst[n] = &next[xi + dir];
+            wt[n++] = 1;
+        }
+    }
+    for (k = 0; k < n; k++)
+        wsum += wt[k];
+    for (k = 0; k + 1 < n; k++) {
+        int64_t s = floor_div(e * wt[k], wsum);
+        *dst[k] += s;
+        given += s;
+    }
+    if (n > 0)
+        *dst[n - 1] += e - given;
+}
+
+uint32_t erdp_grid_dither_pass(const erdp_grid *g, erdp_grid_work *wk, uint32_t w, uint32_t h,
+                               uint8_t *map, uint8_t taken, uint8_t mark)
+{
+    int64_t *cur = wk->e0, *next = wk->e1, level = 2 * (int64_t)g->threshold;
+    uint32_t y, i, count = 0;
+    memset(cur, 0, ((size_t)w + 2) * sizeof *cur);
+    for (y = 0; y < h; y++) {
+        int dir = (y & 1u) ? -1 : 1, below = y + 1 < h;
+        uint8_t *row = map + (size_t)y * w;
+        memset(next, 0, ((size_t)w + 2) * sizeof *next);
+        erdp_grid_work_row(g, y, wk);
+        for (i = 0; i < w; i++) {
+            uint32_t x = dir > 0 ? i : w - 1 - i;
+            ptrdiff_t xi = (ptrdiff_t)x + 1;
+            int64_t f = erdp_grid_work_site(wk, x) + cur[xi], e = f;
+            int tk = (row[x] & taken) != 0, ahead = i + 1 < w, behind = i > 0;
+            row[x] &= (uint8_t)~mark;
+            if (tk || f >= (int64_t)g->threshold) {
+                if (!tk) {
+                    row[x] |= mark;
+                    count++;
+                }
+                e = f - level;
+            }
+            if (ahead && behind && below) { /* interior: S = 16, the same split */
+                int64_t s7 = floor_div16(e * 7), s3 = floor_div16(e * 3);
+                int64_t s5 = floor_div16(e * 5);
+                cur[xi + dir] += s7;
+                next[xi - dir] += s3;
+                next[xi] += s5;
+                next[xi + dir] += e - s7 - s3 - s5;
+            } else {
+                spread_border(cur, next, xi, dir, e, ahead, behind, below);
+            }
+        }
+        {
+            int64_t *s = cur;
+            cur = next;
+            next = s;
+        }
+    }
+    return count;
+}
+
+erd_status erdp_grid_work_begin(const erdp_grid *g, uint32_t w, uint32_t h, const uint8_t *map,
+                                uint8_t taken, uint8_t mark, const erd_allocator *a,
+                                erdp_grid_work *wk)
+{
+    if (!erdp_grid_fits(g, w, h) || map == NULL || a == NULL || mark == 0 ||
+        (taken & mark) != 0 || w > UINT32_MAX - 2)
+        return ERD_E_INVALID_ARG;
+    return erdp_grid_work_alloc(wk, g, w, a);
+}
+
+erd_status erdp_grid_dither(const erdp_grid *g, uint32_t w, uint32_t h, uint8_t *map,
+                            uint8_t taken, uint8_t mark, const erd_allocator *a,
+                            uint32_t *count)
+{
+    erdp_grid_work wk;
+    erd_status st = count == NULL ? ERD_E_INVALID_ARG
+                                  : erdp_grid_work_begin(g, w, h, map, taken, mark, a, &wk);
+    if (st != ERD_OK)
+        return st;
+    *count = erdp_grid_dither_pass(g, &wk, w, h, map, taken, mark);
+    erdp_grid_work_free(&wk, a);
+    return ERD_OK;
+}

@@ -1,0 +1,1 @@
+decoder_sources += files('payload_read.c', 'container_read.c')
