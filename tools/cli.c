@@ -62,34 +62,47 @@ int cli_parse_uint(const char *s, unsigned long min, unsigned long max, unsigned
 int cli_set_generate_option(erd_generate_options *o, const char *arg)
 {
     const char *eq = strchr(arg, '=');
-    double v;
+    char name[64];
+    erd_error err;
     size_t n;
-    if (eq == NULL || cli_parse_double(eq + 1, &v) != 0 || !(v <= 4294967295.0))
-        return -1; /* the integer fields must not overflow the conversion */
-    n = (size_t)(eq - arg);
-#define OPT(name, expr)                                                                        \
-    if (n == strlen(#name) && strncmp(arg, #name, n) == 0) {                                   \
-        expr;                                                                                  \
-        return 0;                                                                              \
+    if (eq == NULL || (n = (size_t)(eq - arg)) == 0 || n >= sizeof name) {
+        cli_error(arg, "--set needs NAME=VALUE (see --list-options)");
+        return -1;
     }
-    OPT(edge_sigma, o->edge_sigma = v)
-    OPT(edge_high, o->edge_high = v)
-    OPT(edge_low_ratio, o->edge_low_ratio = v)
-    OPT(edge_min_length, o->edge_min_length = (uint32_t)v)
-    OPT(dp_tolerance, o->dp_tolerance = v)
-    OPT(edge_budget, o->edge_budget = v)
-    OPT(mmsodd_taps, o->mmsodd_taps = (uint32_t)v)
-    OPT(mmsodd_symmetric, o->mmsodd_symmetric = (int)v)
-    OPT(ed_gamma, o->ed_gamma = v)
-    OPT(edge_density_scale, o->edge_density_scale = v)
-    OPT(ed_taken_feedback, o->ed_taken_feedback = (int)v)
-    OPT(joint_all_free, o->joint_all_free = (int)v)
-    OPT(ed_refine_passes, o->ed_refine_passes = (uint32_t)v)
-    OPT(ed_refine_weight, o->ed_refine_weight = v)
-    OPT(ed_refine_radius, o->ed_refine_radius = (uint32_t)v)
-    OPT(ed_refine_oversample, o->ed_refine_oversample = v)
-    OPT(value_step, o->value_step = (uint32_t)v)
-    OPT(ed_grid_block, o->ed_grid_block = (uint32_t)v)
-#undef OPT
-    return -1;
+    memcpy(name, arg, n);
+    name[n] = '\0';
+    err.message[0] = '\0';
+    if (erd_generate_options_set(o, name, eq + 1, &err) != ERD_OK) {
+        cli_error(arg, err.message);
+        return -1;
+    }
+    return 0;
+}
+
+void cli_list_generate_options(FILE *f)
+{
+    uint32_t i, n = erd_generate_option_count();
+    fprintf(f, "%-22s %-8s %-10s %-10s %s\n", "name", "kind", "mesh", "codec",
+            "range: meaning");
+    for (i = 0; i < n; i++) {
+        erd_option_info info;
+        char range[80];
+        info.size = sizeof info;
+        if (erd_generate_option_info(i, &info) != ERD_OK)
+            continue;
+        if (info.kind == ERD_OPTION_BOOLEAN)
+            snprintf(range, sizeof range, "0 or 1");
+        else if (info.constraint[0] != '\0' && info.kind == ERD_OPTION_INTEGER &&
+                 strcmp(info.constraint, "odd") != 0)
+            snprintf(range, sizeof range, "%s", info.constraint);
+        else
+            snprintf(range, sizeof range, "%s%c%.10g, %.10g%c", info.constraint[0] ? "odd " : "",
+                     info.flags & ERD_OPTION_MIN_EXCLUSIVE ? '(' : '[', info.min, info.max,
+                     info.flags & ERD_OPTION_MAX_EXCLUSIVE ? ')' : ']');
+        fprintf(f, "%-22s %-8s %-10.10g %-10.10g %s: %s\n", info.name,
+                info.kind == ERD_OPTION_REAL      ? "real"
+                : info.kind == ERD_OPTION_INTEGER ? "integer"
+                                                  : "boolean",
+                info.default_mesh, info.default_codec, range, info.description);
+    }
 }

@@ -20,9 +20,12 @@ void cli_print_version(void);
 int cli_parse_double(const char *s, double *out);
 /* Parse an unsigned integer in [min, max]; 0 on success. */
 int cli_parse_uint(const char *s, unsigned long min, unsigned long max, unsigned long *out);
-/* NAME=VALUE (--set): override the erd_generate_options field NAME
- * (edge_high, ed_refine_passes, ...); 0 on success, -1 for an unknown name
- * or a value that is not a number (range checks are erd_generate's). */
+/* NAME=VALUE (--set): set the generator's tuning option NAME
+ * (erd_generate_options_set); 0 on success, -1 after printing why not (an
+ * unknown name, a malformed or out-of-range value: a usage error). */
 int cli_set_generate_option(erd_generate_options *o, const char *arg);
+/* The tuning options, their defaults per preset, ranges and meanings
+ * (--list-options). */
+void cli_list_generate_options(FILE *f);
 
 #endif

@@ -26,8 +26,9 @@ static void usage(FILE *f)
             "                    the most quality per byte, from the mesh's own error\n"
             "                    (sqrt(2.4 MSE); 0.2-0.4 dB below exact values, for\n"
             "                    25-45 %% fewer bytes)\n"
-            "  --set NAME=VALUE  set a generator option (an erd_generate_options field,\n"
-            "                    e.g. edge_high=0.06 or ed_refine_passes=0); repeatable\n"
+            "  --set NAME=VALUE  set a tuning option of the generator, e.g. edge_high=0.06\n"
+            "                    or ed_refine_passes=0; repeatable (see --list-options)\n"
+            "  --list-options    list the tuning options with their defaults and ranges\n"
             "  --grey            convert colour input to grey instead of refusing it\n"
             "  -v                print points, wedges, bytes, bits per vertex, bpp, PSNR and\n"
             "                    time on stderr\n"
@@ -62,6 +63,9 @@ int main(int argc, char **argv)
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "--help") == 0) {
             usage(stdout);
+            return 0;
+        } else if (strcmp(a, "--list-options") == 0) {
+            cli_list_generate_options(stdout);
             return 0;
         } else if (strcmp(a, "--version") == 0) {
             cli_print_version();
@@ -107,10 +111,8 @@ int main(int argc, char **argv)
             }
             i++;
         } else if (strcmp(a, "--set") == 0 && val) {
-            if (cli_set_generate_option(&go, val) != 0) {
-                cli_error(val, "--set needs NAME=NUMBER with a generator option NAME");
+            if (cli_set_generate_option(&go, val) != 0)
                 return 2;
-            }
             i++;
         } else if (strcmp(a, "--step") == 0 && val && strcmp(val, "auto") == 0) {
             go.value_step = 0;

@@ -2,7 +2,7 @@
  * liberd — mesh generation: from a grey image to a finished ERD mesh of a
  * target number of points.
  *
- * Pipeline (algorithms.md 5-11): the four corners and the vertices and
+ * Pipeline (docs/algorithms.md): the four corners and the vertices and
  * segments of the edge polylines (modified Canny -> chains -> Douglas-Peucker
  * -> a valid planar straight-line graph, at most `edge_budget` * N vertices)
  * -> error diffusion on the MMSODD density for the remaining N - N0 points
@@ -42,10 +42,36 @@ typedef enum erd_generate_method {
     ERD_METHOD_ED = 3
 } erd_generate_method;
 
+/** What the generator's tuning is chosen for. */
+typedef enum erd_generate_preset {
+    /** The best mesh for a number of vertices (erd_generate_options_init). */
+    ERD_PRESET_MESH = 0,
+    /** The best mesh for a number of bytes once encoded: values on the
+     *  rate-distortion grid, free points a file stores as a coarse density
+     *  grid, fewer polyline vertices, a stronger refinement
+     *  (erd_generate_options_init_codec; what erd-encode uses). */
+    ERD_PRESET_CODEC = 1
+} erd_generate_preset;
+
+/** One tuning override, as erd_generate_options_set() stores it (private:
+ *  the key numbers are this library build's own). */
+typedef struct erd_generate_tuning {
+    uint32_t key;
+    uint32_t reserved;
+    double value;
+} erd_generate_tuning;
+
+/** Overrides an options struct holds at once (each tuning option once). */
+#define ERD_GENERATE_MAX_TUNING 32
+
 /**
- * Options of erd_generate(). Initialise with erd_generate_options_init()
- * (which sets `size` and every default), then change what you need. The
- * edge and error-diffusion parameters are the same for every method.
+ * Options of erd_generate(). Initialise with erd_generate_options_init() or
+ * erd_generate_options_init_codec() (which set `size` and every default),
+ * then change the fields you choose. Every other parameter of the pipeline
+ * is a tuning option reached by name (erd_generate_options_set(), listed by
+ * erd_generate_option_info()), so that new ones never change this struct.
+ * The struct holds no pointer the library keeps: copy it freely; do not
+ * store it in files (the tuning keys are private to a library build).
  */
 typedef struct erd_generate_options {
     size_t size;          /**< sizeof(erd_generate_options), set by init */
@@ -57,92 +83,95 @@ typedef struct erd_generate_options {
      *  density works on tiny images). Default 0.02. */
     double density;
     erd_generate_method method;    /**< default ERD_METHOD_JOINT */
-
-    /* ---- edge detector and polylines (ignored by ERD_METHOD_ED) ---- */
-    double edge_sigma;       /**< Gaussian sigma of the edge detector, pixels; default 1.5 */
-    /** High hysteresis threshold as a step height, a fraction of the peak
-     *  2^bits - 1 (so the same value serves every bit depth); default 0.05. */
-    double edge_high;
-    double edge_low_ratio;   /**< low threshold = edge_low_ratio * high, in (0, 1]; 0.4 */
-    uint32_t edge_min_length; /**< chains shorter than this many pixels are dropped; 10 */
-    double dp_tolerance;     /**< Douglas-Peucker tolerance, pixels; default 1.0 */
-    /** At most edge_budget * N polyline vertices (corners included), so
-     *  that error diffusion keeps points to place; in (0, 1]; default 0.85. */
-    double edge_budget;
-
-    /* ---- density and error diffusion ---- */
-    uint32_t mmsodd_taps;    /**< odd binomial smoothing length, default 5 */
-    int mmsodd_symmetric;    /**< 0 (default): zero extension; 1: symmetric */
-    double ed_gamma;         /**< density exponent, default 1 */
-    /** Density multiplier kappa for pixels within about one pixel of a
-     *  constrained segment, in [0, 1]; 1 (default) leaves the density alone
-     *  (0.25 measured 0.1 dB worse on the tuning images). */
-    double edge_density_scale;
-    /** 1 (default): vertices already placed (corners, polylines) take part
-     *  in the dithering as chosen points, so fewer new points crowd them;
-     *  0 (as the paper describes): they are skipped and topped up. */
-    int ed_taken_feedback;
-
-    /* ---- wedge values ---- */
-    /** ERD_METHOD_JOINT: 1 (default) every wedge value is free; 0 only the
-     *  wedges of multi-wedge vertices (the others stay phi(v)). */
-    int joint_all_free;
-
-    /* ---- error-driven refinement of the point set (since 0.1) ---- */
-    /** Refinement passes, 0..8; default 1 (0: off; ignored by ERD_METHOD_ED).
-     *  A pass fits the current point set by joint least squares, adds
-     *  ed_refine_weight times its local squared error (normalised to mean 1,
-     *  averaged over a box of radius ed_refine_radius) to the MMSODD density
-     *  (normalised to mean 1), dithers the error-diffusion points again with
-     *  the same fixed points (oversampled and decimated, see
-     *  ed_refine_oversample), and keeps the new set only if its joint fit has
-     *  a smaller squared error; the first rejected pass ends refinement. The
-     *  point set is the same for every method (only the wedge values
-     *  differ). */
-    uint32_t ed_refine_passes;
-    double ed_refine_weight;   /**< in [0, 100]; default 0.5 */
-    uint32_t ed_refine_radius; /**< box radius in pixels, 0..64; default 6 */
+    /** The defaults of the tuning options (init: ERD_PRESET_MESH,
+     *  init_codec: ERD_PRESET_CODEC); an override set by name wins. */
+    erd_generate_preset preset;
     /** Wedge values on the grid of this .erd quantiser step (see
      *  erd_fit_options.value_step; erd_encode's automatic step finds it):
-     *  1 (default) every integer, up to 2^bits; 0: the step a codec wants,
-     *  chosen from the mesh's own error: s = round(sqrt(2.4 * MSE)) of the
-     *  step-1 fit (its value noise then costs 0.2-0.4 dB, and the
-     *  bytes it saves buy more than that in extra vertices; see generate.c). */
+     *  1 (init's default) every integer, up to 2^bits; 0 (init_codec's
+     *  default): the step a codec wants, chosen from the mesh's own error,
+     *  s = round(sqrt(2.4 * MSE)) of the step-1 fit (its value noise then
+     *  costs 0.2-0.4 dB, and the bytes it saves buy more than that in extra
+     *  vertices; see docs/tuning.md). */
     uint32_t value_step;
-    /** Error-diffusion points from a coarse density a file can carry: 0
-     *  (default) dithers the density of every pixel; 4, 8, 16, 32 or 64
-     *  averages it over blocks of that many pixels, quantises it to the .erd
-     *  density grid and dithers the grid exactly as a decoder does
-     *  (formats/erd.md 5.3, mode 1), so erd_encode stores these points as the
-     *  grid instead of an occupancy map (fewer bytes, a slightly worse point
-     *  set). The mesh remembers the grid (see erd_encode). */
-    uint32_t ed_grid_block;
-    /** Oversampling of the refinement pass, in [0, 4]; default 2 (0: off;
-     *  erd_generate_options_init_codec() sets 0). Each refinement pass
-     *  dithers (1 + ed_refine_oversample) times as many error-diffusion
-     *  points as it keeps, fits their mesh by joint least squares, and drops
-     *  the surplus free points whose corner value lies closest to the plane
-     *  through their neighbours' (weighted by the area of their faces), so the
-     *  points stay where the fitted surface bends: two thirds of the surplus
-     *  on that fit, the rest on a refit of the points kept. Costs two more
-     *  triangulations and fits per pass. In grid mode (ed_grid_block) every
-     *  dropped point is a removal a file must store. */
-    double ed_refine_oversample;
+    /** Allocator of the mesh and of all working memory (NULL: malloc); the
+     *  library copies it at the start of the call. */
+    const erd_allocator *alloc;
+    /* Private: the overrides of erd_generate_options_set(). Read them with
+     * erd_generate_options_get(); never write them directly. */
+    uint32_t tuning_count;
+    erd_generate_tuning tuning[ERD_GENERATE_MAX_TUNING];
 } erd_generate_options;
 
-/** Fill `o` with the defaults (and set o->size). NULL is a no-op. They give
- *  the best mesh for a number of vertices. */
+/** Fill `o` with the defaults of ERD_PRESET_MESH (and set o->size): the best
+ *  mesh for a number of vertices. NULL is a no-op. */
 ERD_API void erd_generate_options_init(erd_generate_options *o);
 
-/** Fill `o` with the defaults for compression: the best mesh for a number of
- *  bytes once encoded (what erd-encode uses). As erd_generate_options_init()
- *  but value_step 0 (values on the rate-distortion grid), ed_grid_block 16
- *  (error-diffusion points a file stores as a density grid, about 1 bit each
- *  instead of 7) and edge_budget 0.15 (polyline vertices cost about 10 bits
- *  each, so few of them pay), with a stronger, sharper refinement
- *  (ed_refine_weight 4, ed_refine_radius 3) and no oversampling
- *  (ed_refine_oversample 0). NULL is a no-op. */
+/** Fill `o` with the defaults for compression, ERD_PRESET_CODEC: the best
+ *  mesh for a number of bytes once encoded (what erd-encode uses): as
+ *  erd_generate_options_init() but preset ERD_PRESET_CODEC and value_step 0.
+ *  NULL is a no-op. */
 ERD_API void erd_generate_options_init_codec(erd_generate_options *o);
+
+/**
+ * Set tuning option `name` (see erd_generate_option_info()) to `value`, a
+ * decimal number in the C locale's syntax whatever the current locale
+ * ("0.06", "1e-3", "16"; booleans also "true" and "false"). The value must
+ * be of the option's kind and in its range. Setting an option again
+ * replaces its value.
+ * @return ERD_OK; ERD_E_INVALID_ARG (NULL argument, options not
+ *         initialised, unknown name, malformed or out-of-range value; the
+ *         message says which); ERD_E_LIMIT (ERD_GENERATE_MAX_TUNING options
+ *         set already). `o` is unchanged on error.
+ */
+ERD_API erd_status erd_generate_options_set(erd_generate_options *o, const char *name,
+                                            const char *value, erd_error *err);
+
+/** erd_generate_options_set() with a number instead of text. */
+ERD_API erd_status erd_generate_options_set_number(erd_generate_options *o,
+                                                   const char *name, double value,
+                                                   erd_error *err);
+
+/** The value tuning option `name` has in `o`: its override, else the default
+ *  of o->preset. ERD_OK, or ERD_E_INVALID_ARG (NULL, not initialised,
+ *  unknown name). */
+ERD_API erd_status erd_generate_options_get(const erd_generate_options *o, const char *name,
+                                            double *value, erd_error *err);
+
+/** Kinds of tuning option values (all are passed as numbers). */
+typedef enum erd_option_kind {
+    ERD_OPTION_REAL = 0,    /**< any number in the range */
+    ERD_OPTION_INTEGER = 1, /**< an integer in the range */
+    ERD_OPTION_BOOLEAN = 2  /**< 0 or 1 */
+} erd_option_kind;
+
+/** erd_option_info.flags: the range excludes its lower / upper end. */
+#define ERD_OPTION_MIN_EXCLUSIVE 1u
+#define ERD_OPTION_MAX_EXCLUSIVE 2u
+
+/** Description of one tuning option (all strings static, English). */
+typedef struct erd_option_info {
+    size_t size;              /**< sizeof(erd_option_info), set by the caller */
+    const char *name;         /**< e.g. "edge_high" */
+    const char *description;  /**< one sentence */
+    erd_option_kind kind;
+    double min, max;          /**< the range (see flags) */
+    uint32_t flags;           /**< ERD_OPTION_* */
+    /** The range as text when it is more than [min, max], e.g. "odd" or
+     *  "0, 4, 8, 16, 32 or 64"; "" otherwise. */
+    const char *constraint;
+    double default_mesh;      /**< default under ERD_PRESET_MESH */
+    double default_codec;     /**< default under ERD_PRESET_CODEC */
+} erd_option_info;
+
+/** Number of tuning options; their indices are 0..count-1, in a stable
+ *  order within a library version. */
+ERD_API uint32_t erd_generate_option_count(void);
+
+/** Describe tuning option `index` into `info` (whose size must be set; an
+ *  older, shorter struct is filled up to its size). ERD_OK, or
+ *  ERD_E_INVALID_ARG (NULL, index out of range, size too small). */
+ERD_API erd_status erd_generate_option_info(uint32_t index, erd_option_info *info);
 
 /** Diagnostics of one erd_generate_with_report() call. */
 typedef struct erd_generate_report {

@@ -5,6 +5,7 @@
 #include "analysis/mmsodd.h"
 #include "image/image_impl.h"
 #include "fit/fit.h"
+#include "fit/fit_sparse.h"
 #include "model/raster.h"
 #include "model/span.h"
 
@@ -57,10 +58,20 @@ static int on_hull(const erd_mesh *m, uint32_t v)
     return x == 0 || y == 0 || x == (int32_t)m->width - 1 || y == (int32_t)m->height - 1;
 }
 
+void erdp_fit_cache_free(erdp_fit_cache *cache, const erd_allocator *a)
+{
+    if (cache == NULL)
+        return;
+    erdp_wedge_graph_free(cache->graph, a);
+    cache->graph = NULL;
+    cache->mesh = NULL;
+}
+
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
                               const erd_fit_options *opts, erd_fit_report *report,
-                              double *u_out, unsigned flags)
+                              double *u_out, unsigned flags, erdp_fit_cache *cache)
 {
+    erdp_fit_cache local = {NULL, NULL};
     erd_fit_options o;
     erd_fit_report rep;
     erdp_fit_ctx c;
@@ -107,6 +118,10 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
     c.a = &mesh->alloc;
     c.mmsodd = o.mmsodd;
     c.flags = flags;
+    c.cache = cache != NULL ? cache : &local;
+    if (c.cache->mesh != mesh) /* a cache of another mesh: start afresh */
+        erdp_fit_cache_free(c.cache, c.a);
+    c.cache->mesh = mesh;
     c.vert_multi = erdp_malloc_array(c.a, mesh->nverts, 1);
     u = erdp_malloc_array(c.a, (size_t)mesh->nwedges * 2 + 1, sizeof(double));
     vals = erdp_malloc_array(c.a, (size_t)mesh->nwedges + 1, sizeof(uint16_t));
@@ -153,6 +168,7 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
 done:
     if (st == ERD_E_NOMEM)
         erdp_mesh_fail(mesh, st, "fit: out of memory");
+    erdp_fit_cache_free(&local, &mesh->alloc);
     erdp_moments_free(&c.mo, c.a);
     erdp_free(c.a, c.mmsodd_owned);
     erdp_free(c.a, c.vert_multi);
@@ -164,10 +180,10 @@ done:
 erd_status erd_mesh_fit_report(erd_mesh *mesh, const erd_image *image,
                                const erd_fit_options *o, erd_fit_report *report)
 {
-    return erdp_mesh_fit_core(mesh, image, o, report, NULL, 0);
+    return erdp_mesh_fit_core(mesh, image, o, report, NULL, 0, NULL);
 }
 
 erd_status erd_mesh_fit(erd_mesh *mesh, const erd_image *image, const erd_fit_options *o)
 {
-    return erdp_mesh_fit_core(mesh, image, o, NULL, NULL, 0);
+    return erdp_mesh_fit_core(mesh, image, o, NULL, NULL, 0, NULL);
 }

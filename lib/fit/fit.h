@@ -9,6 +9,17 @@
 #include "fit/fit_moments.h"
 #include "model/mesh_impl.h"
 
+/* What the fits of one mesh can share: the sparsity pattern of the joint
+ * normal equations, which depends on the topology alone. The caller owns it
+ * (zero-initialised, freed with erdp_fit_cache_free) and passes it to every
+ * fit of the same mesh; a fit given NULL builds the pattern and frees it. */
+typedef struct erdp_fit_cache {
+    const erd_mesh *mesh;           /* the mesh the pattern was built for */
+    struct erdp_wedge_graph *graph; /* fit_sparse.h */
+} erdp_fit_cache;
+
+void erdp_fit_cache_free(erdp_fit_cache *cache, const erd_allocator *a);
+
 typedef struct erdp_fit_ctx {
     erd_mesh *mesh;
     const erd_image *image;
@@ -20,6 +31,7 @@ typedef struct erdp_fit_ctx {
     uint8_t *vert_multi;       /* per vertex: its wedges are "multi-wedge" */
     erdp_moments mo;           /* per-face moments (FACE_LS, JOINT_LS) */
     unsigned flags;            /* ERDP_FIT_* */
+    erdp_fit_cache *cache;     /* never NULL inside a fit */
 } erdp_fit_ctx;
 
 /* erdp_mesh_fit_core flags. VALUES_ONLY: the caller needs the values, not
@@ -113,9 +125,9 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
 
 /* erd_mesh_fit_report() that also copies the real-valued wedge values
  * before rounding into u_out[0..K) (may be NULL; LINE_SEARCH: the values
- * themselves), with ERDP_FIT_* flags. */
+ * themselves), with ERDP_FIT_* flags and an optional cache for this mesh. */
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
                               const erd_fit_options *opts, erd_fit_report *report,
-                              double *u_out, unsigned flags);
+                              double *u_out, unsigned flags, erdp_fit_cache *cache);
 
 #endif

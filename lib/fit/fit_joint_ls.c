@@ -34,12 +34,12 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
     int iters;
     erd_status st = ERD_OK;
 
-    if (m->graph == NULL) {
-        st = erdp_wedge_graph_build(m, &m->alloc, &m->graph);
+    if (c->cache->graph == NULL) {
+        st = erdp_wedge_graph_build(m, c->a, &c->cache->graph);
         if (st != ERD_OK)
             return st;
     }
-    g = m->graph;
+    g = c->cache->graph;
     nnz = g->row[K];
     val = erdp_calloc(c->a, (size_t)nnz * 2 + 1, sizeof(double));
     b = erdp_calloc(c->a, (size_t)K * 4 + 1, sizeof(double));

@@ -7,13 +7,13 @@
 
 #include "model/mesh_impl.h"
 
-struct erdp_wedge_graph {
+typedef struct erdp_wedge_graph {
     uint32_t n;          /* rows = wedges */
     uint32_t *row;       /* n + 1 */
     uint32_t *col;       /* row[n] column ids, sorted within a row */
     uint32_t *diag;      /* n: slot of (k, k) */
     uint32_t *face_slot; /* 9 per face: slot of (w_i, w_j), row-major */
-};
+} erdp_wedge_graph;
 
 /* Build the pattern for the mesh's faces. */
 erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,

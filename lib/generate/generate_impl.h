@@ -3,11 +3,10 @@
 #define ERDP_GENERATE_IMPL_H
 
 #include "analysis/polylines.h"
-#include "util/util.h"
+#include "generate/options.h"
 
-/* The edge-detector parameters erd_generate() uses for these options and
- * bit depth (the options must have passed validation). */
-void erdp_generate_edge_params(const erd_generate_options *o, uint32_t bits,
-                               erdp_edge_params *ep);
+/* The edge-detector parameters erd_generate() uses for this configuration
+ * and bit depth. */
+void erdp_generate_edge_params(const erdp_gen_config *c, uint32_t bits, erdp_edge_params *ep);
 
 #endif

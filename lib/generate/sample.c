@@ -71,22 +71,35 @@ static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint
     return st;
 }
 
-static erd_status sample(const float *density, uint32_t w, uint32_t h,
-                         const erdp_sample_params *p, const int32_t *fixed, uint32_t nfixed,
-                         const uint32_t *segs, uint32_t nsegs, uint32_t total, uint32_t log2b,
-                         const erd_allocator *a, int32_t **xy, uint32_t *nfixed_distinct,
-                         uint32_t *passes, erdp_grid *grid)
+erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
+                              const erdp_sample_params *p, const erdp_fixed_set *fs,
+                              uint32_t total, const erd_allocator *a, erdp_point_set *res)
 {
     size_t npix, i;
     uint8_t *taken = NULL, *chosen = NULL;
     float *dens = NULL;
     int32_t *pts = NULL;
-    uint32_t ndist = 0, k, out = 0;
+    uint32_t ndist = 0, k, out = 0, passes = 0;
+    const int32_t *fixed;
+    const uint32_t *segs;
+    uint32_t nfixed, nsegs;
+    erdp_grid grid;
     erd_status st = ERD_OK;
-    if (density == NULL || p == NULL || a == NULL || xy == NULL || w == 0 || h == 0 ||
-        (nfixed > 0 && fixed == NULL) || (nsegs > 0 && segs == NULL) ||
-        !(p->edge_density_scale >= 0.0 && p->edge_density_scale <= 1.0))
+    grid.level = NULL;
+    if (res != NULL) {
+        memset(res, 0, sizeof *res);
+        res->grid.level = NULL;
+    }
+    if (density == NULL || p == NULL || fs == NULL || a == NULL || res == NULL || w == 0 ||
+        h == 0 || (fs->n > 0 && fs->xy == NULL) || (fs->nsegs > 0 && fs->segs == NULL) ||
+        !(p->edge_density_scale >= 0.0 && p->edge_density_scale <= 1.0) ||
+        (p->grid_log2 != 0 &&
+         (p->grid_log2 < ERDP_GRID_MIN_LOG2 || p->grid_log2 > ERDP_GRID_MAX_LOG2)))
         return ERD_E_INVALID_ARG;
+    fixed = fs->xy;
+    segs = fs->segs;
+    nfixed = fs->n;
+    nsegs = fs->nsegs;
     if (erdp_mul_overflow(w, h, &npix) || npix > UINT32_MAX)
         return ERD_E_LIMIT;
     if (total > npix)
@@ -133,12 +146,12 @@ static erd_status sample(const float *density, uint32_t w, uint32_t h,
         for (i = 0; i < npix; i++)
             dens[i] = near[i] ? (float)(density[i] * p->edge_density_scale) : density[i];
     }
-    if (grid != NULL)
-        st = grid_choose(dens != NULL ? dens : density, w, h, taken, total - ndist, log2b,
-                         p->ed.gamma, a, chosen, passes, grid);
+    if (p->grid_log2 != 0)
+        st = grid_choose(dens != NULL ? dens : density, w, h, taken, total - ndist,
+                         p->grid_log2, p->ed.gamma, a, chosen, &passes, &grid);
     else
         st = erdp_error_diffusion(dens != NULL ? dens : density, w, h, &p->ed, taken,
-                                  total - ndist, a, chosen, passes);
+                                  total - ndist, a, chosen, &passes);
     if (st != ERD_OK)
         goto fail;
     for (i = 0; i < npix && out < total; i++)
@@ -154,39 +167,27 @@ static erd_status sample(const float *density, uint32_t w, uint32_t h,
     erdp_free(a, taken);
     erdp_free(a, chosen);
     erdp_free(a, dens);
-    *xy = pts;
-    if (nfixed_distinct != NULL)
-        *nfixed_distinct = ndist;
+    res->xy = pts;
+    res->n = total;
+    res->nfixed = ndist;
+    res->passes = passes;
+    res->grid = grid;
     return ERD_OK;
 fail:
     erdp_free(a, taken);
     erdp_free(a, chosen);
     erdp_free(a, dens);
     erdp_free(a, pts);
-    erdp_grid_free(grid, a);
+    erdp_grid_free(&grid, a);
     return st;
 }
 
-erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
-                              const erdp_sample_params *p, const int32_t *fixed,
-                              uint32_t nfixed, const uint32_t *segs, uint32_t nsegs,
-                              uint32_t total, const erd_allocator *a, int32_t **xy,
-                              uint32_t *nfixed_distinct, uint32_t *passes)
+void erdp_point_set_free(erdp_point_set *s, const erd_allocator *a)
 {
-    return sample(density, w, h, p, fixed, nfixed, segs, nsegs, total, 0, a, xy,
-                  nfixed_distinct, passes, NULL);
-}
-
-erd_status erdp_sample_points_grid(const float *density, uint32_t w, uint32_t h,
-                                   const erdp_sample_params *p, const int32_t *fixed,
-                                   uint32_t nfixed, const uint32_t *segs, uint32_t nsegs,
-                                   uint32_t total, uint32_t log2b, const erd_allocator *a,
-                                   int32_t **xy, uint32_t *nfixed_distinct, uint32_t *passes,
-                                   erdp_grid *grid)
-{
-    if (grid == NULL || log2b < ERDP_GRID_MIN_LOG2 || log2b > ERDP_GRID_MAX_LOG2)
-        return ERD_E_INVALID_ARG;
-    grid->level = NULL;
-    return sample(density, w, h, p, fixed, nfixed, segs, nsegs, total, log2b, a, xy,
-                  nfixed_distinct, passes, grid);
+    if (s == NULL)
+        return;
+    erdp_free(a, s->xy);
+    erdp_grid_free(&s->grid, a);
+    s->xy = NULL;
+    s->n = s->nfixed = 0;
 }

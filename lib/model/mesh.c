@@ -4,7 +4,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fit/fit_sparse.h"
 #include "model/mesh_impl.h"
 #include "model/wedges.h"
 
@@ -42,7 +41,6 @@ static void mesh_free_arrays(erd_mesh *m)
     erdp_free(a, m->wedge_from);
     erdp_free(a, m->wedge_to);
     erdp_free(a, m->values);
-    erdp_wedge_graph_free(m->graph, a);
     erdp_free(a, m->span_first);
     erdp_free(a, m->spans);
     erdp_grid_free(&m->grid, a);
@@ -397,7 +395,6 @@ erd_status erd_mesh_clone(const erd_mesh *mesh, erd_mesh **out)
     if (m == NULL)
         return ERD_E_NOMEM;
     *m = *mesh;
-    m->graph = NULL;
     m->span_first = NULL;
     m->spans = NULL;
     m->cdt = NULL;

@@ -11,8 +11,6 @@
 #include "model/density_grid.h"
 #include "util/util.h"
 
-typedef struct erdp_wedge_graph erdp_wedge_graph; /* fit_sparse.h */
-
 struct erd_mesh {
     erd_allocator alloc;
     erd_cdt *cdt;          /* owned; NULL for meshes built from raw triangles */
@@ -46,7 +44,6 @@ struct erd_mesh {
 
     uint16_t *values;      /* nwedges */
 
-    erdp_wedge_graph *graph; /* sparsity pattern of the normal equations, lazy */
     /* Span cache (span.h), built lazily by the fits: runs of face f are
      * spans[span_first[f] .. span_first[f+1]). NULL when absent. */
     uint32_t *span_first;

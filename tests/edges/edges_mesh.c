@@ -248,6 +248,8 @@ static int run_ed(const char *name, double dens, const erd_image *img, const flo
     int32_t corners[8];
     int32_t *xy = NULL;
     erdp_sample_params sp;
+    erdp_fixed_set fs;
+    erdp_point_set ps;
     erd_mesh *mesh = NULL;
     erd_fit_options fo;
     double psnr, t0 = cpu_ms();
@@ -255,8 +257,15 @@ static int run_ed(const char *name, double dens, const erd_image *img, const flo
     corners[4] = 0; corners[5] = (int32_t)h - 1; corners[6] = (int32_t)w - 1; corners[7] = (int32_t)h - 1;
     erdp_ed_params_default(&sp.ed);
     sp.edge_density_scale = 1.0;
-    if (erdp_sample_points(mm, w, h, &sp, corners, 4, NULL, 0, n, a, &xy, &nfd, NULL) != ERD_OK)
+    sp.grid_log2 = 0;
+    fs.xy = corners;
+    fs.n = 4;
+    fs.segs = NULL;
+    fs.nsegs = 0;
+    if (erdp_sample_points(mm, w, h, &sp, &fs, n, a, &ps) != ERD_OK)
         return 1;
+    xy = ps.xy;
+    nfd = ps.nfixed;
     if (erd_mesh_create(w, h, erd_image_bits(img), n, xy, 0, NULL, NULL, &mesh, NULL) != ERD_OK)
         return 1;
     erd_fit_options_init(&fo);
@@ -307,7 +316,7 @@ static int run(const char *path, const erdp_edge_params *base, int have_high, do
     if (erdp_mmsodd(img, &mp, &a, &mm) != ERD_OK)
         return 1;
     for (k = 0; k < ndens; k++) {
-        uint32_t n = (uint32_t)floor(dens[k] * w * h + 0.5), i, nfd, passes;
+        uint32_t n = (uint32_t)floor(dens[k] * w * h + 0.5), i, nfd;
         erdp_pslg g;
         erdp_edge_stats st;
         erdp_sample_params sp;
@@ -350,10 +359,20 @@ static int run(const char *path, const erdp_edge_params *base, int have_high, do
         }
         if (strstr(methods, "ed") != NULL && run_ed(name, dens[k], img, mm, n, dist, &p, &a) != 0)
             return 1;
-        if (erdp_sample_points(dens_ed, w, h, &sp, fixed, g.npoints + 4, segs, g.nsegs, n, &a, &xy,
-                               &nfd, &passes) != ERD_OK) {
-            fprintf(stderr, "edges-mesh: sampling failed\n");
-            return 1;
+        {
+            erdp_fixed_set fs;
+            erdp_point_set ps;
+            fs.xy = fixed;
+            fs.n = g.npoints + 4;
+            fs.segs = segs;
+            fs.nsegs = g.nsegs;
+            sp.grid_log2 = 0;
+            if (erdp_sample_points(dens_ed, w, h, &sp, &fs, n, &a, &ps) != ERD_OK) {
+                fprintf(stderr, "edges-mesh: sampling failed\n");
+                return 1;
+            }
+            xy = ps.xy;
+            nfd = ps.nfixed;
         }
         /* The sampler keeps the fixed points first, deduplicated: rebuild
          * the segment indices against its output. */

@@ -47,7 +47,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         erd_generate_options_init(&o);
     } else {
         erd_generate_options_init_codec(&o);
-        o.ed_grid_block = 4u << (data[4] % 4); /* 4, 8, 16 */
+        check(erd_generate_options_set_number(&o, "ed_grid_block", (double)(4u << (data[4] % 4)),
+                                              NULL) == ERD_OK); /* 4, 8, 16 */
     }
     o.density = (double)(data[3] % 50 + 1) / 100.0; /* 1..50 % */
     if (erd_generate(img, &o, &m, NULL) != ERD_OK) {

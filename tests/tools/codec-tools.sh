@@ -51,7 +51,7 @@ else bad "pipe"; cat "$tmp/err"; fi
 # Errors: message "tool: file: reason", exit 1; usage errors exit 2.
 expect_rc() { name=$1 want=$2; shift 2; "$@" >/dev/null 2>"$tmp/err"; rc=$?; [ "$rc" -eq "$want" ] && ok "$name: exit $rc" || { bad "$name: exit $rc, expected $want"; cat "$tmp/err"; }; }
 expect_rc "unknown --set option" 2 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --set no_such_option=1
-expect_rc "--set value out of range" 1 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --set edge_high=7
+expect_rc "--set value out of range" 2 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --set edge_high=7
 expect_rc "--step above 2^bits" 1 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --step 300
 printf 'garbage' >"$tmp/junk.erd"
 expect_rc "decode junk" 1 "$dec" "$tmp/junk.erd" -o "$tmp/x.png"

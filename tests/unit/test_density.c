@@ -368,15 +368,19 @@ START_TEST(sampler_keeps_fixed_points_and_exact_total)
     float *m;
     int32_t fixed[] = {0, 0, 119, 0, 119, 89, 0, 89, 10, 45, 110, 45, 10, 45};
     uint32_t segs[] = {4, 5};
-    int32_t *xy = NULL;
-    uint32_t nd = 0, i, j, near_full = 0, near_thin = 0;
+    int32_t *xy;
+    uint32_t i, j, near_full = 0, near_thin = 0;
     erdp_sample_params sp;
+    erdp_fixed_set fs = {fixed, 7, segs, 1};
+    erdp_point_set ps;
     ck_assert_status(erdp_mmsodd(img, NULL, &a, &m), ERD_OK);
     erdp_ed_params_default(&sp.ed);
     sp.edge_density_scale = 1.0;
-    ck_assert_status(erdp_sample_points(m, w, h, &sp, fixed, 7, segs, 1, 400, &a, &xy, &nd,
-                                        NULL), ERD_OK);
-    ck_assert_uint_eq(nd, 6);
+    sp.grid_log2 = 0;
+    ck_assert_status(erdp_sample_points(m, w, h, &sp, &fs, 400, &a, &ps), ERD_OK);
+    ck_assert_uint_eq(ps.nfixed, 6);
+    ck_assert_uint_eq(ps.n, 400);
+    xy = ps.xy;
     for (i = 0; i < 6; i++) {
         ck_assert_int_eq(xy[2 * i], fixed[2 * i]);
         ck_assert_int_eq(xy[2 * i + 1], fixed[2 * i + 1]);
@@ -388,21 +392,20 @@ START_TEST(sampler_keeps_fixed_points_and_exact_total)
         near_full += i >= 6 && xy[2 * i + 1] >= 44 && xy[2 * i + 1] <= 46 &&
                      xy[2 * i] > 12 && xy[2 * i] < 108;
     }
-    erdp_free(&a, xy);
+    erdp_point_set_free(&ps, &a);
     sp.edge_density_scale = 0.0;
-    ck_assert_status(erdp_sample_points(m, w, h, &sp, fixed, 7, segs, 1, 400, &a, &xy, &nd,
-                                        NULL), ERD_OK);
+    ck_assert_status(erdp_sample_points(m, w, h, &sp, &fs, 400, &a, &ps), ERD_OK);
+    xy = ps.xy;
     for (i = 6; i < 400; i++)
         near_thin += xy[2 * i + 1] >= 44 && xy[2 * i + 1] <= 46 && xy[2 * i] > 12 &&
                      xy[2 * i] < 108;
     ck_assert_msg(near_full > 0 && near_thin == 0, "near segment: %u without, %u with kappa 0",
                   near_full, near_thin);
-    erdp_free(&a, xy);
-    ck_assert_status(erdp_sample_points(m, w, h, &sp, fixed, 7, segs, 1, 5, &a, &xy, &nd,
-                                        NULL), ERD_E_INVALID_ARG);
+    erdp_point_set_free(&ps, &a);
+    ck_assert_status(erdp_sample_points(m, w, h, &sp, &fs, 5, &a, &ps), ERD_E_INVALID_ARG);
+    ck_assert_ptr_null(ps.xy);
     fixed[0] = -1;
-    ck_assert_status(erdp_sample_points(m, w, h, &sp, fixed, 7, segs, 1, 50, &a, &xy, &nd,
-                                        NULL), ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_sample_points(m, w, h, &sp, &fs, 50, &a, &ps), ERD_E_INVALID_ARG);
     erdp_free(&a, m);
     erd_image_destroy(img);
 }

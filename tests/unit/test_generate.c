@@ -8,6 +8,35 @@
 #include "generate/decimate.h"
 #include "generate/generate_impl.h"
 
+/* Set tuning option `name`, which must succeed. */
+static void set_opt(erd_generate_options *o, const char *name, double v)
+{
+    erd_error err;
+    err.message[0] = '\0';
+    ck_assert_msg(erd_generate_options_set_number(o, name, v, &err) == ERD_OK, "%s = %g: %s",
+                  name, v, err.message);
+}
+
+/* The value of tuning option `name` in o. */
+static double get_opt(const erd_generate_options *o, const char *name)
+{
+    double v = -1.0;
+    ck_assert_status(erd_generate_options_get(o, name, &v, NULL), ERD_OK);
+    return v;
+}
+
+/* Setting tuning option `name` to v is refused, with a message naming it. */
+static void bad_opt(erd_generate_options *o, const char *name, double v)
+{
+    erd_error err;
+    uint32_t before = o->tuning_count;
+    err.message[0] = '\0';
+    ck_assert_msg(erd_generate_options_set_number(o, name, v, &err) == ERD_E_INVALID_ARG,
+                  "%s = %g was accepted", name, v);
+    ck_assert_msg(strstr(err.message, name) != NULL, "message: %s", err.message);
+    ck_assert_uint_eq(o->tuning_count, before);
+}
+
 static erd_image *make_image(uint32_t w, uint32_t h, uint32_t bits)
 {
     erd_image *img = NULL;
@@ -178,6 +207,7 @@ START_TEST(pslg_is_valid_on_shared_images)
         erd_image *img;
         erd_generate_options o;
         erdp_edge_params ep;
+        erdp_gen_config cfg;
         erdp_pslg g;
         erd_mesh *mesh = NULL;
         erd_error err;
@@ -193,8 +223,9 @@ START_TEST(pslg_is_valid_on_shared_images)
         w = erd_image_width(img);
         h = erd_image_height(img);
         erd_generate_options_init(&o);
-        erdp_generate_edge_params(&o, erd_image_bits(img), &ep);
-        budget = (uint32_t)(0.01 * w * h * o.edge_budget);
+        ck_assert_status(erdp_gen_config_resolve(&o, &cfg, NULL), ERD_OK);
+        erdp_generate_edge_params(&cfg, erd_image_bits(img), &ep);
+        budget = (uint32_t)(0.01 * w * h * cfg.edge_budget);
         memset(&g, 0, sizeof g);
         ck_assert_status(erdp_extract_pslg(img, &ep, budget, &a, &g), ERD_OK);
         ck_assert_msg(g.npoints <= budget, "%s: %u points over budget %u", names[k], g.npoints,
@@ -340,36 +371,39 @@ START_TEST(invalid_options_and_images)
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     ck_assert_msg(strstr(err.message, "method") != NULL, "message: %s", err.message);
     erd_generate_options_init(&o);
-    o.mmsodd_taps = 4;
-    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
-    erd_generate_options_init(&o);
-    o.edge_sigma = -1.0;
-    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
-    erd_generate_options_init(&o);
-    o.edge_density_scale = 2.0;
-    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
-    erd_generate_options_init(&o);
-    o.ed_refine_passes = 9;
-    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
-    ck_assert_msg(strstr(err.message, "ed_refine_passes") != NULL, "message: %s", err.message);
+    bad_opt(&o, "mmsodd_taps", 4);
+    bad_opt(&o, "edge_sigma", -1.0);
+    bad_opt(&o, "edge_density_scale", 2.0);
+    bad_opt(&o, "ed_refine_passes", 9);
+    bad_opt(&o, "ed_refine_passes", 1.5);
+    bad_opt(&o, "ed_refine_weight", -0.5);
+    bad_opt(&o, "ed_refine_radius", 65);
+    bad_opt(&o, "ed_refine_oversample", 4.5);
+    bad_opt(&o, "ed_refine_oversample", -0.1);
+    bad_opt(&o, "ed_refine_oversample", NAN);
+    bad_opt(&o, "joint_all_free", 2);
+    ck_assert_status(erd_generate_options_set(&o, "no_such_option", "1", &err),
+                     ERD_E_INVALID_ARG);
+    ck_assert_msg(strstr(err.message, "no_such_option") != NULL, "message: %s", err.message);
+    ck_assert_status(erd_generate_options_set(&o, "edge_high", "0,06", &err), ERD_E_INVALID_ARG);
+    ck_assert_status(erd_generate_options_set(&o, "edge_high", "", &err), ERD_E_INVALID_ARG);
+    ck_assert_uint_eq(o.tuning_count, 0);
     erd_generate_options_init(&o);
     o.value_step = 257; /* the image has 8 bits */
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     ck_assert_msg(strstr(err.message, "value_step") != NULL, "message: %s", err.message);
+    /* damaged private data is refused, not used */
     erd_generate_options_init(&o);
-    o.ed_refine_weight = -0.5;
+    set_opt(&o, "edge_high", 0.1);
+    o.tuning[0].key = 1000;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     erd_generate_options_init(&o);
-    o.ed_refine_radius = 65;
+    set_opt(&o, "edge_high", 0.1);
+    o.tuning[0].value = 7.0;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
+    ck_assert_msg(strstr(err.message, "edge_high") != NULL, "message: %s", err.message);
     erd_generate_options_init(&o);
-    o.ed_refine_oversample = 4.5;
-    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
-    ck_assert_msg(strstr(err.message, "ed_refine_oversample") != NULL, "message: %s",
-                  err.message);
-    o.ed_refine_oversample = -0.1;
-    ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
-    o.ed_refine_oversample = NAN;
+    o.preset = (erd_generate_preset)7;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     erd_generate_options_init(&o);
     o.size = 4;
@@ -647,13 +681,13 @@ START_TEST(refinement_never_loses)
     uint64_t se0, se1;
     uint32_t i;
     erd_generate_options_init(&o);
-    ck_assert_uint_eq(o.ed_refine_passes, 1);
+    ck_assert(get_opt(&o, "ed_refine_passes") == 1.0);
     o.points = 400;
-    o.ed_refine_passes = 0;
+    set_opt(&o, "ed_refine_passes", 0);
     erd_generate_report_init(&r);
     ck_assert_status(erd_generate_with_report(img, &o, &plain, &r, &err), ERD_OK);
     ck_assert_uint_eq(r.refine_passes, 0);
-    o.ed_refine_passes = 3;
+    set_opt(&o, "ed_refine_passes", 3);
     erd_generate_report_init(&r);
     ck_assert_status(erd_generate_with_report(img, &o, &refined, &r, &err), ERD_OK);
     ck_assert_uint_le(r.refine_passes, 3);
@@ -723,14 +757,16 @@ START_TEST(rate_distortion_value_step)
     erd_generate_options_init_codec(&o);
     ck_assert_uint_eq(o.size, sizeof o);
     ck_assert_uint_eq(o.value_step, 0);
-    ck_assert(o.edge_budget == 0.15);
-    ck_assert_uint_eq(o.ed_grid_block, 16);
-    ck_assert(o.ed_refine_weight == 4.0);
-    ck_assert_uint_eq(o.ed_refine_radius, 3);
-    ck_assert(o.ed_refine_oversample == 0.0);
+    ck_assert_int_eq(o.preset, ERD_PRESET_CODEC);
+    ck_assert(get_opt(&o, "edge_budget") == 0.15);
+    ck_assert(get_opt(&o, "ed_grid_block") == 16.0);
+    ck_assert(get_opt(&o, "ed_refine_weight") == 4.0);
+    ck_assert(get_opt(&o, "ed_refine_radius") == 3.0);
+    ck_assert(get_opt(&o, "ed_refine_oversample") == 0.0);
     erd_generate_options_init(&o);
+    ck_assert_int_eq(o.preset, ERD_PRESET_MESH);
     ck_assert_uint_eq(o.value_step, 1);
-    ck_assert(o.ed_refine_oversample == 2.0);
+    ck_assert(get_opt(&o, "ed_refine_oversample") == 2.0);
     o.points = 500;
     o.value_step = 0;
     erd_generate_report_init(&r);
@@ -804,8 +840,8 @@ static void check_grid_round_trip(erd_image *img, double oversample)
     uint64_t se_a, se_b;
     erd_generate_options_init_codec(&o);
     o.points = 700;
-    o.ed_grid_block = 8;
-    o.ed_refine_oversample = oversample;
+    set_opt(&o, "ed_grid_block", 8);
+    set_opt(&o, "ed_refine_oversample", oversample);
     ck_assert_status(erd_generate(img, &o, &m, NULL), ERD_OK);
     ck_assert_uint_eq(erd_mesh_vertex_count(m), 700);
     ck_assert_status(erd_generate(img, &o, &m2, NULL), ERD_OK);
@@ -844,18 +880,13 @@ START_TEST(grid_points_are_what_the_decoder_dithers)
     static const uint32_t bad[] = {1, 2, 3, 12, 128, 256};
     erd_image *img = synthetic(160, 120, 8);
     erd_generate_options o;
-    erd_mesh *m;
     uint32_t i;
     check_grid_round_trip(img, 0.0); /* the codec defaults */
     check_grid_round_trip(img, 2.0); /* decimated grid points: stored removals */
     erd_generate_options_init_codec(&o);
     o.points = 700;
-    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        m = NULL;
-        o.ed_grid_block = bad[i];
-        ck_assert_status(erd_generate(img, &o, &m, NULL), ERD_E_INVALID_ARG);
-        ck_assert_ptr_null(m);
-    }
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++)
+        bad_opt(&o, "ed_grid_block", bad[i]);
     erd_image_destroy(img);
 }
 END_TEST

@@ -78,8 +78,8 @@ static void usage(FILE *f)
             "  --image NAME  only this image (lena, peppers, bull, cthead12, wheel256)\n"
             "  --method M    only this method (erded, paper, joint, ed)\n"
             "  --repeat R    time R runs and report the fastest (default 1)\n"
-            "  --set K=V     override a generator option (erd_generate_options field\n"
-            "                name, e.g. edge_high=0.06); repeatable\n"
+            "  --set K=V     set a tuning option of the generator, e.g. edge_high=0.06\n"
+            "                (erd-encode --list-options lists them); repeatable\n"
             "  --tuning      run the tuning images instead (camera, boat, barbara, man,\n"
             "                mandrill at 0.5, 1, 2, 3 %%; no paper figures)\n"
             "  --tune-image S  tuning mode on DIR/S.png instead (repeatable, up to 8)\n"
@@ -208,10 +208,8 @@ int bench_table2(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(argv[i], "--set") == 0 && i + 1 < argc) {
-            if (cli_set_generate_option(&base, argv[++i]) != 0) {
-                cli_error(argv[i], "--set needs NAME=VALUE with a known option name");
+            if (cli_set_generate_option(&base, argv[++i]) != 0)
                 return 2;
-            }
         } else if (strcmp(argv[i], "--summary") == 0) {
             want_summary = 1;
         } else if (strcmp(argv[i], "--tuning") == 0) {
