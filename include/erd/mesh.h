@@ -156,7 +156,7 @@ ERD_API erd_status erd_mesh_set_wedge_values(erd_mesh *mesh, const uint16_t *val
 
 /* ------------------------------------------------------ wedge values */
 
-/** How erd_mesh_fit() chooses the wedge values (see algorithms.md 9-11). */
+/** How erd_mesh_fit() chooses the wedge values (docs/algorithms.md 8). */
 typedef enum erd_wedge_method {
     /** ERDED (Tu & Adams): phi(v) at single-wedge vertices; at multi-wedge
      *  vertices phi at the largest-MMSODD lattice point on the wedge's

@@ -1,4 +1,4 @@
-/* Non-maximum suppression and hysteresis (algorithms.md 7, steps 3-4). */
+/* Non-maximum suppression and hysteresis (docs/algorithms.md 2.2, 2.3). */
 #include <math.h>
 
 #include "analysis/edges_impl.h"

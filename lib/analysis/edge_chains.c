@@ -1,4 +1,4 @@
-/* Chains (algorithms.md 7, steps 6-8): classify thinned curve pixels by the
+/* Chains (docs/algorithms.md 2.5): classify thinned curve pixels by the
  * crossing number, trace chains from endpoints and junctions, then the
  * closed loops that remain, and prune short spurs and fragments. */
 #include <string.h>

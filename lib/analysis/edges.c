@@ -1,5 +1,5 @@
 /* The edge stage driver: parameters, the budget rule's size, and
- * erdp_extract_pslg (algorithms.md 7, 8). */
+ * erdp_extract_pslg (docs/algorithms.md 2). */
 #include <math.h>
 #include <string.h>
 

@@ -1,5 +1,5 @@
 /*
- * Error-diffusion point selection (algorithms.md 6): Floyd-Steinberg
+ * Error-diffusion point selection (docs/algorithms.md 4): Floyd-Steinberg
  * dithering of a density map with an adjustable threshold, bisection on the
  * threshold toward a target count, and the deterministic exact-N rule.
  */

@@ -1,5 +1,5 @@
 /* Separable Gaussian smoothing and the central-difference gradient
- * (algorithms.md 7, steps 1-2). Symmetric (half-sample) boundary extension. */
+ * (docs/algorithms.md 2.1). Symmetric (half-sample) boundary extension. */
 #include <math.h>
 #include <string.h>
 

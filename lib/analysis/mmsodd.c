@@ -4,7 +4,7 @@
  * All filters are 1-D and applied as correlations along x (rows) or y
  * (columns): first derivative [-1/2 0 1/2], second derivative [1 -2 1],
  * smoothing the normalised binomial row of Pascal's triangle. The
- * reproduction default (algorithms.md 5) smooths first with zero extension
+ * reproduction default (docs/algorithms.md 3.2) smooths first with zero extension
  * and then differentiates the smoothed image, again with zero extension;
  * the folded variant convolves the smoothing into each derivative kernel and
  * filters the original image once per axis. They agree away from the border.

@@ -1,5 +1,5 @@
 /*
- * Smoothed second derivatives and the MMSODD map (algorithms.md section 5).
+ * Smoothed second derivatives and the MMSODD map (docs/algorithms.md 3).
  *
  * MMSODD(p) = max over unit directions u of |d^2 phi / du^2| at p, i.e. the
  * largest eigenvalue magnitude of the smoothed Hessian, computed as |alpha| +

@@ -1,4 +1,4 @@
-/* Douglas-Peucker simplification of one chain (algorithms.md 8.1), with an
+/* Douglas-Peucker simplification of one chain (docs/algorithms.md 2.7), with an
  * explicit stack (no recursion) and exact endpoints. */
 #include <math.h>
 #include <string.h>

@@ -1,5 +1,5 @@
 /*
- * Edge polylines: the edge stage of mesh generation (algorithms.md 7, 8).
+ * Edge polylines: the edge stage of mesh generation (docs/algorithms.md 2).
  *
  * image -> Gaussian smoothing -> gradient -> non-maximum suppression ->
  * hysteresis -> thinning -> chains (endpoints, junctions, loops) -> pruning ->
@@ -21,7 +21,7 @@
  * The edge detector marks the pixel of maximal gradient, which sits on the
  * transition; the true edge lies between two pixels. A pixel lying exactly on
  * a constrained segment (or at a vertex) is owned by one face only, the one
- * that contains p + eps*(sx, eps*sy) (algorithms.md 3.2): for interior
+ * that contains p + eps*(sx, eps*sy) (formats/raster.md 3): for interior
  * pixels, the face on the +x side of any non-horizontal segment and the +y
  * side of a horizontal one.
  *   CENTRE       polylines through the NMS pixels (the default). About half
@@ -34,21 +34,8 @@
  *   OWNER_CHAIN  every chain pixel moved before Douglas-Peucker (follows the
  *                owning side more closely; the per-pixel moves jitter, so it
  *                spends about 25-40 % more vertices when unbudgeted).
- * Measured on meshes (tests/edges/edges_mesh.c: corners + PSLG + error
- * diffusion to N, then LINE_SEARCH / FACE_LS / JOINT_LS) with the final
- * defaults, mean PSNR over camera, boat, barbara, mandrill at 0.25-2 %:
- * CENTRE 20.53 / 21.68 / 23.41 dB, OWNER 19.69 / 21.37 / 23.14, OWNER_CHAIN
- * 19.82 / 20.90 / 22.96; on four synthetic soft-edge images CENTRE
- * 33.22 / 35.49 / 39.29, OWNER 32.38 / 34.39 / 38.85, OWNER_CHAIN
- * 32.93 / 35.24 / 39.07. OPPOSITE lost like OWNER in an earlier run, while
- * the on-edge proxy of tests/edges/edges_probe.c improved with OWNER (wrong
- * side 46 % -> 22-33 % of on-edge pixels): the on-edge pixels matter less
- * than the points next to them. Our explanation (consistent with the data,
- * not proven): the MMSODD density peaks one pixel either side of the
- * transition, so error diffusion puts its points there; a polyline through
- * the transition runs between those two rows, a polyline moved by a pixel
- * runs along one of them, and points half a pixel on the wrong side of its
- * chords carry the other side's value. */
+ * CENTRE measured best on meshes, OWNER and OWNER_CHAIN 0.2-0.8 dB lower
+ * (docs/tuning.md 2.5). */
 typedef enum erdp_edge_side {
     ERDP_SIDE_CENTRE = 0,
     ERDP_SIDE_OWNER = 1,
@@ -61,9 +48,7 @@ typedef struct erdp_edge_params {
                                images of another depth get them rescaled by
                                (2^img_bits - 1) / (2^bits - 1) */
     double sigma;           /* Gaussian smoothing sigma in pixels; default 1.5
-                               (0 disables smoothing). 1.0 (algorithms.md 7)
-                               measured 0.05-0.3 dB lower (mean over the
-                               tuning images below, every method) */
+                               (0 disables smoothing; docs/tuning.md 2.2) */
     double high;            /* hysteresis high threshold as a step height in
                                sample units; default ERDP_EDGE_HIGH_DEFAULT *
                                (2^bits - 1), about 15 levels at 8 bits */
@@ -72,42 +57,24 @@ typedef struct erdp_edge_params {
                                chains and loops) of fewer pixels; default 10 */
     double dp_eps;          /* Douglas-Peucker tolerance in pixels; default 1.0 */
     double dp_eps_max;      /* largest tolerance the budget rule may use;
-                               default 1.0 = dp_eps, i.e. no growth (4.0 in
-                               algorithms.md 8.2; see below) */
+                               default 1.0 = dp_eps, i.e. no growth (see
+                               below) */
     double dp_eps_growth;   /* budget rule growth factor of the tolerance; 1.5 */
-    double budget_fraction; /* f_max of algorithms.md 8.2: the polyline
-                               vertices may take at most this fraction of the
-                               target mesh size (see erdp_pslg_budget);
-                               default 0.8 (0.5 in algorithms.md 8.2).
-                               Over budget, the tolerance grows by
-                               dp_eps_growth up to dp_eps_max and is then
-                               bisected (5 steps) to use the budget; if
-                               dp_eps_max is still over, whole chains go,
-                               weakest (length x mean gradient) first.
-                               Measured with tests/edges/edges_mesh.c on
-                               camera, boat, barbara, mandrill at
-                               0.25-3 % (mean PSNR, JOINT / FACE_LS /
-                               LINE_SEARCH): f 0.5 with growth to 4:
-                               23.65 / 21.21 / 20.48 dB; f 0.5 no growth:
-                               23.81 / 21.17 / 20.42; f 0.8 no growth:
-                               23.92 / 22.01 / 20.89; f 0.95 no growth:
-                               23.93 / 22.29 / 21.00. Polyline vertices
-                               are worth more than error-diffusion points
-                               on these images, at 0.25 % most of all, and
-                               coarser polylines lose to dropping the
-                               weakest chains. */
+    double budget_fraction; /* the polyline vertices may take at most this
+                               fraction of the target mesh size (see
+                               erdp_pslg_budget); default 0.8. Over budget,
+                               the tolerance grows by dp_eps_growth up to
+                               dp_eps_max and is then bisected (5 steps) to
+                               use the budget; if dp_eps_max is still over,
+                               whole chains go, weakest (length x mean
+                               gradient) first: dropping the weakest chains
+                               measured better than coarser polylines
+                               (docs/algorithms.md 2.9, docs/tuning.md 2.3) */
     erdp_edge_side side;    /* polyline placement; default ERDP_SIDE_CENTRE */
 } erdp_edge_params;
 
-/* Default high threshold as a fraction of the peak 2^bits - 1. The 0.15 of
- * algorithms.md 7 (38 levels) misses soft edges: with the budget rule of
- * erdp_edge_params (no tolerance growth, weakest chains dropped), sweeping
- * 10 / 15 / 22 / 30 / 38 levels on camera, boat, barbara, mandrill and four
- * synthetic piecewise-smooth images with blurred edges (0.25-2 %, mean PSNR
- * JOINT_LS): photos 23.43 / 23.41 / 23.41 / 23.41 / 23.45 dB (flat),
- * synthetic 39.31 / 39.29 / 39.17 / 38.89 / 37.97 dB; FACE_LS and
- * LINE_SEARCH rise by 0.1 dB (photos) and 1.1-1.4 dB (synthetic) from 38
- * to 15 levels. */
+/* Default high threshold as a fraction of the peak 2^bits - 1: about 15
+ * levels at 8 bits, low enough for soft edges (docs/tuning.md 2.1). */
 #define ERDP_EDGE_HIGH_DEFAULT 0.06
 
 /* Defaults for images of `bits` bits per sample (1..16; out-of-range values
@@ -140,7 +107,7 @@ typedef struct erdp_edge_stats {
 
 /* The max_points value for a target mesh size of n points: the polyline
  * vertices may use floor(budget_fraction * n) points minus the 4 image
- * corners, which the mesh adds anyway (algorithms.md 8.2); 0 when that is
+ * corners, which the mesh adds anyway (docs/algorithms.md 2.9); 0 when that is
  * not positive. */
 uint32_t erdp_pslg_budget(const erdp_edge_params *p, uint32_t n);
 

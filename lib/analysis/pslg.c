@@ -1,5 +1,5 @@
 /* Polylines -> a valid planar straight-line graph within a vertex budget
- * (algorithms.md 8.1, 8.2, 8.4).
+ * (docs/algorithms.md 2.7-2.9).
  *
  * The polylines are kept as flags on the chain pixels ("this pixel is a
  * polyline vertex"), so refining a segment is setting one more flag and the

@@ -1,17 +1,8 @@
 /*
  * Distance from every pixel to the nearest constrained segment, within a
  * radius, and a density mask built from it: error diffusion can then put
- * fewer points right beside the polylines (algorithms.md 9 step 3, the
- * kappa option).
- *
- * Measured (tests/edges/edges_mesh.c --kappa K --kappa-radius R, default
- * edge parameters, camera, boat, barbara, man, mandrill and synth0-3 at
- * 1, 2, 3 %, mean PSNR ERDED / FACE_LS / JOINT_LS): off 29.09 / 30.95 /
- * 33.07 dB; K 0.5 R 1: 29.00 / 30.99 / 33.02; K 0.25 R 1: 28.98 / 30.96 /
- * 32.95; K 0 R 1: 28.94 / 30.92 / 32.86; K 0.5 R 2: 29.04 / 30.95 / 32.90;
- * K 0 R 2: 28.84 / 30.45 / 32.15. No setting helps every method, so the
- * generators should leave it off (kappa 1): the points that error
- * diffusion puts beside the polylines are worth keeping there.
+ * fewer points right beside the polylines (docs/algorithms.md 4.5, the
+ * kappa option; no setting helped every method, docs/tuning.md 3.3).
  */
 #ifndef ERDP_SEGDIST_H
 #define ERDP_SEGDIST_H

@@ -1,7 +1,7 @@
 /* Placement of the chains relative to the two sides of each edge.
  *
  * Why: a pixel exactly on a constrained segment belongs to the face on the
- * side of p + eps*(1, eps) (algorithms.md 3.2): the +x side of a
+ * side of p + eps*(1, eps) (formats/raster.md 3): the +x side of a
  * non-horizontal segment, the +y side of a horizontal one. The NMS pixel sits
  * on the transition, on whichever side of the sub-pixel edge its gradient
  * peak happens to fall, so with the chains left in place about half of the

@@ -1,4 +1,4 @@
-/* Thinning to one-pixel-wide 8-connected curves (algorithms.md 7, step 5)
+/* Thinning to one-pixel-wide 8-connected curves (docs/algorithms.md 2.4)
  * and the crossing number used to classify curve pixels (step 6).
  *
  * Method: repeated raster-order passes that delete every "simple" pixel

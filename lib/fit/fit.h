@@ -105,18 +105,18 @@ static inline uint32_t erdp_grid_index(uint32_t v, uint32_t s)
 /* The MMSODD map: the caller's, else computed on first use. */
 erd_status erdp_fit_mmsodd(erdp_fit_ctx *c, const float **map);
 
-/* ERDED line search (algorithms.md 9.2) for wedge k of a multi-wedge
+/* ERDED line search (docs/algorithms.md 8.2) for wedge k of a multi-wedge
  * vertex, on the MMSODD map; phi(v) when no candidate exists. */
 double erdp_line_search_wedge(const erdp_fit_ctx *c, const float *map, uint32_t k);
 
 /* LINE_SEARCH: every wedge value. ERD_E_UNSUPPORTED without an MMSODD map. */
 erd_status erdp_fit_line_search(erdp_fit_ctx *c, double *u);
 
-/* FACE_LS (algorithms.md 10): every wedge value, unrounded. *empty receives
+/* FACE_LS (docs/algorithms.md 8.3): every wedge value, unrounded. *empty receives
  * the number of multi-wedge wedges no face gave a value to. */
 erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty);
 
-/* JOINT_LS (algorithms.md 11): solve from `prior` (also the warm start),
+/* JOINT_LS (docs/algorithms.md 8.5-8.8): solve from `prior` (also the warm start),
  * round, refine; writes the integer values to vals and fills the report
  * fields it knows (se_unrounded, se_rounded, se_final, iterations,
  * empty_wedges, refined). u receives the real-valued solution. */

@@ -1,4 +1,4 @@
-/* The paper's wedge values (algorithms.md 10): per face, least squares of
+/* The paper's wedge values (docs/algorithms.md 8.3): per face, least squares of
  * the corners whose vertex is multi-wedge over the pixels the face owns
  * (other corners fixed at phi(v)), then the mean of the corner values of
  * each wedge. Solved in closed form from the per-face moments. */

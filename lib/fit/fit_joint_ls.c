@@ -1,4 +1,4 @@
-/* liberd's wedge values (algorithms.md 11): all free wedge values solved
+/* liberd's wedge values (docs/algorithms.md 8.5-8.8): all free wedge values solved
  * jointly for the least total squared error.
  *
  * Normal equations N u = b assembled from the per-face moment blocks into

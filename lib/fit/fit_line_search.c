@@ -1,4 +1,4 @@
-/* ERDED wedge values (algorithms.md 9.2): phi at the largest-MMSODD lattice
+/* ERDED wedge values (docs/algorithms.md 8.2): phi at the largest-MMSODD lattice
  * point on the ray that bisects the wedge, at distance 1..1.5 from v. Uses
  * doubles (not normative) in a fixed, deterministic order. */
 #include <math.h>

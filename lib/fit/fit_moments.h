@@ -1,5 +1,5 @@
 /* Per-face least-squares moments over the pixels each face owns
- * (algorithms.md 11.2), gathered in one pass with the shared ownership
+ * (docs/algorithms.md 8.4), gathered in one pass with the shared ownership
  * iterator: M_f = sum lambda lambda^T, r_f = sum lambda phi, s_f = sum phi^2,
  * n_f = pixel count. They give every face's quadratic error in O(1):
  * SE_f(z) = z^T M_f z - 2 r_f^T z + s_f. */

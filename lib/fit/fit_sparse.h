@@ -1,5 +1,5 @@
-/* Sparse normal equations of the joint least squares (algorithms.md 11.2,
- * 11.4): the CSR pattern of the wedge adjacency graph (wedges sharing a
+/* Sparse normal equations of the joint least squares (docs/algorithms.md
+ * 8.5, 8.7): the CSR pattern of the wedge adjacency graph (wedges sharing a
  * face), the slot of every face's 3x3 block in it, and a Jacobi-
  * preconditioned conjugate-gradient solver restricted to the free unknowns. */
 #ifndef ERDP_FIT_SPARSE_H

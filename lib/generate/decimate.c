@@ -7,7 +7,7 @@
  * fit shows to be nearly collinear with their neighbours leaves the points
  * where the surface bends. Scored on one fit per batch; the generator
  * calls it in two rounds (generate.c, DECIMATE_FIRST_SHARE); measured on the
- * tuning images (lib/generate/generate.c).
+ * tuning images (docs/tuning.md 5).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -19,16 +19,10 @@
  * cannot: a dropped neighbour counts once per face it shares with the point
  * (the neighbour lists below hold it once per face), so twice across an
  * interior edge, and 4 lets a point go while at most two interior
- * neighbours have gone (the figures below were measured with this count).
- * A point's significance assumes its neighbours stay; without a bound, the
- * runs of nearly coplanar points error diffusion lays along the image border
- * went all at once on bull (1 %, ed_refine_oversample 1: 37.49 dB, 40.92 with
- * this bound), which no tuning image showed. Tuning images (generate.c),
- * mean dB of erded / paper / joint at ed_refine_oversample 1 in one round:
- * bound 1 / 2 / 4 / none: 28.256 / 29.914 / 31.595; 28.268 / 29.949 /
- * 31.648; 28.322 / 30.062 / 31.815; 28.363 / 30.076 / 31.875; strict
- * independence (0): 28.225 / 29.874 / 31.536. At 2 in two rounds (the
- * defaults), joint with bound 8 / none: +0.02 / +0.035 over 4. */
+ * neighbours have gone. A point's significance assumes its neighbours stay;
+ * without a bound, the runs of nearly coplanar points error diffusion lays
+ * along the image border went all at once on bull, which no tuning image
+ * showed (docs/tuning.md 5.3). */
 #define DECIMATE_NEIGHBOURS 4u
 
 /* Per vertex: the sums of the least-squares plane through its neighbours'

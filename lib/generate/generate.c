@@ -21,8 +21,7 @@
 #include "model/mesh_impl.h"
 
 /* value_step 0: s = round(sqrt(RD_STEP_K * MSE)) of the step-1 mesh, fitted
- * to the rate-distortion fronts of the tuning images (docs/tuning.md,
- * "Value step"). */
+ * to the rate-distortion fronts of the tuning images (docs/tuning.md 6.1). */
 #define RD_STEP_K 2.4
 /* Rounds of decimation batches: every batch drops at least the point it
  * ranks first (and in practice far more), so this bound only turns a
@@ -31,10 +30,10 @@
 /* The first round drops at most this share of the surplus, the next ones
  * the rest, each on a refit of the points the round before kept: the
  * significances of the last points to go are then measured without the
- * first ones (docs/tuning.md, "Oversampling and decimation"). */
+ * first ones (docs/tuning.md 5.4). */
 #define DECIMATE_FIRST_SHARE (2.0 / 3.0)
 /* CG tolerance of the oversampled fits: the significances need the values
- * to well under one grey level, not to 1e-10. */
+ * to well under one grey level, not to 1e-10 (docs/tuning.md 5.5). */
 #define DECIMATE_CG_TOLERANCE 1e-3
 
 /* What every stage of one erd_generate call shares. */

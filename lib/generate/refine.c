@@ -6,7 +6,7 @@
  * diffusion sees a smooth demand rather than single bad pixels; adding it to
  * the MMSODD density (instead of multiplying) keeps points where the first
  * mesh happened to fit well, which the interpolating methods need. Measured
- * on the tuning images (lib/generate/generate.c, defaults).
+ * on the tuning images (docs/tuning.md 4).
  */
 #include <string.h>
 

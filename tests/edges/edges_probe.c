@@ -6,7 +6,7 @@
  *   onedge   lattice points lying on the PSLG (vertices with two incident
  *            segments and points inside segments)
  *   own_rmse RMS of phi(p) - phi(r_own), r_own = the lattice point 2 px into
- *            the wedge that owns p under algorithms.md 3.2 (the face that
+ *            the wedge that owns p under formats/raster.md 3 (the face that
  *            contains p + eps*(sx, eps*sy)); small = the on-edge pixel looks
  *            like the side it is scored against
  *   wrong    fraction of those p closer in value to the other side's point

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Reruns the tuning measurements quoted in lib/generate/generate.c (never on
+# Reruns the tuning measurements of docs/tuning.md (never on
 # the Table II images): the tuning photos of ../shared/images plus three
 # synthetic soft-edge images made by edges-mesh.
 #

@@ -1,4 +1,4 @@
-/* MMSODD (algorithms.md 5) and error diffusion (algorithms.md 6). */
+/* MMSODD (docs/algorithms.md 3) and error diffusion (docs/algorithms.md 4). */
 #include <math.h>
 #include <string.h>
 
@@ -280,8 +280,7 @@ START_TEST(ed_is_deterministic_and_skips_taken_pixels)
 }
 END_TEST
 
-/* Points per 16x16 block follow the density (the ED identification test of
- * algorithms.md 15.1 compares the same statistic). */
+/* Points per 16x16 block follow the density. */
 START_TEST(ed_point_density_follows_mmsodd)
 {
     erd_allocator a = std_alloc();

@@ -310,7 +310,7 @@ START_TEST(joint_ls_gradient_vanishes)
     ck_assert_status(erdp_mesh_fit_core(m, img, &o, &r, u, 0, NULL), ERD_OK);
     brute_gradient(m, img, u, g);
     /* N_kk from the moments: wedges with N_kk < 0.25 carry the ridge
-     * (algorithms.md 11.3) by design and are left out */
+     * (docs/algorithms.md 8.6) by design and are left out */
     {
         erdp_moments mo;
         double *nkk = calloc(m->nwedges, sizeof(double));

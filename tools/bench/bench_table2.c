@@ -30,7 +30,7 @@ typedef struct table_case {
     double proposed, erded; /* Table II, dB */
 } table_case;
 
-/* algorithms.md 13.2 (Table II of Mostafavian & Adams). */
+/* docs/algorithms.md 12.1 (Table II of Mostafavian & Adams). */
 static const table_case cases[] = {
     {"peppers", NULL, 0.5, 22.49, 22.14}, {"peppers", NULL, 1, 26.47, 25.97},
     {"peppers", NULL, 2, 29.26, 29.00},   {"peppers", NULL, 3, 30.37, 30.17},
