@@ -26,8 +26,10 @@
  * bulk insertion peaks about 4 bytes per point higher. Growth is by 1/4 per
  * step; erd_cdt_reserve() avoids the slack.
  *
- * Threads: no global state; one handle per thread at a time (validate and
- * the failing calls write the handle's last-error message).
+ * Threads: no global state. Calls that take a const handle never write it,
+ * so any number of threads may read one triangulation at once; a call that
+ * takes a non-const handle needs it to itself. erd_cdt_last_error() reports
+ * the last failure of a non-const call.
  *
  * Ids: vertex ids are dense (0..vertex_count-1) and never change. Triangle
  * ids are dense (0..triangle_count-1) but any mutating call may renumber
@@ -175,10 +177,11 @@ ERD_API erd_status erd_cdt_constrained_edges(const erd_cdt *cdt, uint32_t *pairs
  * their count, coverage of every inserted multi-edge constraint by
  * collinear constrained edges, the bucket grid, and the perturbed Delaunay
  * condition (from both sides) on every unconstrained interior edge.
- * ERD_OK or ERD_E_INTERNAL with the reason in erd_cdt_last_error().
+ * ERD_OK or ERD_E_INTERNAL with the reason in `err` (optional; the handle
+ * is not written, so threads may validate a shared triangulation).
  * O(n). Meant for tests and debugging.
  */
-ERD_API erd_status erd_cdt_validate(const erd_cdt *cdt);
+ERD_API erd_status erd_cdt_validate(const erd_cdt *cdt, erd_error *err);
 
 #ifdef __cplusplus
 }

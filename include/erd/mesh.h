@@ -39,42 +39,48 @@ typedef struct erd_mesh erd_mesh;
 /* ------------------------------------------------------------ creation */
 
 /**
- * Build the canonical CDT of the points and segments on the width x height
- * lattice (the four corners are added automatically; duplicate points are
- * fine and merge), derive the wedges, and set every wedge value to 0.
- * @param width, height 1..65535
- * @param bits bits per sample of the modelled image, 1..16
- * @param npoints number of points; xy holds 2*npoints coordinates (x, y)
- *        inside the lattice (NULL allowed when npoints == 0)
- * @param nsegments number of constrained segments; segments holds 2*nsegments
- *        indices into the points (NULL allowed when nsegments == 0)
+ * What erd_mesh_create() builds a mesh from. Initialise with
+ * erd_mesh_desc_init() (which sets `size`), then fill in the lattice and the
+ * arrays; the arrays are read during the call only.
+ */
+typedef struct erd_mesh_desc {
+    size_t size;              /**< sizeof(erd_mesh_desc), set by init */
+    uint32_t width, height;   /**< lattice size, 1..65535 each */
+    uint32_t bits;            /**< bits per sample of the modelled image, 1..16; init: 8 */
+    /** Points: xy holds 2*npoints coordinates (x, y) inside the lattice
+     *  (NULL allowed when npoints is 0). The four corners are added
+     *  automatically; duplicate points are fine and merge. */
+    uint32_t npoints;
+    const int32_t *xy;
+    /** Constrained segments: 2*nsegments indices into the points. */
+    uint32_t nsegments;
+    const uint32_t *segments;
+    /** Wedge values, or NULL for all 0: when set, nvalues must equal the
+     *  mesh's wedge count and every value be <= 2^bits - 1 (what a decoder
+     *  does after reading points, constraints and values). */
+    uint32_t nvalues;
+    const uint16_t *values;
+} erd_mesh_desc;
+
+/** Fill `d` with an empty description (size set, bits 8, no points or
+ *  values). NULL is a no-op. */
+ERD_API void erd_mesh_desc_init(erd_mesh_desc *d);
+
+/**
+ * Build the canonical CDT of the described points and segments, derive the
+ * wedges, and set the wedge values (or 0).
+ * @param desc the description (its size must be set by erd_mesh_desc_init)
  * @param alloc optional allocator (NULL: malloc), used for the mesh and CDT
  * @param out receives the new mesh; untouched on error
  * @param err optional detail report
- * @return ERD_OK; ERD_E_INVALID_ARG (bad size, index, zero-length segment);
- *         ERD_E_OUT_OF_DOMAIN (a point outside the lattice); ERD_E_CROSSING
- *         (two segments properly cross); ERD_E_UNSUPPORTED (segments on a 1-D
- *         domain); ERD_E_NOMEM.
+ * @return ERD_OK; ERD_E_INVALID_ARG (bad size, index, zero-length segment,
+ *         wrong value count or a value out of range: the message says
+ *         which); ERD_E_OUT_OF_DOMAIN (a point outside the lattice);
+ *         ERD_E_CROSSING (two segments properly cross); ERD_E_UNSUPPORTED
+ *         (segments on a 1-D domain); ERD_E_NOMEM.
  */
-ERD_API erd_status erd_mesh_create(uint32_t width, uint32_t height, uint32_t bits,
-                                   uint32_t npoints, const int32_t *xy,
-                                   uint32_t nsegments, const uint32_t *segments,
-                                   const erd_allocator *alloc, erd_mesh **out,
-                                   erd_error *err);
-
-/**
- * As erd_mesh_create(), then set the wedge values from `values` (count must
- * equal the mesh's wedge count, every value <= 2^bits - 1): what a decoder
- * does after reading (points, constraints, values). ERD_E_INVALID_ARG when
- * the count differs or a value is out of range (the message says which).
- */
-ERD_API erd_status erd_mesh_create_with_values(uint32_t width, uint32_t height,
-                                               uint32_t bits, uint32_t npoints,
-                                               const int32_t *xy, uint32_t nsegments,
-                                               const uint32_t *segments,
-                                               const uint16_t *values, uint32_t nvalues,
-                                               const erd_allocator *alloc,
-                                               erd_mesh **out, erd_error *err);
+ERD_API erd_status erd_mesh_create(const erd_mesh_desc *desc, const erd_allocator *alloc,
+                                   erd_mesh **out, erd_error *err);
 
 /**
  * Take ownership of a finished triangulation: derive the wedges (values 0).
@@ -93,7 +99,10 @@ ERD_API erd_status erd_mesh_clone(const erd_mesh *mesh, erd_mesh **out);
 /** Free a mesh and the CDT it owns. NULL is a no-op. */
 ERD_API void erd_mesh_destroy(erd_mesh *mesh);
 
-/** Detail message of the last failed call on this handle ("" if none). */
+/** Detail message of the last failed call that took this mesh as non-const
+ * (creation aside: erd_mesh_set_wedge_values, erd_mesh_fit) ("" if none).
+ * Calls that take a const mesh never write it, so threads may share a const
+ * mesh for reading, rendering and encoding. */
 ERD_API const char *erd_mesh_last_error(const erd_mesh *mesh);
 
 /* ----------------------------------------------------------- accessors */

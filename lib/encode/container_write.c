@@ -7,6 +7,7 @@
 #include "codec/container.h"
 #include "codec/crc32.h"
 #include "encode/payload_write.h"
+#include "model/mesh_impl.h"
 #include "util/util.h"
 
 void erd_encode_options_init(erd_encode_options *o)
@@ -145,7 +146,9 @@ erd_status erd_encode_file(const erd_mesh *mesh, const erd_encode_options *o,
     FILE *f;
     if (path == NULL)
         return erdp_fail(err, ERD_E_INVALID_ARG, "NULL path");
-    erd_buffer_init(&b, NULL);
+    if (mesh == NULL)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "NULL mesh");
+    erd_buffer_init(&b, &mesh->alloc);
     st = erd_encode(mesh, o, &b, err);
     if (st != ERD_OK)
         return st;

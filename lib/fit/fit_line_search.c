@@ -59,7 +59,7 @@ erd_status erdp_fit_line_search(erdp_fit_ctx *c, double *u)
     if (st != ERD_OK)
         return st;
     if (map == NULL && m->nmulti > 0)
-        return erdp_mesh_fail(m, ERD_E_UNSUPPORTED, "fit: the line search needs an MMSODD map");
+        return erdp_mesh_fail(c->mesh, ERD_E_UNSUPPORTED, "fit: the line search needs an MMSODD map");
     for (k = 0; k < m->nwedges; k++) {
         uint32_t v = m->wedge_vert[k];
         u[k] = c->vert_multi[v] ? erdp_line_search_wedge(c, map, k) : erdp_fit_phi_v(c, v);

@@ -167,8 +167,16 @@ static erd_status merge_fixed(const int32_t *cxy, uint32_t ncorner, const erdp_p
  * erd_mesh_create numbers them). */
 static erd_status mesh_of(const gen_ctx *g, const int32_t *xy, uint32_t n, erd_mesh **out)
 {
-    return erd_mesh_create(g->w, g->h, g->bits, n, xy, g->fixed.nsegs, g->fixed.segs, g->a,
-                           out, g->err);
+    erd_mesh_desc d;
+    erd_mesh_desc_init(&d);
+    d.width = g->w;
+    d.height = g->h;
+    d.bits = g->bits;
+    d.npoints = n;
+    d.xy = xy;
+    d.nsegments = g->fixed.nsegs;
+    d.segments = g->fixed.segs;
+    return erd_mesh_create(&d, g->a, out, g->err);
 }
 
 /* A fit of `mesh` with `fo`, sharing `cache`; *se (optional) receives the

@@ -79,7 +79,7 @@ erd_status erdp_refine_density(const erd_mesh *mesh, const erd_image *image, con
         st = ERD_E_NOMEM;
         goto done;
     }
-    st = erd_image_create(w, h, 1, erd_image_bits(image), NULL, &ren);
+    st = erd_image_create(w, h, 1, erd_image_bits(image), a, &ren);
     if (st == ERD_OK)
         st = erd_mesh_render_into(mesh, ren);
     if (st != ERD_OK)

@@ -2,7 +2,7 @@
  * condition, O(n) (plus the length of the inserted constraints). */
 #include "geometry/cdt_impl.h"
 
-#define BAD(...) erdp_cdt_fail(c, ERD_E_INTERNAL, __VA_ARGS__)
+#define BAD(...) erdp_fail(err, ERD_E_INTERNAL, __VA_ARGS__)
 
 static int on_border(const erd_cdt *c, uint32_t v)
 {
@@ -18,7 +18,7 @@ static int hull_edge(const erd_cdt *c, uint32_t a, uint32_t b)
            (p->x == c->w - 1 && q->x == c->w - 1) || (p->y == c->h - 1 && q->y == c->h - 1);
 }
 
-static erd_status validate_line(erd_cdt *c)
+static erd_status validate_line(const erd_cdt *c, erd_error *err)
 {
     uint32_t v, len = c->w > c->h ? c->w : c->h, i, used = 0;
     if (c->nt != 0 || c->ncons != 0)
@@ -83,16 +83,16 @@ static uint32_t next_on_segment(const erd_cdt *c, uint32_t a, uint32_t b)
     return ERD_NONE;
 }
 
-ERD_API erd_status erd_cdt_validate(const erd_cdt *cdt)
+erd_status erd_cdt_validate(const erd_cdt *cdt, erd_error *err)
 {
-    erd_cdt *c = (erd_cdt *)cdt; /* only the message buffer is written */
+    const erd_cdt *c = cdt;
     uint32_t t, v, i, nhull = 0, ncons = 0;
     uint64_t area = 0, stars = 0;
     size_t s;
     if (cdt == NULL)
-        return ERD_E_INVALID_ARG;
+        return erdp_fail(err, ERD_E_INVALID_ARG, "NULL triangulation");
     if (c->degenerate)
-        return validate_line(c);
+        return validate_line(c, err);
     if (c->nv < 4)
         return BAD("fewer than 4 vertices");
     if (c->vxy[0].x != 0 || c->vxy[0].y != 0 || c->vxy[1].x != c->w - 1 || c->vxy[1].y != 0 ||

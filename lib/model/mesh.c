@@ -7,14 +7,11 @@
 #include "model/mesh_impl.h"
 #include "model/wedges.h"
 
-erd_status erdp_mesh_fail(const erd_mesh *m, erd_status st, const char *fmt, ...)
+erd_status erdp_mesh_fail(erd_mesh *m, erd_status st, const char *fmt, ...)
 {
     va_list ap;
-    /* the message buffer is the one mutable part of a const handle; every
-     * mesh is allocated non-const, so writing through the cast is defined */
-    erd_mesh *mm = (erd_mesh *)(uintptr_t)m;
     va_start(ap, fmt);
-    erdp_vformat(mm->last_error, sizeof mm->last_error, fmt, ap);
+    erdp_vformat(m->last_error, sizeof m->last_error, fmt, ap);
     va_end(ap);
     return st;
 }
@@ -290,16 +287,40 @@ done:
     return st;
 }
 
-erd_status erd_mesh_create(uint32_t width, uint32_t height, uint32_t bits, uint32_t npoints,
-                           const int32_t *xy, uint32_t nsegments, const uint32_t *segments,
-                           const erd_allocator *alloc, erd_mesh **out, erd_error *err)
+void erd_mesh_desc_init(erd_mesh_desc *d)
 {
+    if (d == NULL)
+        return;
+    memset(d, 0, sizeof *d);
+    d->size = sizeof *d;
+    d->bits = 8;
+}
+
+erd_status erd_mesh_create(const erd_mesh_desc *desc, const erd_allocator *alloc,
+                           erd_mesh **out, erd_error *err)
+{
+    erd_mesh_desc d;
     erd_allocator a;
     erd_cdt *cdt = NULL;
-    uint32_t *ids = NULL, s;
+    erd_mesh *m = NULL;
+    uint32_t *ids = NULL, s, width, height, bits, npoints, nsegments;
+    const int32_t *xy;
+    const uint32_t *segments;
     erd_status st;
 
-    if (out == NULL || bits < 1 || bits > 16 || (npoints > 0 && xy == NULL) ||
+    erd_mesh_desc_init(&d);
+    if (desc == NULL || out == NULL || erdp_options_read(&d, sizeof d, desc, sizeof d) != ERD_OK)
+        return erdp_fail(err, ERD_E_INVALID_ARG,
+                         "mesh: NULL description or output, or a description not set up by "
+                         "erd_mesh_desc_init");
+    width = d.width;
+    height = d.height;
+    bits = d.bits;
+    npoints = d.npoints;
+    xy = d.xy;
+    nsegments = d.nsegments;
+    segments = d.segments;
+    if (bits < 1 || bits > 16 || (npoints > 0 && xy == NULL) ||
         (nsegments > 0 && segments == NULL))
         return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: NULL array or bad bit depth");
     if (nsegments > 0 && (width == 1 || height == 1))
@@ -336,36 +357,20 @@ erd_status erd_mesh_create(uint32_t width, uint32_t height, uint32_t bits, uint3
     }
     erdp_free(&a, ids);
     ids = NULL;
-    st = erd_mesh_adopt_cdt(cdt, bits, &a, out, err);
-    if (st == ERD_OK)
-        return ERD_OK;
-fail:
-    erdp_free(&a, ids);
-    erd_cdt_destroy(cdt);
-    return st;
-}
-
-erd_status erd_mesh_create_with_values(uint32_t width, uint32_t height, uint32_t bits,
-                                       uint32_t npoints, const int32_t *xy, uint32_t nsegments,
-                                       const uint32_t *segments, const uint16_t *values,
-                                       uint32_t nvalues, const erd_allocator *alloc,
-                                       erd_mesh **out, erd_error *err)
-{
-    erd_mesh *m = NULL;
-    erd_status st;
-    if (values == NULL || out == NULL)
-        return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: NULL wedge values");
-    st = erd_mesh_create(width, height, bits, npoints, xy, nsegments, segments, alloc, &m, err);
+    st = erd_mesh_adopt_cdt(cdt, bits, &a, &m, err);
     if (st != ERD_OK)
-        return st;
-    st = erd_mesh_set_wedge_values(m, values, nvalues);
-    if (st != ERD_OK) {
+        goto fail;
+    if (d.values != NULL && (st = erd_mesh_set_wedge_values(m, d.values, d.nvalues)) != ERD_OK) {
         erdp_fail(err, st, "%s", m->last_error);
         erd_mesh_destroy(m);
         return st;
     }
     *out = m;
     return ERD_OK;
+fail:
+    erdp_free(&a, ids);
+    erd_cdt_destroy(cdt);
+    return st;
 }
 
 static void *dup_array(const erd_allocator *a, const void *src, size_t n, size_t elem, int *fail)

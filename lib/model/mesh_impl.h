@@ -82,8 +82,9 @@ const erdp_grid *erdp_mesh_grid(const erd_mesh *m);
 /* Check that `image` matches the mesh's lattice (1 channel). */
 int erdp_mesh_image_ok(const erd_mesh *m, const erd_image *image);
 
-/* Set the last-error message; returns st. */
-erd_status erdp_mesh_fail(const erd_mesh *m, erd_status st, const char *fmt, ...)
+/* Set the last-error message; returns st. Only calls that take a non-const
+ * mesh report this way: a const mesh may be shared between threads. */
+erd_status erdp_mesh_fail(erd_mesh *m, erd_status st, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif

@@ -97,7 +97,7 @@ erd_status erd_mesh_render_continuous(const erd_mesh *mesh, const uint16_t *vert
         vv[v] = vertex_values ? vertex_values[v] : mesh->values[mesh->vert_wfirst[v]];
         if (vv[v] > mesh->maxval) {
             erdp_free(&mesh->alloc, vv);
-            return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "mesh: vertex value %u out of range", v);
+            return ERD_E_INVALID_ARG; /* a vertex value out of range */
         }
     }
     st = erd_image_create(mesh->width, mesh->height, 1, mesh->bits, &mesh->alloc, &img);

@@ -62,6 +62,7 @@ int main(int argc, char **argv)
     erd_image *img = NULL;
     erd_cdt *cdt = NULL;
     erd_status st;
+    erd_error err;
     uint32_t v0 = 0, v1 = 0;
 
     if (argc != 2) {
@@ -106,14 +107,15 @@ int main(int argc, char **argv)
     st = erd_cdt_create(64, 48, &a, &cdt);
     if (st != ERD_OK)
         return fail("erd_cdt_create", st);
+    err.message[0] = '\0';
     if ((st = erd_cdt_insert_point(cdt, 10, 10, ERD_NONE, &v0)) != ERD_OK)
         return fail("erd_cdt_insert_point", st);
     if ((st = erd_cdt_insert_point(cdt, 50, 30, ERD_NONE, &v1)) != ERD_OK)
         return fail("erd_cdt_insert_point", st);
     if ((st = erd_cdt_insert_constraint(cdt, v0, v1)) != ERD_OK)
         return fail("erd_cdt_insert_constraint", st);
-    if ((st = erd_cdt_validate(cdt)) != ERD_OK) {
-        printf("FAIL: erd_cdt_validate: %s\n", erd_cdt_last_error(cdt));
+    if ((st = erd_cdt_validate(cdt, &err)) != ERD_OK) {
+        printf("FAIL: erd_cdt_validate: %s\n", err.message);
         return 1;
     }
     if (erd_cdt_vertex_count(cdt) != 6 || erd_cdt_constrained_edge_count(cdt) != 1) {

@@ -347,10 +347,11 @@ static std::vector<Seg> liberd_constrained(const erd_cdt *cdt)
 
 static void liberd_validate(const erd_cdt *cdt, const char *when)
 {
-    erd_status st = erd_cdt_validate(cdt);
+    erd_error err;
+    erd_status st = erd_cdt_validate(cdt, &err);
     if (st != ERD_OK)
         FAIL("validate", "erd_cdt_validate " << when << ": " << erd_status_name(st) << ": "
-                                             << erd_cdt_last_error(cdt));
+                                             << err.message);
 }
 
 static uint32_t star_triangle(const erd_cdt *cdt, uint32_t v)

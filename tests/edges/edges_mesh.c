@@ -251,6 +251,7 @@ static int run_ed(const char *name, double dens, const erd_image *img, const flo
     erdp_fixed_set fs;
     erdp_point_set ps;
     erd_mesh *mesh = NULL;
+    erd_mesh_desc d;
     erd_fit_options fo;
     double psnr, t0 = cpu_ms();
     corners[0] = 0; corners[1] = 0; corners[2] = (int32_t)w - 1; corners[3] = 0;
@@ -266,7 +267,13 @@ static int run_ed(const char *name, double dens, const erd_image *img, const flo
         return 1;
     xy = ps.xy;
     nfd = ps.nfixed;
-    if (erd_mesh_create(w, h, erd_image_bits(img), n, xy, 0, NULL, NULL, &mesh, NULL) != ERD_OK)
+    erd_mesh_desc_init(&d);
+    d.width = w;
+    d.height = h;
+    d.bits = erd_image_bits(img);
+    d.npoints = n;
+    d.xy = xy;
+    if (erd_mesh_create(&d, NULL, &mesh, NULL) != ERD_OK)
         return 1;
     erd_fit_options_init(&fo);
     fo.method = ERD_WEDGES_LINE_SEARCH; /* no multi-wedge vertex: phi(v) everywhere */
@@ -393,7 +400,16 @@ static int run(const char *path, const erdp_edge_params *base, int have_high, do
             for (i = 0; i < 2 * g.nsegs; i++)
                 segs[i] = map[g.segs[i]];
             free(map);
-            s = erd_mesh_create(w, h, bits, n, xy, g.nsegs, segs, NULL, &mesh, &err);
+            erd_mesh_desc d;
+            erd_mesh_desc_init(&d);
+            d.width = w;
+            d.height = h;
+            d.bits = bits;
+            d.npoints = n;
+            d.xy = xy;
+            d.nsegments = g.nsegs;
+            d.segments = segs;
+            s = erd_mesh_create(&d, NULL, &mesh, &err);
             if (s != ERD_OK) {
                 fprintf(stderr, "edges-mesh: %s: mesh: %s (%s)\n", name, erd_status_name(s),
                         err.message);

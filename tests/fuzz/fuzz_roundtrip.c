@@ -24,6 +24,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int32_t xy[2 * 64];
     uint32_t seg[2 * 16];
     erd_mesh *m = NULL, *d = NULL;
+    erd_mesh_desc desc;
     erd_encode_options eo;
     erd_buffer b;
     erd_image *ia = NULL, *ib = NULL;
@@ -48,7 +49,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     if (np == 0)
         ns = 0;
-    if (erd_mesh_create(w, h, bits, np, xy, ns, seg, NULL, &m, NULL) != ERD_OK)
+    erd_mesh_desc_init(&desc);
+    desc.width = w;
+    desc.height = h;
+    desc.bits = bits;
+    desc.npoints = np;
+    desc.xy = xy;
+    desc.nsegments = ns;
+    desc.segments = seg;
+    if (erd_mesh_create(&desc, NULL, &m, NULL) != ERD_OK)
         return 0;
     k = erd_mesh_wedge_count(m);
     z = malloc((size_t)k * sizeof *z + 2);

@@ -139,7 +139,7 @@ erd_status tu_random_mesh(const tu_mesh_recipe *r, erd_mesh **out)
     }
     st = r->grid_log2 ? grid_points(r, &rng, &p, &g) : ERD_OK;
     if (st == ERD_OK)
-        st = erd_mesh_create(r->width, r->height, r->bits, p.n, p.xy, p.ns, p.seg, NULL, out,
+        st = tu_mesh_create(r->width, r->height, r->bits, p.n, p.xy, p.ns, p.seg, NULL, out,
                              NULL);
     if (st == ERD_OK && g.level != NULL && (st = erdp_mesh_set_grid(*out, &g)) != ERD_OK)
         erd_mesh_destroy(*out);

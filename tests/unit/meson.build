@@ -15,10 +15,12 @@ unit_tests = [
   'edges',
   'generate',
   'segdist',
+  'threads',
 ]
 unit_extra = {}
 unit_extra += {'codec': ['meshgen.c', 'sha256.c']}
 unit_extra += {'raster': ['model_testmesh.c'], 'model': ['model_testmesh.c']}
+unit_deps = {'threads': [dependency('threads')]}
 
 if check_dep.found()
   testutil = static_library('testutil', 'testutil.c',
@@ -31,7 +33,18 @@ if check_dep.found()
     exe = executable('test_' + name, ['test_' + name + '.c'] + unit_extra.get(name, []),
       c_args: ['-D_POSIX_C_SOURCE=200809L'],
       link_with: testutil,
-      dependencies: [check_dep, liberd_internal_dep])
+      dependencies: [check_dep, liberd_internal_dep] + unit_deps.get(name, []))
     test(name, exe, env: test_env, suite: 'unit', timeout: 600)
   endforeach
+  # Every allocation through the caller's allocator: the library's calls to
+  # malloc, calloc and realloc are wrapped and counted (GNU ld and lld).
+  wrap_args = ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc']
+  if cc.has_multi_link_arguments(wrap_args)
+    exe = executable('test_alloc', 'test_alloc.c',
+      c_args: ['-D_POSIX_C_SOURCE=200809L'],
+      link_args: wrap_args,
+      link_with: testutil,
+      dependencies: [check_dep, liberd_internal_dep])
+    test('alloc', exe, env: test_env, suite: 'unit', timeout: 600)
+  endif
 endif

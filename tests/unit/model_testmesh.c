@@ -274,7 +274,7 @@ erd_mesh *tm_cdt_mesh(uint32_t w, uint32_t h, uint32_t bits, uint32_t nrandom, u
     erd_status st;
     tm_random_pslg(w, h, nrandom, nchains, 6, (w < h ? w : h) / 4 + 1, rng, &g);
     memset(&err, 0, sizeof err);
-    st = erd_mesh_create(w, h, bits, g.npoints, g.xy, g.nsegs, g.segs, NULL, &m, &err);
+    st = tu_mesh_create(w, h, bits, g.npoints, g.xy, g.nsegs, g.segs, NULL, &m, &err);
     ck_assert_msg(st == ERD_OK, "erd_mesh_create: %s: %s", erd_status_name(st), err.message);
     *constrained = erd_mesh_constrained_edge_count(m) > 0;
     ck_assert(g.nsegs == 0 || *constrained);

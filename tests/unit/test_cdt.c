@@ -10,8 +10,9 @@
 
 #define VALID(c)                                                                  \
     do {                                                                          \
-        erd_status vs_ = erd_cdt_validate(c);                                     \
-        ck_assert_msg(vs_ == ERD_OK, "validate: %s", erd_cdt_last_error(c));      \
+        erd_error ve_;                                                            \
+        erd_status vs_ = erd_cdt_validate(c, &ve_);                               \
+        ck_assert_msg(vs_ == ERD_OK, "validate: %s", ve_.message);                \
     } while (0)
 
 static erd_cdt *make(uint32_t w, uint32_t h)

@@ -325,7 +325,7 @@ START_TEST(chains_go_on_through_junctions)
     erd_buffer b;
     uint32_t i, nw;
     uint16_t vals[64];
-    ck_assert_status(erd_mesh_create(21, 25, 8, 11, xy, 6, seg, NULL, &m, NULL), ERD_OK);
+    ck_assert_status(tu_mesh_create(21, 25, 8, 11, xy, 6, seg, NULL, &m, NULL), ERD_OK);
     nw = erd_mesh_wedge_count(m);
     ck_assert_uint_le(nw, 64);
     for (i = 0; i < nw; i++)
@@ -378,7 +378,7 @@ START_TEST(predictor_is_the_specified_weighted_mean)
     uint32_t first, count, pred, f0, f1, n0, n1;
     int cls;
     ck_assert_status(erdp_allocator_resolve(NULL, &a), ERD_OK);
-    ck_assert_status(erd_mesh_create(5, 5, 8, 5, xy, 1, seg, NULL, &m, NULL), ERD_OK);
+    ck_assert_status(tu_mesh_create(5, 5, 8, 5, xy, 1, seg, NULL, &m, NULL), ERD_OK);
     ck_assert_status(erd_mesh_vertex_wedges(m, 0, &f0, &n0), ERD_OK);
     ck_assert_status(erd_mesh_vertex_wedges(m, 1, &f1, &n1), ERD_OK);
     ck_assert_uint_eq(n0, 1);

@@ -58,7 +58,7 @@ static void check_in_cdt(const erdp_pslg *g, uint32_t w, uint32_t h)
                       g->xy[2 * g->segs[2 * i + 1]], g->xy[2 * g->segs[2 * i + 1] + 1],
                       erd_status_name(s), erd_cdt_last_error(cdt));
     }
-    ck_assert_status(erd_cdt_validate(cdt), ERD_OK);
+    ck_assert_status(erd_cdt_validate(cdt, NULL), ERD_OK);
     /* Every segment is present (possibly split at vertices on it). */
     ck_assert_uint_ge(erd_cdt_constrained_edge_count(cdt), g->nsegs);
     erd_cdt_destroy(cdt);

@@ -250,7 +250,7 @@ START_TEST(pslg_is_valid_on_shared_images)
             }
         }
         err.message[0] = '\0';
-        ck_assert_msg(erd_mesh_create(w, h, erd_image_bits(img), g.npoints, g.xy, g.nsegs, g.segs,
+        ck_assert_msg(tu_mesh_create(w, h, erd_image_bits(img), g.npoints, g.xy, g.nsegs, g.segs,
                                       NULL, &mesh, &err) == ERD_OK,
                       "%s: mesh rejects the PSLG: %s", names[k], err.message);
         erd_mesh_destroy(mesh);
@@ -465,7 +465,7 @@ static erd_mesh *fitted_mesh(const erd_image *img, const int32_t *xy, uint32_t n
 {
     erd_mesh *m = NULL;
     erd_fit_options fo;
-    ck_assert_status(erd_mesh_create(DEC_W, DEC_W, 8, n, xy, nsegs, segs, NULL, &m, NULL), ERD_OK);
+    ck_assert_status(tu_mesh_create(DEC_W, DEC_W, 8, n, xy, nsegs, segs, NULL, &m, NULL), ERD_OK);
     erd_fit_options_init(&fo);
     fo.method = ERD_WEDGES_JOINT_LS;
     ck_assert_status(erd_mesh_fit(m, img, &fo), ERD_OK);

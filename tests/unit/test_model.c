@@ -204,7 +204,7 @@ START_TEST(create_with_values_and_clone)
     uint16_t *vals;
     uint32_t k, ns = 2;
     uint64_t rng = 9;
-    st = erd_mesh_create(24, 18, 8, 5, xy, ns, segs, NULL, &m, &err);
+    st = tu_mesh_create(24, 18, 8, 5, xy, ns, segs, NULL, &m, &err);
     ck_assert_msg(st == ERD_OK, "%s", err.message);
     ck_assert_uint_eq(erd_mesh_constrained_edge_count(m), 2);
     ck_assert_uint_ge(erd_mesh_multi_wedge_vertex_count(m), 1);
@@ -212,9 +212,9 @@ START_TEST(create_with_values_and_clone)
     tm_random_values(m, &rng);
     vals = malloc(sizeof(uint16_t) * erd_mesh_wedge_count(m));
     ck_assert_status(erd_mesh_get_wedge_values(m, vals, erd_mesh_wedge_count(m)), ERD_OK);
-    ck_assert_status(erd_mesh_create_with_values(24, 18, 8, 5, xy, ns, segs, vals,
+    ck_assert_status(tu_mesh_create_with_values(24, 18, 8, 5, xy, ns, segs, vals,
                                                  erd_mesh_wedge_count(m), NULL, &d, &err), ERD_OK);
-    ck_assert_status(erd_mesh_create_with_values(24, 18, 8, 5, xy, ns, segs, vals,
+    ck_assert_status(tu_mesh_create_with_values(24, 18, 8, 5, xy, ns, segs, vals,
                                                  erd_mesh_wedge_count(m) - 1, NULL, &c, &err),
                      ERD_E_INVALID_ARG);
     ck_assert(c == NULL);
@@ -230,10 +230,10 @@ START_TEST(create_with_values_and_clone)
     ck_assert_uint_eq(erd_cdt_vertex_count(erd_mesh_cdt(c)), 9);
     for (k = 0; k < erd_mesh_wedge_count(c); k++)
         ck_assert_uint_eq(erd_mesh_wedge_values(c)[k], vals[k]);
-    ck_assert_status(erd_mesh_create(24, 18, 8, 1, xy, 0, NULL, NULL, NULL, &err), ERD_E_INVALID_ARG);
+    ck_assert_status(tu_mesh_create(24, 18, 8, 1, xy, 0, NULL, NULL, NULL, &err), ERD_E_INVALID_ARG);
     {
         static const int32_t out_xy[] = {30, 3};
-        ck_assert_status(erd_mesh_create(24, 18, 8, 1, out_xy, 0, NULL, NULL, &d, &err),
+        ck_assert_status(tu_mesh_create(24, 18, 8, 1, out_xy, 0, NULL, NULL, &d, &err),
                          ERD_E_OUT_OF_DOMAIN);
     }
     free(vals);
@@ -561,7 +561,7 @@ START_TEST(allocation_failures_are_clean)
         erd_status st;
         tu_alloc_counter_init(&f);
         f.fail_at = k; /* only call k fails */
-        st = erd_mesh_create(24, 18, 8, 6, xy, 3, segs, &a, &m, &err);
+        st = tu_mesh_create(24, 18, 8, 6, xy, 3, segs, &a, &m, &err);
         if (st != ERD_OK) {
             ck_assert_msg(st == ERD_E_NOMEM, "failure %ld: %s: %s", k, erd_status_name(st), err.message);
             ck_assert(m == NULL);

@@ -150,7 +150,7 @@ START_TEST(border_heavy_meshes_follow_the_literal_rule)
             xy[2 * i + 1] = (int32_t)(side == 2 ? h - 1 : side == 3 ? 0 : tu_rand_below(&rng, h));
         }
         memset(&err, 0, sizeof err);
-        ck_assert_msg(erd_mesh_create(w, h, bits, n, xy, g.nsegs, g.segs, NULL, &m, &err) == ERD_OK,
+        ck_assert_msg(tu_mesh_create(w, h, bits, n, xy, g.nsegs, g.segs, NULL, &m, &err) == ERD_OK,
                       "erd_mesh_create: %s", err.message);
         tm_random_values(m, &rng);
         check_partition(m);
@@ -353,7 +353,7 @@ START_TEST(one_d_meshes_from_points)
     erd_error err;
     uint16_t v[8];
     uint32_t k;
-    ck_assert_status(erd_mesh_create(30, 1, 8, 4, row, 0, NULL, NULL, &m, &err), ERD_OK);
+    ck_assert_status(tu_mesh_create(30, 1, 8, 4, row, 0, NULL, NULL, &m, &err), ERD_OK);
     /* the ends 0 and 29, then 5 and 11 (5 twice, 29 is an end) */
     ck_assert_uint_eq(erd_mesh_vertex_count(m), 4);
     ck_assert_uint_eq(erd_mesh_wedge_count(m), 4);
@@ -369,14 +369,14 @@ START_TEST(one_d_meshes_from_points)
     }
     erd_image_destroy(img);
     erd_mesh_destroy(m);
-    ck_assert_status(erd_mesh_create(1, 12, 8, 2, col, 0, NULL, NULL, &m, &err), ERD_OK);
+    ck_assert_status(tu_mesh_create(1, 12, 8, 2, col, 0, NULL, NULL, &m, &err), ERD_OK);
     ck_assert_uint_eq(erd_mesh_wedge_count(m), 4);
     erd_mesh_destroy(m);
-    ck_assert_status(erd_mesh_create(1, 1, 8, 0, NULL, 0, NULL, NULL, &m, &err), ERD_OK);
+    ck_assert_status(tu_mesh_create(1, 1, 8, 0, NULL, 0, NULL, NULL, &m, &err), ERD_OK);
     ck_assert_uint_eq(erd_mesh_wedge_count(m), 1);
     erd_mesh_destroy(m);
     m = NULL;
-    ck_assert_status(erd_mesh_create(1, 12, 8, 2, col, 1, seg, NULL, &m, &err), ERD_E_UNSUPPORTED);
+    ck_assert_status(tu_mesh_create(1, 12, 8, 2, col, 1, seg, NULL, &m, &err), ERD_E_UNSUPPORTED);
     ck_assert(m == NULL);
 }
 END_TEST
@@ -391,7 +391,7 @@ START_TEST(wide_domain_values_are_exact)
     erd_error err;
     uint64_t rng = 55;
     uint32_t x, y;
-    ck_assert_status(erd_mesh_create(40000, 3, 16, 4, xy, 2, seg, NULL, &m, &err), ERD_OK);
+    ck_assert_status(tu_mesh_create(40000, 3, 16, 4, xy, 2, seg, NULL, &m, &err), ERD_OK);
     tm_random_values(m, &rng);
     ck_assert_status(erd_mesh_render(m, &img), ERD_OK);
     for (y = 0; y < 3; y++)

@@ -138,3 +138,31 @@ erd_allocator tu_allocator(tu_alloc_counter *c)
     a.ud = c;
     return a;
 }
+
+erd_status tu_mesh_create_with_values(uint32_t width, uint32_t height, uint32_t bits,
+                                      uint32_t npoints, const int32_t *xy, uint32_t nsegments,
+                                      const uint32_t *segments, const uint16_t *values,
+                                      uint32_t nvalues, const erd_allocator *alloc,
+                                      erd_mesh **out, erd_error *err)
+{
+    erd_mesh_desc d;
+    erd_mesh_desc_init(&d);
+    d.width = width;
+    d.height = height;
+    d.bits = bits;
+    d.npoints = npoints;
+    d.xy = xy;
+    d.nsegments = nsegments;
+    d.segments = segments;
+    d.nvalues = nvalues;
+    d.values = values;
+    return erd_mesh_create(&d, alloc, out, err);
+}
+
+erd_status tu_mesh_create(uint32_t width, uint32_t height, uint32_t bits, uint32_t npoints,
+                          const int32_t *xy, uint32_t nsegments, const uint32_t *segments,
+                          const erd_allocator *alloc, erd_mesh **out, erd_error *err)
+{
+    return tu_mesh_create_with_values(width, height, bits, npoints, xy, nsegments, segments,
+                                      NULL, 0, alloc, out, err);
+}

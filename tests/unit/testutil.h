@@ -77,6 +77,16 @@ erd_allocator tu_allocator(tu_alloc_counter *c);
  * for hand-made PNG chunks. */
 uint32_t tu_crc32(const void *p, size_t n);
 
+/* erd_mesh_create() from loose arguments (values: NULL for none). */
+erd_status tu_mesh_create(uint32_t width, uint32_t height, uint32_t bits, uint32_t npoints,
+                          const int32_t *xy, uint32_t nsegments, const uint32_t *segments,
+                          const erd_allocator *alloc, erd_mesh **out, erd_error *err);
+erd_status tu_mesh_create_with_values(uint32_t width, uint32_t height, uint32_t bits,
+                                      uint32_t npoints, const int32_t *xy, uint32_t nsegments,
+                                      const uint32_t *segments, const uint16_t *values,
+                                      uint32_t nvalues, const erd_allocator *alloc,
+                                      erd_mesh **out, erd_error *err);
+
 /* Folder of the shared benchmark images, or NULL when absent. */
 const char *tu_shared_images(void);
 

@@ -186,6 +186,7 @@ int bench_raster(int argc, char **argv)
     int32_t *xy = NULL;
     uint32_t *segs = NULL, nseg = 0, pts;
     erd_mesh *m = NULL;
+    erd_mesh_desc d;
     erd_image *img = NULL, *dst = NULL;
     erd_error err;
     erd_status st;
@@ -237,7 +238,13 @@ int bench_raster(int argc, char **argv)
         cli_error("raster", "out of memory");
         goto done;
     }
-    st = erd_mesh_create((uint32_t)size, (uint32_t)size, 8, pts, xy, nseg, segs, NULL, &m, &err);
+    erd_mesh_desc_init(&d);
+    d.width = d.height = (uint32_t)size;
+    d.npoints = pts;
+    d.xy = xy;
+    d.nsegments = nseg;
+    d.segments = segs;
+    st = erd_mesh_create(&d, NULL, &m, &err);
     if (st != ERD_OK) {
         rc = cli_status_error("erd_mesh_create", st, &err);
         goto done;
