@@ -14,6 +14,7 @@
 #include "sha256.h"
 #include "testutil.h"
 #include "util/util.h"
+#include "vectors.h"
 
 /* ------------------------------------------------------------ helpers */
 
@@ -454,34 +455,7 @@ END_TEST
 
 /* ------------------------------------------------------ golden vectors */
 
-static const tu_mesh_recipe vectors[] = {
-    {101, 1, 1, 8, 0, 0, 0, 0},
-    {102, 9, 1, 8, 3, 0, 1, 0},
-    {103, 16, 16, 8, 20, 1, 0, 0},
-    {104, 64, 48, 12, 120, 4, 1, 0},
-    {105, 40, 30, 8, 60, 3, 0, 0},
-    {106, 33, 20, 1, 40, 2, 0, 0},
-    {107, 48, 40, 8, 60, 2, 1, 3},
-    {108, 70, 21, 10, 150, 1, 0, 3},
-};
-static const uint32_t vector_steps[] = {1, 1, 1, 1, 4, 1, 3, 1};
-#define NVECTORS (sizeof vectors / sizeof vectors[0])
-
-static void vector_name(size_t i, char *buf, size_t cap)
-{
-    const tu_mesh_recipe *r = &vectors[i];
-    snprintf(buf, cap, "v%zu-%ux%u-%ubit%s%s.erd", i + 1, (unsigned)r->width,
-             (unsigned)r->height, (unsigned)r->bits, vector_steps[i] > 1 ? "-q" : "",
-             r->grid_log2 ? "-grid" : "");
-}
-
-static void make_vector(size_t i, erd_buffer *b)
-{
-    erd_mesh *m = NULL;
-    ck_assert_status(tu_random_mesh(&vectors[i], &m), ERD_OK);
-    encode_ok(m, vector_steps[i], b);
-    erd_mesh_destroy(m);
-}
+/* The vectors themselves are made in vectors.c. */
 
 static void pgm_sha(const erd_mesh *m, char hex[65])
 {
@@ -547,13 +521,13 @@ START_TEST(golden_vectors_decode_to_their_hashes)
     snprintf(path, sizeof path, "%s/SHA256SUMS", dir);
     sums = regen ? NULL : read_all(path, &n);
     ck_assert_msg(regen || sums != NULL, "missing %s", path);
-    for (i = 0; i < NVECTORS; i++) {
+    for (i = 0; i < tu_vector_count(); i++) {
         erd_buffer b;
         erd_mesh *m;
         char *file;
         size_t fn;
-        vector_name(i, name, sizeof name);
-        make_vector(i, &b);
+        tu_vector_name(i, name, sizeof name);
+        tu_vector_make(i, &b);
         if (out != NULL) {
             FILE *vf;
             snprintf(path, sizeof path, "%s/%s", regen, name);
@@ -564,6 +538,7 @@ START_TEST(golden_vectors_decode_to_their_hashes)
             tu_sha256_hex(b.data, b.size, hex);
             fprintf(out, "%s  %s\n", hex, name);
             m = decode_ok(&b);
+            tu_vector_check_path(i, m);
             pgm_sha(m, hex);
             fprintf(out, "%s  %s.pgm\n", hex, name);
             erd_mesh_destroy(m);
@@ -585,6 +560,8 @@ START_TEST(golden_vectors_decode_to_their_hashes)
             fb.size = fn;
             m = decode_ok(&fb);
         }
+        /* v9 and later: the vector still takes the path it is there for */
+        tu_vector_check_path(i, m);
         pgm_sha(m, hex);
         snprintf(path, sizeof path, "%s.pgm", name);
         ck_assert_msg(listed_hash(sums, path, want), "%s not in SHA256SUMS", path);
@@ -674,9 +651,9 @@ END_TEST
 START_TEST(every_truncation_is_a_clean_error)
 {
     size_t i, n;
-    for (i = 0; i < NVECTORS; i++) {
+    for (i = 0; i < tu_vector_count(); i++) {
         erd_buffer b;
-        make_vector(i, &b);
+        tu_vector_make(i, &b);
         for (n = 0; n < b.size; n++) {
             erd_mesh *m = NULL;
             erd_decode_limits l;
@@ -716,9 +693,9 @@ END_TEST
 START_TEST(every_bit_flip_is_caught_by_the_crc_or_decodes_cleanly)
 {
     size_t i, bit;
-    for (i = 0; i < NVECTORS; i++) {
+    for (i = 0; i < tu_vector_count(); i++) {
         erd_buffer b;
-        make_vector(i, &b);
+        tu_vector_make(i, &b);
         for (bit = 0; bit < 8 * b.size; bit++) {
             erd_mesh *m = NULL;
             erd_decode_limits l;
