@@ -7,6 +7,7 @@ unit_tests = [
   'image',
   'coder',
   'codec',
+  'frozen',
   'density',
   'raster',
   'model',
@@ -17,7 +18,7 @@ unit_tests = [
   'segdist',
 ]
 unit_extra = {}
-unit_extra += {'codec': ['meshgen.c', 'sha256.c', 'vectors.c']}
+unit_extra += {'codec': ['meshgen.c', 'sha256.c', 'vectors.c'], 'frozen': ['sha256.c']}
 unit_extra += {'raster': ['model_testmesh.c'], 'model': ['model_testmesh.c']}
 
 if check_dep.found()
