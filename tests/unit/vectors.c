@@ -6,10 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "codec/chains.h"
+#include "encode/polyline_split.h"
 #include "codec/crc32.h"
-#include "codec/model.h"
-#include "codec/predict.h"
+#include "codec/contexts.h"
+#include "codec/value_predict.h"
+#include "encode/range_encoder.h"
 #include "meshgen.h"
 #include "model/mesh_impl.h"
 #include "testutil.h"
@@ -73,7 +74,7 @@ static erd_status hand_mesh(const hand_vector *hv, erd_mesh **out)
     erd_mesh *m = NULL;
     uint32_t nw, v, maxv = (1u << hv->bits) - 1u;
     uint16_t *z;
-    erd_status st = erd_mesh_create(hv->w, hv->h, hv->bits, hv->npts, hv->xy, hv->nseg,
+    erd_status st = tu_mesh_create(hv->w, hv->h, hv->bits, hv->npts, hv->xy, hv->nseg,
                                     hv->seg, NULL, &m, NULL);
     if (st != ERD_OK)
         return st;
@@ -354,7 +355,7 @@ static void check_border(const hand_vector *hv, const erd_mesh *m)
             keep++;
         }
     }
-    ck_assert_status(erd_mesh_create(hv->w, hv->h, hv->bits, hv->npts, hv->xy, keep, seg, NULL,
+    ck_assert_status(tu_mesh_create(hv->w, hv->h, hv->bits, hv->npts, hv->xy, keep, seg, NULL,
                                      &plain, NULL),
                      ERD_OK);
     ck_assert_uint_eq(erd_mesh_wedge_count(plain), erd_mesh_wedge_count(m));
