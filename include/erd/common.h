@@ -15,9 +15,20 @@
 extern "C" {
 #endif
 
-/* ERD_API marks exported functions. The library is compiled with hidden
- * visibility and a version script; consumers see a plain declaration. */
-#if defined(ERD_BUILDING_LIBRARY) && defined(__GNUC__)
+/* ERD_API marks exported functions; it appears in the headers only. The
+ * library is compiled with hidden visibility and a version script (ELF), or
+ * exports through __declspec (Windows DLLs: define ERD_STATIC when linking
+ * the static library instead); consumers elsewhere see a plain declaration.
+ * The Windows branch is not tested by this project's CI. */
+#if defined(_WIN32) || defined(__CYGWIN__)
+#if defined(ERD_BUILDING_LIBRARY)
+#define ERD_API __declspec(dllexport)
+#elif defined(ERD_STATIC)
+#define ERD_API
+#else
+#define ERD_API __declspec(dllimport)
+#endif
+#elif defined(ERD_BUILDING_LIBRARY) && defined(__GNUC__)
 #define ERD_API __attribute__((visibility("default")))
 #else
 #define ERD_API
@@ -76,6 +87,10 @@ ERD_API const char *erd_status_name(erd_status status);
  * message in (readers, decoders, creators). Pass NULL to ignore. On error the
  * library fills `status` and a NUL-terminated English `message` that names
  * the reason (never a file name: the caller knows it). Untouched on success.
+ *
+ * Frozen: this layout never changes (no `size` field), because callers
+ * declare it on the stack by the million and a status and a message are all
+ * a failure report needs; anything richer would be a new type.
  */
 typedef struct erd_error {
     erd_status status;
@@ -89,6 +104,10 @@ typedef struct erd_error {
  * library's malloc/realloc/free). Either set all three functions or leave
  * `alloc` NULL. The library copies the struct, so it may live on the stack.
  * Functions must behave as their C counterparts; `ud` is passed through.
+ *
+ * Frozen: the three C allocation functions and a user pointer are the whole
+ * interface of an allocator (as in zstd's and libdeflate's), so the layout
+ * never changes; an aligned or sized variant would be a new type.
  */
 typedef struct erd_allocator {
     void *(*alloc)(void *ud, size_t size);
@@ -103,6 +122,9 @@ typedef struct erd_allocator {
  * A byte buffer that the library fills (encoders, image writers). Initialise
  * with erd_buffer_init(); read `data[0..size)`; release with
  * erd_buffer_free(). `capacity` and `alloc` are the library's bookkeeping.
+ *
+ * Frozen: data, size, capacity and the allocator that owns them describe a
+ * growable byte array completely, so the layout never changes.
  */
 typedef struct erd_buffer {
     uint8_t *data;

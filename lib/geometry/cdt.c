@@ -117,7 +117,7 @@ static void add_vertex_raw(erd_cdt *c, uint32_t x, uint32_t y)
     c->nv++;
 }
 
-ERD_API erd_status erd_cdt_create(uint32_t width, uint32_t height,
+erd_status erd_cdt_create(uint32_t width, uint32_t height,
                                   const erd_allocator *alloc, erd_cdt **out)
 {
     erd_allocator a;
@@ -182,7 +182,7 @@ nomem:
     return ERD_E_NOMEM;
 }
 
-ERD_API void erd_cdt_destroy(erd_cdt *cdt)
+void erd_cdt_destroy(erd_cdt *cdt)
 {
     erd_allocator a;
     if (cdt == NULL)
@@ -205,7 +205,7 @@ static int dup_array(const erd_allocator *a, void **dst, const void *src, size_t
     return 1;
 }
 
-ERD_API erd_status erd_cdt_clone(const erd_cdt *cdt, erd_cdt **out)
+erd_status erd_cdt_clone(const erd_cdt *cdt, erd_cdt **out)
 {
     erd_cdt *c;
     int ok = 1;
@@ -248,12 +248,12 @@ ERD_API erd_status erd_cdt_clone(const erd_cdt *cdt, erd_cdt **out)
     return ERD_OK;
 }
 
-ERD_API const char *erd_cdt_last_error(const erd_cdt *cdt)
+const char *erd_cdt_last_error(const erd_cdt *cdt)
 {
     return cdt == NULL ? "" : cdt->err;
 }
 
-ERD_API erd_status erd_cdt_reserve(erd_cdt *cdt, uint32_t vertices)
+erd_status erd_cdt_reserve(erd_cdt *cdt, uint32_t vertices)
 {
     erd_status st;
     if (cdt == NULL)
@@ -273,16 +273,16 @@ ERD_API erd_status erd_cdt_reserve(erd_cdt *cdt, uint32_t vertices)
     return ERD_OK;
 }
 
-ERD_API uint32_t erd_cdt_width(const erd_cdt *cdt) { return cdt ? cdt->w : 0; }
-ERD_API uint32_t erd_cdt_height(const erd_cdt *cdt) { return cdt ? cdt->h : 0; }
-ERD_API uint32_t erd_cdt_vertex_count(const erd_cdt *cdt) { return cdt ? cdt->nv : 0; }
-ERD_API uint32_t erd_cdt_triangle_count(const erd_cdt *cdt) { return cdt ? cdt->nt : 0; }
-ERD_API uint32_t erd_cdt_constrained_edge_count(const erd_cdt *cdt)
+uint32_t erd_cdt_width(const erd_cdt *cdt) { return cdt ? cdt->w : 0; }
+uint32_t erd_cdt_height(const erd_cdt *cdt) { return cdt ? cdt->h : 0; }
+uint32_t erd_cdt_vertex_count(const erd_cdt *cdt) { return cdt ? cdt->nv : 0; }
+uint32_t erd_cdt_triangle_count(const erd_cdt *cdt) { return cdt ? cdt->nt : 0; }
+uint32_t erd_cdt_constrained_edge_count(const erd_cdt *cdt)
 {
     return cdt ? cdt->ncons : 0;
 }
 
-ERD_API size_t erd_cdt_memory_bytes(const erd_cdt *cdt)
+size_t erd_cdt_memory_bytes(const erd_cdt *cdt)
 {
     size_t b;
     if (cdt == NULL)
@@ -299,7 +299,7 @@ ERD_API size_t erd_cdt_memory_bytes(const erd_cdt *cdt)
     return b;
 }
 
-ERD_API erd_status erd_cdt_vertex(const erd_cdt *cdt, uint32_t v, int32_t *x, int32_t *y)
+erd_status erd_cdt_vertex(const erd_cdt *cdt, uint32_t v, int32_t *x, int32_t *y)
 {
     if (cdt == NULL || v >= cdt->nv)
         return ERD_E_INVALID_ARG;
@@ -310,14 +310,14 @@ ERD_API erd_status erd_cdt_vertex(const erd_cdt *cdt, uint32_t v, int32_t *x, in
     return ERD_OK;
 }
 
-ERD_API uint32_t erd_cdt_vertex_triangle(const erd_cdt *cdt, uint32_t v)
+uint32_t erd_cdt_vertex_triangle(const erd_cdt *cdt, uint32_t v)
 {
     if (cdt == NULL || v >= cdt->nv || cdt->degenerate)
         return ERD_NONE;
     return cdt->vedge[v] / 3u;
 }
 
-ERD_API erd_status erd_cdt_triangle(const erd_cdt *cdt, uint32_t t, uint32_t v[3],
+erd_status erd_cdt_triangle(const erd_cdt *cdt, uint32_t t, uint32_t v[3],
                                     uint32_t nbr[3], uint8_t *constrained)
 {
     uint32_t i;
@@ -338,7 +338,7 @@ ERD_API erd_status erd_cdt_triangle(const erd_cdt *cdt, uint32_t t, uint32_t v[3
     return ERD_OK;
 }
 
-ERD_API erd_status erd_cdt_vertex_star(const erd_cdt *cdt, uint32_t v, uint32_t *halfedges,
+erd_status erd_cdt_vertex_star(const erd_cdt *cdt, uint32_t v, uint32_t *halfedges,
                                        uint32_t cap, uint32_t *count)
 {
     uint32_t h, start, n, guard;
@@ -405,7 +405,7 @@ static int cmp_pair(const void *pa, const void *pb)
     return 0;
 }
 
-ERD_API erd_status erd_cdt_constrained_edges(const erd_cdt *cdt, uint32_t *pairs, uint32_t cap,
+erd_status erd_cdt_constrained_edges(const erd_cdt *cdt, uint32_t *pairs, uint32_t cap,
                                              uint32_t *count)
 {
     uint32_t n = 0;

@@ -288,7 +288,7 @@ static erd_status insert_piece(erd_cdt *c, uint32_t v0, uint32_t v1, uint32_t a,
     return changed ? ERD_E_INTERNAL : ERD_OK;
 }
 
-ERD_API erd_status erd_cdt_insert_constraint(erd_cdt *cdt, uint32_t v0, uint32_t v1)
+erd_status erd_cdt_insert_constraint(erd_cdt *cdt, uint32_t v0, uint32_t v1)
 {
     erd_cdt *c = cdt;
     uint32_t cur, kmax = 0, guard, added = 0, pieces = 0;

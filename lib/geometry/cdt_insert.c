@@ -195,7 +195,7 @@ static erd_status insert_one(erd_cdt *c, int32_t x, int32_t y, uint32_t start, u
     return ERD_OK;
 }
 
-ERD_API erd_status erd_cdt_insert_point(erd_cdt *cdt, int32_t x, int32_t y, uint32_t hint,
+erd_status erd_cdt_insert_point(erd_cdt *cdt, int32_t x, int32_t y, uint32_t hint,
                                         uint32_t *vertex)
 {
     uint32_t v;
@@ -293,7 +293,7 @@ static void renumber(erd_cdt *c, uint32_t nv0, uint32_t *first, uint64_t *bits, 
     }
 }
 
-ERD_API erd_status erd_cdt_insert_points(erd_cdt *cdt, size_t n, const int32_t *xy,
+erd_status erd_cdt_insert_points(erd_cdt *cdt, size_t n, const int32_t *xy,
                                          uint32_t *ids)
 {
     size_t i, s, nw;

@@ -237,7 +237,7 @@ uint32_t erdp_cdt_start_triangle(const erd_cdt *c, int32_t x, int32_t y, uint32_
     return start_triangle(c, x, y, hint);
 }
 
-ERD_API erd_status erd_cdt_locate(const erd_cdt *cdt, int32_t x, int32_t y, uint32_t hint,
+erd_status erd_cdt_locate(const erd_cdt *cdt, int32_t x, int32_t y, uint32_t hint,
                                   uint32_t *triangle)
 {
     uint64_t rng;
@@ -260,7 +260,7 @@ ERD_API erd_status erd_cdt_locate(const erd_cdt *cdt, int32_t x, int32_t y, uint
     return ERD_OK;
 }
 
-ERD_API uint32_t erd_cdt_find_vertex(const erd_cdt *cdt, int32_t x, int32_t y)
+uint32_t erd_cdt_find_vertex(const erd_cdt *cdt, int32_t x, int32_t y)
 {
     uint64_t rng;
     uint32_t t;
