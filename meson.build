@@ -39,6 +39,22 @@ liberd = both_libraries('erd', lib_sources,
   soversion: so_version,
   install: true)
 
+# The decoder alone (liberd-decoder): decode, mesh queries, rendering, image
+# writing. The same header; the encoder's functions are simply absent.
+have_decoder_library = get_option('decoder_library')
+if have_decoder_library
+  liberd_decoder = both_libraries('erd-decoder', decoder_sources,
+    c_args: lib_c_args,
+    include_directories: [public_inc, private_inc],
+    dependencies: [m_dep, png_dep, tiff_dep],
+    gnu_symbol_visibility: 'hidden',
+    link_args: lib_link_args + cc.get_supported_link_arguments(['-Wl,--no-undefined']),
+    link_depends: map_file,
+    version: meson.project_version(),
+    soversion: so_version,
+    install: true)
+endif
+
 # Public use (tools, FFI-like consumers): the shared library, public header only.
 liberd_dep = declare_dependency(link_with: liberd.get_shared_lib(),
   include_directories: public_inc)
@@ -57,6 +73,12 @@ pkg.generate(liberd.get_shared_lib(),
   name: 'liberd',
   description: 'ERD triangle-mesh image models: CDT, mesh generation, rasteriser and .erd codec',
   filebase: 'liberd')
+if have_decoder_library
+  pkg.generate(liberd_decoder.get_shared_lib(),
+    name: 'liberd-decoder',
+    description: 'The .erd decoder of liberd alone: decode, mesh queries, rendering, image writing',
+    filebase: 'liberd-decoder')
+endif
 
 shared_images = get_option('shared_images')
 if shared_images == ''
