@@ -80,10 +80,13 @@ if have_decoder_library
     filebase: 'liberd-decoder')
 endif
 
+# Benchmark images (not part of the project: tests that need them skip
+# without them). This is the one place that knows the default folder.
 shared_images = get_option('shared_images')
 if shared_images == ''
   shared_images = meson.current_source_dir() / '..' / 'shared' / 'images'
 endif
+configure_file(output: 'shared-images-dir', command: ['echo', shared_images], capture: true)
 
 # Optional C++ parts: the CGAL cross-check test and erd-bench's CGAL column.
 # CGAL is header-only but needs GMP and MPFR at link time.

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Reruns the tuning measurements of docs/tuning.md (never on
-# the Table II images): the tuning photos of ../shared/images plus three
+# the Table II images): the tuning photos of the benchmark images plus three
 # synthetic soft-edge images made by edges-mesh.
 #
 #   tune.sh BUILD mesh [--set NAME=VALUE]...
@@ -17,12 +17,13 @@
 #       over the overlap of the curves).
 #
 # BUILD is a meson build directory; images come from $ERD_SHARED_IMAGES or
-# ../shared/images next to the source tree. Single-threaded; takes 10-60 s.
+# the folder BUILD was configured with (-Dshared_images). Single-threaded;
+# takes 10-60 s.
 set -eu
 build=$1 mode=$2
 shift 2
 src=$(cd "$(dirname "$0")/../.." && pwd)
-images=${ERD_SHARED_IMAGES:-$src/../shared/images}
+images=${ERD_SHARED_IMAGES:-$(cat "$build/shared-images-dir")}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for p in camera boat barbara man mandrill; do ln -s "$images/$p.png" "$tmp/$p.png"; done

@@ -22,20 +22,28 @@ unit_extra = {}
 unit_extra += {'codec': ['meshgen.c', 'sha256.c', 'vectors.c'], 'frozen': ['sha256.c']}
 unit_extra += {'raster': ['model_testmesh.c'], 'model': ['model_testmesh.c']}
 unit_deps = {'threads': [dependency('threads')]}
+# Suites with cases that need the benchmark images (testutil.h,
+# tu_images_case): those cases run as '<name>-images', which meson reports
+# as skipped, with the reason, when the images are absent.
+image_suites = ['image', 'codec', 'edges', 'generate']
 
 if check_dep.found()
   testutil = static_library('testutil', 'testutil.c',
     dependencies: [check_dep, liberd_internal_dep])
-  test_env = environment()
-  test_env.set('ERD_SHARED_IMAGES', shared_images)
-  test_env.set('ERD_SOURCE_ROOT', meson.project_source_root())
-  test_env.set('CK_DEFAULT_TIMEOUT', '120')
+  test_vars = {'ERD_SHARED_IMAGES': shared_images,
+               'ERD_SOURCE_ROOT': meson.project_source_root(),
+               'CK_DEFAULT_TIMEOUT': '120'}
+  test_env = environment(test_vars)
+  images_env = environment(test_vars + {'ERD_TEST_IMAGES': '1'})
   foreach name : unit_tests
     exe = executable('test_' + name, ['test_' + name + '.c'] + unit_extra.get(name, []),
       c_args: ['-D_POSIX_C_SOURCE=200809L'],
       link_with: testutil,
       dependencies: [check_dep, liberd_internal_dep] + unit_deps.get(name, []))
     test(name, exe, env: test_env, suite: 'unit', timeout: 600)
+    if name in image_suites
+      test(name + '-images', exe, env: images_env, suite: ['unit', 'images'], timeout: 900)
+    endif
   endforeach
   # Every allocation through the caller's allocator: the library's calls to
   # malloc, calloc and realloc are wrapped and counted (GNU ld and lld).

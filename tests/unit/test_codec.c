@@ -399,14 +399,13 @@ START_TEST(predictor_is_the_specified_weighted_mean)
 }
 END_TEST
 
-START_TEST(round_trip_of_generated_meshes_of_shared_images)
+/* Every .png of `dir` as a generated mesh, with the per-vertex defaults
+ * (points stored as a map) and the codec's (as a grid), round-trips exactly. */
+static void round_trip_dir(const char *dir)
 {
-    const char *dir = tu_shared_images();
     DIR *d;
     struct dirent *e;
     int done = 0;
-    if (dir == NULL)
-        return; /* the shared images are optional */
     d = opendir(dir);
     ck_assert_ptr_nonnull(d);
     while ((e = readdir(d)) != NULL) {
@@ -451,6 +450,19 @@ START_TEST(round_trip_of_generated_meshes_of_shared_images)
     }
     closedir(d);
     ck_assert_int_gt(done, 0);
+}
+
+START_TEST(round_trip_of_generated_meshes_of_committed_images)
+{
+    char dir[1024];
+    ck_assert_ptr_nonnull(tu_source_file("tests/data", dir, sizeof dir));
+    round_trip_dir(dir);
+}
+END_TEST
+
+START_TEST(round_trip_of_generated_meshes_of_shared_images)
+{
+    round_trip_dir(tu_shared_images());
 }
 END_TEST
 
@@ -844,7 +856,7 @@ int main(void)
     tcase_add_test(tc, api_rejects_bad_arguments_and_keeps_outputs);
     tcase_add_test(tc, automatic_step_is_exact);
     tcase_add_test(tc, file_helpers_and_inspect);
-    tcase_add_test(tc, round_trip_of_generated_meshes_of_shared_images);
+    tcase_add_test(tc, round_trip_of_generated_meshes_of_committed_images);
     tcase_add_test(tc, chains_go_on_through_junctions);
     tcase_add_test(tc, predictor_is_the_specified_weighted_mean);
     tcase_add_test(tc, grid_meshes_are_stored_as_their_grid_and_keep_it);
@@ -854,5 +866,6 @@ int main(void)
     tcase_add_test(tc, huge_claims_are_refused_before_allocating);
     tcase_add_test(tc, header_fields_are_validated);
     suite_add_tcase(s, tc);
+    tu_add_image_test(tu_images_case(s), round_trip_of_generated_meshes_of_shared_images);
     return tu_run_suite(s);
 }

@@ -679,13 +679,20 @@ static unsigned run_dir(const char *dir, unsigned *twelve_bit)
     return count;
 }
 
+START_TEST(test_committed_images_give_valid_pslgs)
+{
+    char dir[1024];
+    unsigned twelve = 0;
+    ck_assert_ptr_nonnull(tu_source_file("tests/data", dir, sizeof dir));
+    ck_assert_uint_ge(run_dir(dir, &twelve), 1);
+}
+END_TEST
+
 START_TEST(test_shared_images_give_valid_pslgs)
 {
     const char *dir = tu_shared_images();
     char sub[4096];
     unsigned n, twelve = 0;
-    if (dir == NULL)
-        return; /* no benchmark images on this machine */
     n = run_dir(dir, &twelve);
     snprintf(sub, sizeof sub, "%s/color", dir);
     n += run_dir(sub, &twelve);
@@ -750,8 +757,9 @@ static Suite *edges_suite(void)
     tcase_add_test(tc, test_allocation_failures_are_clean);
     tcase_add_test(tc, test_budget_is_respected);
     tcase_add_test(tc, test_twelve_bit_thresholds_scale);
-    tcase_add_test(tc, test_shared_images_give_valid_pslgs);
+    tcase_add_test(tc, test_committed_images_give_valid_pslgs);
     suite_add_tcase(s, tc);
+    tu_add_image_test(tu_images_case(s), test_shared_images_give_valid_pslgs);
     return s;
 }
 

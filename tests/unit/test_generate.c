@@ -189,20 +189,15 @@ static int proper_cross(const int32_t *a, const int32_t *b, const int32_t *c, co
     return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
-/* The generator's PSLG on every shared image: valid, within budget, and a
- * triangulation accepts it. */
-START_TEST(pslg_is_valid_on_shared_images)
+/* The generator's PSLG on the named images of `dir`: valid, within budget,
+ * and a triangulation accepts it. */
+static void check_pslgs(const char *dir, const char *const *names, size_t count)
 {
-    static const char *names[] = {"lena", "peppers", "bull", "cthead12", "wheel256", "camera",
-                                  "boat", "barbara", "man", "mandrill"};
-    const char *dir = tu_shared_images();
     erd_allocator a;
     size_t k;
     int seen = 0;
-    if (dir == NULL)
-        return; /* no shared images on this machine */
     erdp_allocator_resolve(NULL, &a);
-    for (k = 0; k < sizeof names / sizeof names[0]; k++) {
+    for (k = 0; k < count; k++) {
         char path[1024];
         erd_image *img;
         erd_generate_options o;
@@ -258,6 +253,22 @@ START_TEST(pslg_is_valid_on_shared_images)
         erd_image_destroy(img);
     }
     ck_assert_int_gt(seen, 0);
+}
+
+START_TEST(pslg_is_valid_on_committed_images)
+{
+    static const char *const names[] = {"camera"};
+    char dir[1024];
+    ck_assert_ptr_nonnull(tu_source_file("tests/data", dir, sizeof dir));
+    check_pslgs(dir, names, 1);
+}
+END_TEST
+
+START_TEST(pslg_is_valid_on_shared_images)
+{
+    static const char *const names[] = {"lena", "peppers", "bull", "cthead12", "wheel256",
+                                        "camera", "boat", "barbara", "man", "mandrill"};
+    check_pslgs(tu_shared_images(), names, sizeof names / sizeof names[0]);
 }
 END_TEST
 
@@ -899,7 +910,7 @@ static Suite *generate_suite(void)
     tcase_add_test(tc, generate_hits_exact_size);
     tcase_add_test(tc, generate_is_deterministic);
     tcase_add_test(tc, methods_share_the_mesh_and_joint_is_best);
-    tcase_add_test(tc, pslg_is_valid_on_shared_images);
+    tcase_add_test(tc, pslg_is_valid_on_committed_images);
     tcase_add_test(tc, twelve_bit_uses_peak_4095);
     tcase_add_test(tc, tiny_and_constant_images);
     tcase_add_test(tc, invalid_options_and_images);
@@ -912,6 +923,7 @@ static Suite *generate_suite(void)
     tcase_add_test(tc, decimation_keeps_the_points_where_the_surface_bends);
     tcase_add_test(tc, decimation_spares_points_on_constraints);
     suite_add_tcase(s, tc);
+    tu_add_image_test(tu_images_case(s), pslg_is_valid_on_shared_images);
     return s;
 }
 

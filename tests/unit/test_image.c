@@ -414,10 +414,6 @@ START_TEST(shared_images_have_their_known_size_and_depth)
 {
     const char *dir = tu_shared_images();
     size_t i;
-    if (dir == NULL) {
-        printf("shared images absent (ERD_SHARED_IMAGES): case skipped\n");
-        return;
-    }
 #if !ERD_HAVE_PNG
     printf("built without PNG: shared images case skipped\n");
     return;
@@ -448,8 +444,8 @@ START_TEST(cthead12_keeps_its_true_values)
     const char *dir = tu_shared_images();
     erd_image *img;
     size_t i, odd = 0;
-    if (dir == NULL || !ERD_HAVE_PNG) {
-        printf("shared images or PNG absent: case skipped\n");
+    if (!ERD_HAVE_PNG) {
+        printf("built without PNG: case skipped\n");
         return;
     }
     img = read_shared(dir, "cthead12.png", 0, ERD_OK);
@@ -471,8 +467,8 @@ START_TEST(bt709_luma_reproduces_the_shared_grey_images)
     const char *dir = tu_shared_images();
     size_t p, i, same;
     uint32_t maxd;
-    if (dir == NULL || !ERD_HAVE_PNG) {
-        printf("shared images or PNG absent: case skipped\n");
+    if (!ERD_HAVE_PNG) {
+        printf("built without PNG: case skipped\n");
         return;
     }
     for (p = 0; p < 2; p++) {
@@ -1507,9 +1503,6 @@ int main(void)
     tcase_add_test(io, writers_append_to_the_buffer);
     tcase_add_test(io, writers_refuse_bad_images_and_keep_the_buffer);
     tcase_add_test(io, format_names_and_detection);
-    tcase_add_test(io, shared_images_have_their_known_size_and_depth);
-    tcase_add_test(io, cthead12_keeps_its_true_values);
-    tcase_add_test(io, bt709_luma_reproduces_the_shared_grey_images);
     tcase_add_test(io, committed_sample_matches_the_shared_camera);
 #if ERD_HAVE_PNG
     tcase_add_test(io, png_colour_is_refused_or_converted);
@@ -1540,6 +1533,12 @@ int main(void)
     suite_add_tcase(s, io);
     suite_add_tcase(s, bad);
     suite_add_tcase(s, met);
+    {
+        TCase *images = tu_images_case(s);
+        tu_add_image_test(images, shared_images_have_their_known_size_and_depth);
+        tu_add_image_test(images, cthead12_keeps_its_true_values);
+        tu_add_image_test(images, bt709_luma_reproduces_the_shared_grey_images);
+    }
     rc = tu_run_suite(s);
     remove_tmpdir();
     return rc;

@@ -27,11 +27,51 @@ const char *tu_shared_images(void)
     return dir;
 }
 
+const char *tu_source_file(const char *rel, char *buf, size_t cap)
+{
+    const char *root = getenv("ERD_SOURCE_ROOT");
+    if (root == NULL)
+        return NULL;
+    snprintf(buf, cap, "%s/%s", root, rel);
+    return buf;
+}
+
+/* Cases tagged "images" in this process (one suite per executable). */
+static unsigned image_cases;
+
+TCase *tu_images_case(Suite *s)
+{
+    TCase *tc = tcase_create("images");
+    tcase_set_tags(tc, "images");
+    tcase_set_timeout(tc, 600);
+    suite_add_tcase(s, tc);
+    return tc;
+}
+
+void tu_add_image_test(TCase *tc, const TTest *t)
+{
+    image_cases++;
+    tcase_add_test(tc, t);
+}
+
 int tu_run_suite(Suite *s)
 {
+    const char *only = getenv("ERD_TEST_IMAGES");
     SRunner *sr = srunner_create(s);
     int failed;
-    srunner_run_all(sr, CK_NORMAL);
+    if (only != NULL && strcmp(only, "1") == 0) {
+        if (tu_shared_images() == NULL) {
+            const char *dir = getenv("ERD_SHARED_IMAGES");
+            printf("SKIP: %u case%s need%s the benchmark images, which are absent (%s)\n",
+                   image_cases, image_cases == 1 ? "" : "s", image_cases == 1 ? "s" : "",
+                   dir != NULL ? dir : "ERD_SHARED_IMAGES is not set");
+            srunner_free(sr);
+            return 77;
+        }
+        srunner_run_tagged(sr, NULL, NULL, "images", NULL, CK_NORMAL);
+    } else {
+        srunner_run_tagged(sr, NULL, NULL, NULL, "images", CK_NORMAL);
+    }
     failed = srunner_ntests_failed(sr);
     srunner_free(sr);
     return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;

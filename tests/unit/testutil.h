@@ -90,6 +90,18 @@ erd_status tu_mesh_create_with_values(uint32_t width, uint32_t height, uint32_t 
 /* Folder of the shared benchmark images, or NULL when absent. */
 const char *tu_shared_images(void);
 
+/* A committed file of the source tree (tests/data/camera.png, say), or NULL
+ * when ERD_SOURCE_ROOT is not set: buf receives the path. */
+const char *tu_source_file(const char *rel, char *buf, size_t cap);
+
+/* The test case of `s` for the cases that need the benchmark images (tag
+ * "images"). The suite's normal run leaves them out; a run with
+ * ERD_TEST_IMAGES=1 (the "<name>-images" tests of meson) runs them alone, or
+ * reports the whole run as skipped (exit 77) when the images are absent. */
+TCase *tu_images_case(Suite *s);
+/* tcase_add_test for the images case: counts the cases a skip leaves out. */
+void tu_add_image_test(TCase *tc, const TTest *t);
+
 /* Run one suite and return the process exit status. */
 int tu_run_suite(Suite *s);
 

@@ -11,6 +11,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* The benchmark images folder the build was configured with (-Dshared_images). */
+#ifndef ERD_SHARED_IMAGES_DEFAULT
+#define ERD_SHARED_IMAGES_DEFAULT "images"
+#endif
+
 #include "erd.h"
 
 #ifdef __cplusplus

@@ -29,7 +29,8 @@ static void rd_usage(FILE *f)
             "usage: erd-bench rd [--images DIR] [--image NAME]... [--densities D1,D2,...]\n"
             "                    [--steps S1,S2,...] [--method joint|paper|erded] [--no-baselines]\n"
             "For every image (default: every .png in DIR, default $ERD_SHARED_IMAGES or\n"
-            "../shared/images), encode with liberd at each density (percent, default\n"
+            "the folder the build was configured with, -Dshared_images), encode with\n"
+            "liberd at each density (percent, default\n"
             "0.5,1,2,3,4) and each wedge-value step (default 0,1; 0: the generator's\n"
             "rate-distortion choice; the values are fitted on the step's grid), then JPEG, JPEG 2000 and\n"
             "WebP at the largest file not above the first step's file size (when cjpeg/djpeg,\n"
@@ -276,7 +277,7 @@ int bench_rd(int argc, char **argv)
     memset(&c, 0, sizeof c);
     c.method = ERD_METHOD_JOINT;
     if (dir == NULL)
-        dir = "../shared/images";
+        dir = ERD_SHARED_IMAGES_DEFAULT;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "--help") == 0) {

@@ -19,9 +19,6 @@
 #include "cli.h"
 #include "erd.h"
 
-#ifndef ERD_SHARED_IMAGES_DEFAULT
-#define ERD_SHARED_IMAGES_DEFAULT "../shared/images"
-#endif
 
 typedef struct table_case {
     const char *image;    /* file stem in the image folder */
@@ -83,7 +80,7 @@ static void usage(FILE *f)
             "  --tuning      run the tuning images instead (camera, boat, barbara, man,\n"
             "                mandrill at 0.5, 1, 2, 3 %%; no paper figures)\n"
             "  --tune-image S  tuning mode on DIR/S.png instead (repeatable, up to 8)\n"
-            "  --summary     after the table, print issue 5's targets as measured to\n"
+            "  --summary     after the table, print the comparison with the paper to\n"
             "                stderr: erded and paper within 0.5 dB of the paper, joint\n"
             "                at least 1 dB above Proposed, ed on lena at 2 %%\n"
             "Columns (TSV, one header row):\n"
