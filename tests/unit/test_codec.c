@@ -19,17 +19,6 @@
 
 /* ------------------------------------------------------------ helpers */
 
-static void encode_ok(const erd_mesh *m, uint32_t step, erd_buffer *b)
-{
-    erd_encode_options o;
-    erd_error e;
-    erd_status st;
-    erd_encode_options_init(&o);
-    o.value_step = step;
-    ck_assert_status(erd_buffer_init(b, NULL), ERD_OK);
-    st = erd_encode(m, &o, b, &e);
-    ck_assert_msg(st == ERD_OK, "encode: %s: %s", erd_status_name(st), e.message);
-}
 
 static erd_file_info inspect_ok(const erd_buffer *b);
 
@@ -50,7 +39,7 @@ static void check_round_trip(const tu_mesh_recipe *r)
     erd_status st = tu_random_mesh(r, &m);
     ck_assert_msg(st == ERD_OK, "mesh for seed %llu: %s", (unsigned long long)r->seed,
                   erd_status_name(st));
-    encode_ok(m, 1, &b);
+    tu_encode(m, 1, &b);
     d = decode_ok(&b);
     diff = tu_mesh_diff(m, d);
     ck_assert_msg(diff == NULL, "%ux%u, %u bits, seed %llu: %s", (unsigned)r->width,
@@ -109,7 +98,7 @@ START_TEST(quantised_values_reconstruct_as_specified)
     for (s = 0; s < 4; s++) {
         uint32_t step = steps[s], maxv = 1023, qmax = (maxv + step / 2) / step;
         const uint16_t *za, *zb;
-        encode_ok(m, step, &b);
+        tu_encode(m, step, &b);
         d = decode_ok(&b);
         za = erd_mesh_wedge_values(m);
         zb = erd_mesh_wedge_values(d);
@@ -143,7 +132,7 @@ START_TEST(headerless_payload_round_trips)
     ck_assert_status(tu_random_mesh(&r, &m), ERD_OK);
     ck_assert_status(erd_buffer_init(&p, NULL), ERD_OK);
     ck_assert_status(erd_payload_encode(m, NULL, &p, NULL), ERD_OK);
-    encode_ok(m, 1, &f);
+    tu_encode(m, 1, &f);
     ck_assert_uint_eq(f.size, p.size + ERD_FILE_OVERHEAD);
     ck_assert_int_eq(memcmp(f.data + 28, p.data, p.size), 0);
     ck_assert_status(erd_payload_decode(p.data, p.size, 70, 33, 8, NULL, NULL, &d, NULL),
@@ -290,7 +279,7 @@ START_TEST(file_helpers_and_inspect)
     ck_assert_ptr_null(tu_mesh_diff(m, d));
     erd_mesh_destroy(d);
     ck_assert_status(erd_decode_file("/nonexistent/x.erd", NULL, NULL, &d, NULL), ERD_E_IO);
-    encode_ok(m, 1, &b);
+    tu_encode(m, 1, &b);
     memset(&info, 0, sizeof info);
     info.size = sizeof info;
     ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &info, NULL, NULL), ERD_OK);
@@ -332,7 +321,7 @@ START_TEST(chains_go_on_through_junctions)
     for (i = 0; i < nw; i++)
         vals[i] = (uint16_t)((37 * i + 3) % 256);
     ck_assert_status(erd_mesh_set_wedge_values(m, vals, nw), ERD_OK);
-    encode_ok(m, 1, &b);
+    tu_encode(m, 1, &b);
     memset(&info, 0, sizeof info);
     info.size = sizeof info;
     ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &info, NULL, NULL), ERD_OK);
@@ -435,7 +424,7 @@ static void round_trip_dir(const char *dir)
             go.density = 0.02;
             ck_assert_msg(erd_generate(img, &go, &m, &err) == ERD_OK, "%s: %s", path,
                           err.message);
-            encode_ok(m, pass == 0 ? 1 : 0, &b);
+            tu_encode(m, pass == 0 ? 1 : 0, &b);
             mode = inspect_ok(&b).points_mode;
             ck_assert_msg(mode == (uint32_t)pass, "%s: points mode %u", e->d_name, mode);
             dm = decode_ok(&b);
@@ -617,7 +606,7 @@ START_TEST(grid_meshes_are_stored_as_their_grid_and_keep_it)
         const char *diff;
         ck_assert_status(tu_random_mesh(&rs[i], &m), ERD_OK);
         ck_assert_msg(erdp_mesh_grid(m) != NULL, "recipe %zu: no grid", i);
-        encode_ok(m, 1, &b);
+        tu_encode(m, 1, &b);
         fi = inspect_ok(&b);
         if (i + 1 < nr) {
             ck_assert_msg(fi.points_mode == 1 && fi.grid_block == 1u << rs[i].grid_log2,
@@ -633,7 +622,7 @@ START_TEST(grid_meshes_are_stored_as_their_grid_and_keep_it)
         ck_assert_msg(diff == NULL, "recipe %zu: %s", i, diff);
         /* the decoded mesh keeps the grid: re-encoding gives the same bytes */
         ck_assert_status(erd_mesh_clone(d, &d2), ERD_OK);
-        encode_ok(d2, 1, &b2);
+        tu_encode(d2, 1, &b2);
         ck_assert_msg(b2.size == b.size && memcmp(b2.data, b.data, b.size) == 0,
                       "recipe %zu: re-encoded decoded mesh differs", i);
         /* without its grid the same mesh is stored as a map, and decodes the same */
@@ -641,7 +630,7 @@ START_TEST(grid_meshes_are_stored_as_their_grid_and_keep_it)
             erd_mesh *p = NULL, *pd;
             ck_assert_status(erd_mesh_clone(m, &p), ERD_OK);
             erdp_grid_free(&p->grid, &p->alloc);
-            encode_ok(p, 1, &plain);
+            tu_encode(p, 1, &plain);
             ck_assert_uint_eq(inspect_ok(&plain).points_mode, 0);
             pd = decode_ok(&plain);
             diff = tu_mesh_diff(m, pd);
@@ -818,7 +807,7 @@ START_TEST(header_fields_are_validated)
         {23, 1, ERD_E_FORMAT}, {27, 0, ERD_E_FORMAT}};
     size_t i;
     ck_assert_status(tu_random_mesh(&r, &m), ERD_OK);
-    encode_ok(m, 1, &b);
+    tu_encode(m, 1, &b);
     erd_decode_limits_init(&l);
     l.flags = ERD_DECODE_IGNORE_CRC;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {

@@ -206,3 +206,15 @@ erd_status tu_mesh_create(uint32_t width, uint32_t height, uint32_t bits, uint32
     return tu_mesh_create_with_values(width, height, bits, npoints, xy, nsegments, segments,
                                       NULL, 0, alloc, out, err);
 }
+
+void tu_encode(const erd_mesh *m, uint32_t step, erd_buffer *b)
+{
+    erd_encode_options o;
+    erd_error e;
+    erd_status st;
+    erd_encode_options_init(&o);
+    o.value_step = step;
+    ck_assert_status(erd_buffer_init(b, NULL), ERD_OK);
+    st = erd_encode(m, &o, b, &e);
+    ck_assert_msg(st == ERD_OK, "encode: %s: %s", erd_status_name(st), e.message);
+}

@@ -87,6 +87,9 @@ erd_status tu_mesh_create_with_values(uint32_t width, uint32_t height, uint32_t 
                                       uint32_t nvalues, const erd_allocator *alloc,
                                       erd_mesh **out, erd_error *err);
 
+/* Encode `m` with value step `step` into b (initialised here); asserts. */
+void tu_encode(const erd_mesh *m, uint32_t step, erd_buffer *b);
+
 /* Folder of the shared benchmark images, or NULL when absent. */
 const char *tu_shared_images(void);
 

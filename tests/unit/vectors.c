@@ -648,24 +648,13 @@ void tu_vector_name(size_t i, char *buf, size_t cap)
              r->grid_log2 ? "-grid" : "");
 }
 
-static void encode_step(const erd_mesh *m, uint32_t step, erd_buffer *b)
-{
-    erd_encode_options o;
-    erd_error e;
-    erd_status st;
-    erd_encode_options_init(&o);
-    o.value_step = step;
-    ck_assert_status(erd_buffer_init(b, NULL), ERD_OK);
-    st = erd_encode(m, &o, b, &e);
-    ck_assert_msg(st == ERD_OK, "encode: %s: %s", erd_status_name(st), e.message);
-}
 
 void tu_vector_make(size_t i, erd_buffer *file)
 {
     erd_mesh *m = NULL;
     if (i < NRECIPES) {
         ck_assert_status(tu_random_mesh(&recipes[i], &m), ERD_OK);
-        encode_step(m, recipe_steps[i], file);
+        tu_encode(m, recipe_steps[i], file);
     } else {
         hand_vector *hv = &hands[i - NRECIPES];
         if (hv->xy == budget_xy)
@@ -681,7 +670,7 @@ void tu_vector_make(size_t i, erd_buffer *file)
             ck_assert_msg(diff == NULL, "%s: %s", hv->name, diff);
             erd_mesh_destroy(d);
         } else
-            encode_step(m, hv->step, file);
+            tu_encode(m, hv->step, file);
     }
     erd_mesh_destroy(m);
 }
