@@ -121,14 +121,16 @@ static int knob_check(const knob *k, double v, erd_error *err)
         ok = 0;
     if (ok)
         return 0;
-    if (k->rule != RULE_RANGE)
-        erdp_fail(err, ERD_E_INVALID_ARG, "%s: %.17g is not %s%s", k->name, v,
-                  k->rule == RULE_ODD ? "an odd integer in " : "one of ",
-                  k->rule == RULE_ODD ? "1..31" : knob_constraint(k));
+    if (k->rule == RULE_ODD)
+        erdp_fail(err, ERD_E_INVALID_ARG, "%s: %.10g is not an odd integer in %.10g..%.10g",
+                  k->name, v, k->min, k->max);
+    else if (k->rule == RULE_GRID_BLOCK)
+        erdp_fail(err, ERD_E_INVALID_ARG, "%s: %.10g is not one of %s", k->name, v,
+                  knob_constraint(k));
     else if (k->kind == ERD_OPTION_BOOLEAN)
-        erdp_fail(err, ERD_E_INVALID_ARG, "%s: %.17g is not 0 or 1", k->name, v);
+        erdp_fail(err, ERD_E_INVALID_ARG, "%s: %.10g is not 0 or 1", k->name, v);
     else
-        erdp_fail(err, ERD_E_INVALID_ARG, "%s: %.17g is not %s in %c%.17g, %.17g%c", k->name,
+        erdp_fail(err, ERD_E_INVALID_ARG, "%s: %.10g is not %s in %c%.10g, %.10g%c", k->name,
                   v, k->kind == ERD_OPTION_INTEGER ? "an integer" : "a number",
                   k->flags & ERD_OPTION_MIN_EXCLUSIVE ? '(' : '[', k->min, k->max,
                   k->flags & ERD_OPTION_MAX_EXCLUSIVE ? ')' : ']');

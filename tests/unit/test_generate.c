@@ -255,6 +255,68 @@ static void check_pslgs(const char *dir, const char *const *names, size_t count)
     ck_assert_int_gt(seen, 0);
 }
 
+/* The tuning options: listed with unique names, each default valid under
+ * both presets, settable by text and by number, readable back; numbers
+ * parse in the C locale's syntax, exactly for short decimals. */
+START_TEST(tuning_options_are_listed_and_round_trip)
+{
+    uint32_t i, j, n = erd_generate_option_count();
+    erd_generate_options o;
+    erd_option_info info, old;
+    double v;
+    ck_assert_uint_ge(n, 17);
+    erd_generate_options_init(&o);
+    for (i = 0; i < n; i++) {
+        erd_option_info other;
+        info.size = sizeof info;
+        ck_assert_status(erd_generate_option_info(i, &info), ERD_OK);
+        ck_assert(info.name != NULL && info.description != NULL && info.constraint != NULL);
+        for (j = 0; j < i; j++) {
+            other.size = sizeof other;
+            ck_assert_status(erd_generate_option_info(j, &other), ERD_OK);
+            ck_assert_str_ne(info.name, other.name);
+        }
+        ck_assert(get_opt(&o, info.name) == info.default_mesh);
+        set_opt(&o, info.name, info.default_mesh);  /* every default is valid */
+        set_opt(&o, info.name, info.default_codec);
+        ck_assert(get_opt(&o, info.name) == info.default_codec);
+    }
+    ck_assert_uint_eq(o.tuning_count, n);
+    info.size = sizeof info;
+    ck_assert_status(erd_generate_option_info(n, &info), ERD_E_INVALID_ARG);
+    old.size = sizeof(size_t) + sizeof(const char *); /* an older, shorter layout */
+    ck_assert_status(erd_generate_option_info(0, &old), ERD_E_INVALID_ARG);
+    /* text: decimals, exponents, booleans by name; replaced, not added */
+    erd_generate_options_init(&o);
+    ck_assert_status(erd_generate_options_set(&o, "edge_high", "0.06", NULL), ERD_OK);
+    ck_assert(get_opt(&o, "edge_high") == 0.06);
+    ck_assert_status(erd_generate_options_set(&o, "edge_high", "6e-2", NULL), ERD_OK);
+    ck_assert(get_opt(&o, "edge_high") == 0.06);
+    ck_assert_status(erd_generate_options_set(&o, "edge_high", ".125", NULL), ERD_OK);
+    ck_assert(get_opt(&o, "edge_high") == 0.125);
+    ck_assert_uint_eq(o.tuning_count, 1);
+    ck_assert_status(erd_generate_options_set(&o, "joint_all_free", "false", NULL), ERD_OK);
+    ck_assert(get_opt(&o, "joint_all_free") == 0.0);
+    for (i = 0; i < 6; i++) {
+        static const char *const bad[] = {"", "1.", "1e", "0x10", "1 ", "inf"};
+        ck_assert_msg(erd_generate_options_set(&o, "edge_high", bad[i], NULL) ==
+                          ERD_E_INVALID_ARG || strcmp(bad[i], "1.") == 0,
+                      "'%s' accepted", bad[i]);
+    }
+    ck_assert(erdp_parse_number("1.", &v) == 0 && v == 1.0);
+    ck_assert(erdp_parse_number("-2.5e3", &v) == 0 && v == -2500.0);
+    ck_assert(erdp_parse_number("0.1", &v) == 0 && v == 0.1);
+    ck_assert(erdp_parse_number("123456789012345678901234", &v) == 0 &&
+              fabs(v / 1.23456789012345678901234e23 - 1.0) < 1e-15);
+    ck_assert(erdp_parse_number("1e999", &v) != 0);
+    ck_assert(erdp_parse_number("-", &v) != 0);
+    /* not initialised */
+    memset(&o, 0, sizeof o);
+    ck_assert_status(erd_generate_options_set(&o, "edge_high", "0.1", NULL), ERD_E_INVALID_ARG);
+    ck_assert_status(erd_generate_options_get(&o, "edge_high", &v, NULL), ERD_E_INVALID_ARG);
+}
+END_TEST
+
 START_TEST(pslg_is_valid_on_committed_images)
 {
     static const char *const names[] = {"camera"};
@@ -910,6 +972,7 @@ static Suite *generate_suite(void)
     tcase_add_test(tc, generate_hits_exact_size);
     tcase_add_test(tc, generate_is_deterministic);
     tcase_add_test(tc, methods_share_the_mesh_and_joint_is_best);
+    tcase_add_test(tc, tuning_options_are_listed_and_round_trip);
     tcase_add_test(tc, pslg_is_valid_on_committed_images);
     tcase_add_test(tc, twelve_bit_uses_peak_4095);
     tcase_add_test(tc, tiny_and_constant_images);
