@@ -19,10 +19,17 @@ static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
     return (a % b != 0 && a < 0) ? q - 1 : q;
 }
 
-/* floor(a / 16) without a division (the interior sites' common case). */
-static int64_t floor_div16(int64_t a)
+/* floor(a / 16) without a division or a branch (the interior sites' common
+ * case: the sign of the error is a coin toss, which a branch would
+ * mispredict half the time). Every supported compiler shifts signed values
+ * arithmetically; the portable form is the fallback. */
+static inline int64_t floor_div16(int64_t a)
 {
-    return a >= 0 ? a / 16 : -((15 - a) / 16);
+#if (-1 >> 1) == -1
+    return a >> 4;
+#else
+    return a / 16 - (int64_t)(a % 16 < 0);
+#endif
 }
 
 /* Interpolation taps of one axis (grid_dither.h). */
@@ -46,6 +53,7 @@ void erdp_grid_work_free(erdp_grid_work *wk, const erd_allocator *a)
     erdp_free(a, wk->rowd);
     erdp_free(a, wk->e0);
     erdp_free(a, wk->e1);
+    erdp_free(a, wk->site);
 }
 
 erd_status erdp_grid_work_alloc(erdp_grid_work *wk, const erdp_grid *g, uint32_t w,
@@ -56,7 +64,9 @@ erd_status erdp_grid_work_alloc(erdp_grid_work *wk, const erdp_grid *g, uint32_t
     wk->rowd = erdp_malloc_array(a, g->gw, sizeof *wk->rowd);
     wk->e0 = erdp_malloc_array(a, (size_t)w + 2, sizeof *wk->e0);
     wk->e1 = erdp_malloc_array(a, (size_t)w + 2, sizeof *wk->e1);
-    if (wk->xt == NULL || wk->rowd == NULL || wk->e0 == NULL || wk->e1 == NULL) {
+    wk->site = erdp_malloc_array(a, w, sizeof *wk->site);
+    if (wk->xt == NULL || wk->rowd == NULL || wk->e0 == NULL || wk->e1 == NULL ||
+        wk->site == NULL) {
         erdp_grid_work_free(wk, a);
         return ERD_E_NOMEM;
     }
@@ -110,10 +120,27 @@ static void spread_border(int64_t *cur, int64_t *next, ptrdiff_t xi, int dir, in
         *dst[n - 1] += e - given;
 }
 
+/* Site x of the current row, visited in direction dir: the on/off decision
+ * and the error it leaves. */
+static inline int64_t dither_site(uint8_t *row, uint32_t x, int64_t f, int64_t threshold,
+                                  int64_t level, uint8_t taken, uint8_t mark, uint32_t *count)
+{
+    uint8_t site = row[x];
+    int tk = (site & taken) != 0, on = tk || f >= threshold;
+    site &= (uint8_t)~mark;
+    if (on && !tk) {
+        site |= mark;
+        (*count)++;
+    }
+    row[x] = site;
+    return on ? f - level : f;
+}
+
 uint32_t erdp_grid_dither_pass(const erdp_grid *g, erdp_grid_work *wk, uint32_t w, uint32_t h,
                                uint8_t *map, uint8_t taken, uint8_t mark)
 {
-    int64_t *cur = wk->e0, *next = wk->e1, level = 2 * (int64_t)g->threshold;
+    int64_t *cur = wk->e0, *next = wk->e1, *sd = wk->site, level = 2 * (int64_t)g->threshold;
+    const int64_t threshold = (int64_t)g->threshold;
     uint32_t y, i, count = 0;
     memset(cur, 0, ((size_t)w + 2) * sizeof *cur);
     for (y = 0; y < h; y++) {
@@ -121,28 +148,32 @@ uint32_t erdp_grid_dither_pass(const erdp_grid *g, erdp_grid_work *wk, uint32_t 
         uint8_t *row = map + (size_t)y * w;
         memset(next, 0, ((size_t)w + 2) * sizeof *next);
         erdp_grid_work_row(g, y, wk);
+        for (i = 0; i < w; i++)
+            sd[i] = erdp_grid_work_site(wk, i);
         for (i = 0; i < w; i++) {
             uint32_t x = dir > 0 ? i : w - 1 - i;
             ptrdiff_t xi = (ptrdiff_t)x + 1;
-            int64_t f = erdp_grid_work_site(wk, x) + cur[xi], e = f;
-            int tk = (row[x] & taken) != 0, ahead = i + 1 < w, behind = i > 0;
-            row[x] &= (uint8_t)~mark;
-            if (tk || f >= (int64_t)g->threshold) {
-                if (!tk) {
-                    row[x] |= mark;
-                    count++;
+            int64_t e = dither_site(row, x, sd[x] + cur[xi], threshold, level, taken, mark,
+                                    &count);
+            if (i > 0 && i + 1 < w && below) {
+                /* the interior, S = 16: the same split, until the row's
+                 * last site */
+                for (; i + 1 < w; i++) {
+                    int64_t s7 = floor_div16(e * 7), s3 = floor_div16(e * 3);
+                    int64_t s5 = floor_div16(e * 5);
+                    cur[xi + dir] += s7;
+                    next[xi - dir] += s3;
+                    next[xi] += s5;
+                    next[xi + dir] += e - s7 - s3 - s5;
+                    if (i + 2 == w)
+                        break; /* the next site is the last: a border site */
+                    x = dir > 0 ? i + 1 : w - 2 - i;
+                    xi = (ptrdiff_t)x + 1;
+                    e = dither_site(row, x, sd[x] + cur[xi], threshold, level, taken, mark,
+                                    &count);
                 }
-                e = f - level;
-            }
-            if (ahead && behind && below) { /* interior: S = 16, the same split */
-                int64_t s7 = floor_div16(e * 7), s3 = floor_div16(e * 3);
-                int64_t s5 = floor_div16(e * 5);
-                cur[xi + dir] += s7;
-                next[xi - dir] += s3;
-                next[xi] += s5;
-                next[xi + dir] += e - s7 - s3 - s5;
             } else {
-                spread_border(cur, next, xi, dir, e, ahead, behind, below);
+                spread_border(cur, next, xi, dir, e, i + 1 < w, i > 0, below);
             }
         }
         {

@@ -41,6 +41,7 @@ typedef struct erdp_grid_work {
     erdp_grid_taps *xt; /* w column taps */
     int64_t *rowd;      /* gw: the grid row interpolated vertically */
     int64_t *e0, *e1;   /* w + 2 errors each, index x + 1 */
+    int64_t *site;      /* w: the current row's site densities */
 } erdp_grid_work;
 
 /* Check the arguments of a dither and allocate its scratch space.
