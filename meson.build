@@ -28,10 +28,29 @@ map_file = files('lib/liberd.map')
 map_arg = '-Wl,--version-script=' + meson.current_source_dir() / 'lib/liberd.map'
 lib_link_args = cc.has_link_argument(map_arg) ? [map_arg] : []
 
+lib_deps = [m_dep, png_dep, tiff_dep]
+
+# Embedded as a subproject (the Python package, python/, builds liberd so):
+# the static library alone, position-independent, for linking into another
+# shared object; no shared libraries, tools, tests, headers or pkg-config.
+if meson.is_subproject()
+  liberd_static = static_library('erd', lib_sources,
+    c_args: lib_c_args,
+    include_directories: [public_inc, private_inc],
+    dependencies: lib_deps,
+    gnu_symbol_visibility: 'hidden',
+    pic: true,
+    install: false)
+  liberd_static_dep = declare_dependency(link_with: liberd_static,
+    include_directories: public_inc, dependencies: lib_deps)
+  meson.override_dependency('liberd-static', liberd_static_dep)
+  subdir_done()
+endif
+
 liberd = both_libraries('erd', lib_sources,
   c_args: lib_c_args,
   include_directories: [public_inc, private_inc],
-  dependencies: [m_dep, png_dep, tiff_dep],
+  dependencies: lib_deps,
   gnu_symbol_visibility: 'hidden',
   link_args: lib_link_args,
   link_depends: map_file,
