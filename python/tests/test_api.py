@@ -1,0 +1,87 @@
+"""Module surface: version, error classes, tuning options, stubs."""
+import ast
+import pathlib
+
+import pytest
+
+import erd
+from erd import _erd
+
+
+def test_version_matches_library_and_package():
+    assert erd.__version__ == erd.version() == _erd.version()
+    meson = (pathlib.Path(__file__).resolve().parent.parent / "meson.build")
+    if meson.is_file():  # the package version is written there
+        assert f"version: '{erd.__version__}'" in meson.read_text()
+
+
+EXPECTED_ERRORS = {
+    "NoMemoryError": ("ERD_E_NOMEM", -1, MemoryError),
+    "InvalidArgumentError": ("ERD_E_INVALID_ARG", -2, ValueError),
+    "IOError": ("ERD_E_IO", -3, OSError),
+    "FormatError": ("ERD_E_FORMAT", -4, None),
+    "UnsupportedError": ("ERD_E_UNSUPPORTED", -5, None),
+    "LimitError": ("ERD_E_LIMIT", -6, None),
+    "OutOfDomainError": ("ERD_E_OUT_OF_DOMAIN", -7, None),
+    "CrossingError": ("ERD_E_CROSSING", -8, None),
+    "ChecksumError": ("ERD_E_CHECKSUM", -9, None),
+    "InternalError": ("ERD_E_INTERNAL", -10, None),
+    "BufferTooSmallError": ("ERD_E_BUFFER_TOO_SMALL", -11, None),
+}
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED_ERRORS))
+def test_error_classes(name):
+    status, code, builtin = EXPECTED_ERRORS[name]
+    cls = getattr(erd, name)
+    assert issubclass(cls, erd.Error) and name in erd.__all__
+    assert cls.status == status and cls.code == code
+    if builtin is not None:
+        assert issubclass(cls, builtin)
+    e = cls(status, "the library's message")
+    assert e.status == status and e.message == "the library's message"
+    assert str(e) == f"the library's message ({status})"
+    import pickle
+    e2 = pickle.loads(pickle.dumps(e))
+    assert type(e2) is cls and e2.status == status and e2.message == e.message
+
+
+def test_every_library_status_has_a_class():
+    n = 0
+    for code in range(-1, -128, -1):
+        name, _ = _erd.status(code)
+        if name != "ERD_E_UNKNOWN":
+            n += 1
+            assert any(getattr(erd, c).status == name for c in EXPECTED_ERRORS)
+    assert n == len(EXPECTED_ERRORS)
+
+
+def test_options_come_from_the_library():
+    opts = erd.options()
+    assert len(opts) == len(_erd.option_infos()) > 0
+    for name, info in opts.items():
+        assert info.name == name and info.description
+        assert info.kind in ("real", "integer", "boolean")
+        assert info.min <= info.max
+    assert "edge_high" in opts and opts["edge_high"].kind == "real"
+    opts.clear()  # a copy
+    assert erd.options()
+
+
+def test_stub_names_match_module():
+    stub = pathlib.Path(erd.__file__).with_name("__init__.pyi")
+    assert pathlib.Path(erd.__file__).with_name("py.typed").is_file()
+    tree = ast.parse(stub.read_text())
+    names = set()
+    mesh_members = set()
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+            names.add(node.name)
+        if isinstance(node, ast.ClassDef) and node.name == "Mesh":
+            mesh_members = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
+        if isinstance(node, ast.AnnAssign):
+            names.add(node.target.id)
+    public = set(erd.__all__)
+    assert public - {"__version__"} <= names | {"__version__"}
+    real_mesh = {n for n in dir(erd.Mesh) if not n.startswith("_")}
+    assert real_mesh <= mesh_members, real_mesh - mesh_members
