@@ -24,7 +24,10 @@ os.makedirs(sub, exist_ok=True)
 archive = subprocess.run(["git", "archive", "--format=tar", "HEAD", "--"] + PATHS,
                          cwd=root, check=True, stdout=subprocess.PIPE).stdout
 with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
-    tar.extractall(sub)
+    if hasattr(tarfile, "data_filter"):  # Python >= 3.12 and recent 3.9-3.11
+        tar.extractall(sub, filter="data")
+    else:
+        tar.extractall(sub)
 
 lic = os.path.join(dist, "LICENSE")
 if os.path.islink(lic):
