@@ -111,7 +111,8 @@ def _make_error_classes():
         })
         classes[code] = cls
         globals()[cls_name] = cls
-        __all__.append(cls_name)
+        if cls_name != "IOError":  # a star import must not shadow the built-in IOError
+            __all__.append(cls_name)
     _erd.set_error_classes(classes, Error)
     return classes
 

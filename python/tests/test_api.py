@@ -34,7 +34,8 @@ EXPECTED_ERRORS = {
 def test_error_classes(name):
     status, code, builtin = EXPECTED_ERRORS[name]
     cls = getattr(erd, name)
-    assert issubclass(cls, erd.Error) and name in erd.__all__
+    assert issubclass(cls, erd.Error)
+    assert (name in erd.__all__) == (name != "IOError")  # never shadow the built-in
     assert cls.status == status and cls.code == code
     if builtin is not None:
         assert issubclass(cls, builtin)

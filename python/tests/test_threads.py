@@ -41,7 +41,7 @@ def _ticks_during(fn):
 
 
 def test_gil_released_in_every_call_that_works(tmp_path):
-    img = synthetic(512, 512)
+    img = synthetic(1024, 1024)
     mesh = erd.generate(img, density=0.02)
     data = mesh.to_bytes()
     big = np.tile(img, (4, 4))
@@ -60,9 +60,14 @@ def test_gil_released_in_every_call_that_works(tmp_path):
         "encode_image": lambda: erd.encode_image(big, format="pgm"),
         "psnr": lambda: erd.psnr(big, big),
     }
+    # One tick proves the release (a held GIL gives none, see the control
+    # below). A short call on a busy machine may end before the kernel
+    # schedules the main thread at all, so each call has a few tries.
     for name, fn in calls.items():
-        ticks = max(_ticks_during(fn) for _ in range(2))
-        assert ticks >= 10, (name, ticks)
+        ticks = [_ticks_during(fn) for _ in range(2)]
+        while max(ticks) == 0 and len(ticks) < 12:
+            ticks.append(_ticks_during(fn))
+        assert max(ticks) >= 1, (name, ticks)
 
 
 def test_the_tick_counter_sees_a_held_gil():
