@@ -393,7 +393,9 @@ class Mesh:
 
     A Mesh pickles as its .erd bytes (to_bytes()); unpickling decodes them,
     which gives the same points, constrained edges, wedge values and raster
-    (vertex ids follow the decoder's order). Threads may share a Mesh.
+    (vertex ids follow the decoder's order), whatever the mesh's size: the
+    decoder's limits for untrusted files do not apply to a pickle, which is
+    trusted data by nature. Threads may share a Mesh.
     """
 
     __slots__ = ("_h", "_info", "__weakref__")
@@ -483,7 +485,7 @@ class Mesh:
         return self._h.encode(step)
 
     def __reduce__(self):
-        return (decode, (self.to_bytes(),))
+        return (_unpickle_mesh, (self.to_bytes(),))
 
     def __repr__(self) -> str:
         return (f"<erd.Mesh {self.width}x{self.height} {self.bits}-bit: "
@@ -594,3 +596,16 @@ def decode(data, *, max_pixels: int | None = None, max_vertices: int | None = No
     handle = _erd.decode(data, _check_limit(max_pixels, "max_pixels"), mv,
                          _check_limit(max_memory, "max_memory"), flags)
     return Mesh._wrap(handle)
+
+
+# Limits no mesh liberd can make exceeds (65535 x 65535 lattice points).
+_NO_LIMITS = dict(max_pixels=_MAX_DIMENSION * _MAX_DIMENSION, max_vertices=(1 << 32) - 1,
+                  max_memory=(1 << 63))
+
+
+def _unpickle_mesh(data) -> Mesh:
+    """Mesh.__reduce__'s reconstructor (pickles name it: keep its name).
+    decode() without its limits for untrusted input: a pickle is trusted
+    (it can run any code anyway), and a mesh generated from a large image
+    would exceed them."""
+    return decode(data, **_NO_LIMITS)

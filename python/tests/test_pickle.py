@@ -24,6 +24,17 @@ def test_pickle_is_the_erd_bytes(small):
     assert len(pickle.dumps(m, protocol=pickle.HIGHEST_PROTOCOL)) < len(data) + 100
 
 
+def test_unpickling_has_no_decoder_limits(small):
+    # A mesh generated from a large image can exceed decode()'s default
+    # limits for untrusted files; a pickle is trusted and must load anyway.
+    m = erd.generate(small, density=0.05)
+    reconstruct, args = m.__reduce__()
+    assert reconstruct is erd._unpickle_mesh and args == (m.to_bytes(),)
+    with pytest.raises(erd.LimitError):
+        erd.decode(args[0], max_pixels=100, max_vertices=10)
+    assert erd._unpickle_mesh(args[0]).to_bytes() == args[0]
+
+
 def test_copy(small):
     m = erd.generate(small, density=0.05)
     for c in (copy.copy(m), copy.deepcopy(m)):
