@@ -12,7 +12,15 @@ _Format = Literal["png", "tiff", "tif", "pgm"]
 _Step = Union[int, Literal["auto"]]
 
 __version__: str
-__all__: list
+__all__ = [
+    "Error", "Mesh", "Wedges", "OptionInfo",
+    "read_image", "write_image", "encode_image", "image_formats",
+    "generate", "encode", "decode", "psnr", "options",
+    "__version__", "version",
+    "NoMemoryError", "InvalidArgumentError", "FormatError", "UnsupportedError", "LimitError",
+    "OutOfDomainError", "CrossingError", "ChecksumError", "InternalError",
+    "BufferTooSmallError",
+]  # erd.IOError is public but left out, so that a star import keeps the built-in
 
 def version() -> str: ...
 
@@ -64,6 +72,7 @@ class Wedges(NamedTuple):
     value: npt.NDArray[np.uint16]
 
 class Mesh:
+    def __init__(self, *args: Any, **kwargs: Any) -> None: ...  # raises TypeError
     @property
     def width(self) -> int: ...
     @property

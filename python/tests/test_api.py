@@ -86,3 +86,46 @@ def test_stub_names_match_module():
     assert public - {"__version__"} <= names | {"__version__"}
     real_mesh = {n for n in dir(erd.Mesh) if not n.startswith("_")}
     assert real_mesh <= mesh_members, real_mesh - mesh_members
+
+
+def test_stubs_agree_with_the_module():
+    """mypy's stubtest compares erd/__init__.pyi with the runtime module
+    (skipped when mypy is not installed; .ci/run installs it)."""
+    pytest.importorskip("mypy.stubtest")
+    import subprocess
+    import sys
+    p = subprocess.run([sys.executable, "-m", "mypy.stubtest", "erd"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+
+
+USAGE = """
+import pickle
+import numpy as np
+import erd
+
+img, bits = erd.read_image("x.png")
+m: erd.Mesh = erd.generate(img, bits, density=0.02, method="paper", edge_high=0.06)
+v: np.ndarray = m.vertices
+face: np.ndarray = m.wedges.face
+data: bytes = erd.encode(img, bits, n=300, value_step="auto")
+r = erd.decode(data, max_pixels=1 << 20).render()
+p: float = erd.psnr(img, r, bits) + m.psnr(img)
+lo: float = erd.options()["edge_high"].min
+try:
+    erd.decode(b"")
+except erd.FormatError as e:
+    s: str = e.status + e.message
+m2 = pickle.loads(pickle.dumps(m))
+"""
+
+
+def test_stubs_type_check_typical_use(tmp_path):
+    pytest.importorskip("mypy")
+    import subprocess
+    import sys
+    f = tmp_path / "usage.py"
+    f.write_text(USAGE)
+    p = subprocess.run([sys.executable, "-m", "mypy", "--strict", "--no-incremental", str(f)],
+                       capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert p.returncode == 0, p.stdout + p.stderr
