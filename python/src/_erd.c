@@ -34,7 +34,7 @@ static PyObject *error_base = NULL;
  * the status's own description when the message is empty). Returns NULL. */
 static PyObject *raise_status(erd_status status, const char *message)
 {
-    PyObject *key, *cls = NULL, *exc;
+    PyObject *key, *cls = NULL, *exc, *msg;
     const char *name = erd_status_name(status);
     if (message == NULL || message[0] == '\0')
         message = erd_status_string(status);
@@ -52,7 +52,12 @@ static PyObject *raise_status(erd_status status, const char *message)
             return NULL;
         cls = error_base;
     }
-    exc = PyObject_CallFunction(cls, "ss", name, message);
+    /* The message may hold an OS error text in the locale's encoding. */
+    msg = PyUnicode_DecodeUTF8(message, (Py_ssize_t)strlen(message), "replace");
+    if (msg == NULL)
+        return NULL;
+    exc = PyObject_CallFunction(cls, "sO", name, msg);
+    Py_DECREF(msg);
     if (exc == NULL)
         return NULL;
     PyErr_SetObject((PyObject *)Py_TYPE(exc), exc);
