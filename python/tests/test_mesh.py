@@ -46,6 +46,19 @@ def check_mesh(m):
         corner = (t[wd.face] == wd.vertex[:, None])
         assert (corner.sum(axis=1) == 1).all()
         assert (cw[wd.face][corner] == k).all()
+        # The first face follows the boundary edge (constrained or hull)
+        # where the wedge begins; only the single wedge of an interior vertex
+        # without constrained edges has none.
+        cons = {tuple(e) for e in c.tolist()}
+        ends = {a for e in cons for a in e}
+        i = corner.argmax(axis=1)
+        nxt = t[wd.face, (i + 1) % 3]
+        for kk, (a, b) in enumerate(zip(wd.vertex.tolist(), nxt.tolist())):
+            pa, pb = v[a], v[b]
+            hull = any(pa[d] == pb[d] == lim for d, lim in ((0, 0), (0, w - 1), (1, 0), (1, h - 1)))
+            if not (hull or tuple(sorted((a, b))) in cons):
+                on_border = pa[0] in (0, w - 1) or pa[1] in (0, h - 1)
+                assert not on_border and a not in ends, (kk, a, b)
     else:
         assert (wd.face == -1).all()
 
@@ -173,4 +186,16 @@ def test_lena_matches_readme(images_dir):
     img, bits = erd.read_image(images_dir / "lena.png")
     m = erd.generate(img, bits, density=0.02)
     assert m.vertex_count == 5243
+    check_mesh(m)
     assert 31.0 < m.psnr(img) < 31.6  # README: joint 31.28 dB at 2 %
+
+
+def test_camera_mesh_arrays(camera_path):
+    # A real image: hull vertices with constrained edges, multi-wedge
+    # vertices, long polylines.
+    img, bits = erd.read_image(camera_path)
+    for codec in (False, True):
+        m = erd.generate(img, bits, density=0.02, codec=codec)
+        check_mesh(m)
+        assert (np.bincount(m.wedges.vertex) >= 2).sum() > 100
+        check_mesh(erd.decode(m.to_bytes()))
