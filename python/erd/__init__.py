@@ -576,26 +576,29 @@ def encode(array, bits: int | None = None, *, density: float | None = None,
     return h.encode(0)
 
 
-def decode(data, *, max_pixels: int | None = None, max_vertices: int | None = None,
+def decode(source, *, max_pixels: int | None = None, max_vertices: int | None = None,
            max_memory: int | None = None, check_crc: bool = True) -> Mesh:
-    """Decode an .erd file (bytes-like) into a Mesh.
+    """Decode an .erd file into a Mesh: ``source`` is its content
+    (bytes-like) or a path (str or os.PathLike).
 
     The limits (default 2^26 pixels, 2^22 vertices, 2^30 bytes of decoder
     memory) refuse larger files with LimitError before allocating for them;
     ``check_crc=False`` skips the CRC-32 (to salvage a damaged file)."""
-    if not _is_bytes_like(data):
-        try:
-            data = memoryview(data)
-        except TypeError:
-            raise TypeError(f"decode() needs bytes-like data, not {type(data).__name__}") \
-                from None
     flags = 0 if _check_flag(check_crc, "check_crc") else _erd.DECODE_IGNORE_CRC
     mv = _check_limit(max_vertices, "max_vertices")
     if mv >= 1 << 32:
         raise ValueError(f"max_vertices must be below 2^32, not {mv}")
-    handle = _erd.decode(data, _check_limit(max_pixels, "max_pixels"), mv,
-                         _check_limit(max_memory, "max_memory"), flags)
-    return Mesh._wrap(handle)
+    limits = (_check_limit(max_pixels, "max_pixels"), mv,
+              _check_limit(max_memory, "max_memory"), flags)
+    if isinstance(source, (str, os.PathLike)):
+        return Mesh._wrap(_erd.decode_file(source, *limits))
+    if not _is_bytes_like(source):
+        try:
+            source = memoryview(source)
+        except TypeError:
+            raise TypeError("decode() needs the file's bytes or a path, not "
+                            f"{type(source).__name__}") from None
+    return Mesh._wrap(_erd.decode(source, *limits))
 
 
 # Limits no mesh liberd can make exceeds (65535 x 65535 lattice points).

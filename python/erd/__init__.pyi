@@ -125,7 +125,7 @@ def encode(
     **options: Union[float, int, bool],
 ) -> bytes: ...
 def decode(
-    data: _BytesLike,
+    source: Union[_BytesLike, _Path],
     *,
     max_pixels: Optional[int] = ...,
     max_vertices: Optional[int] = ...,

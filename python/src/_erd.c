@@ -777,6 +777,38 @@ static PyObject *py_decode(PyObject *self, PyObject *args)
     return wrap_mesh(mesh);
 }
 
+/* decode_file(path, max_pixels, max_vertices, max_memory, flags) */
+static PyObject *py_decode_file(PyObject *self, PyObject *args)
+{
+    PyObject *path;
+    unsigned long long max_pixels, max_memory;
+    unsigned int max_vertices, flags;
+    erd_decode_limits lim;
+    erd_mesh *mesh = NULL;
+    erd_error err;
+    erd_status st;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "O&KIKI", PyUnicode_FSConverter, &path, &max_pixels,
+                          &max_vertices, &max_memory, &flags))
+        return NULL;
+    erd_decode_limits_init(&lim);
+    if (max_pixels)
+        lim.max_pixels = max_pixels;
+    if (max_vertices)
+        lim.max_vertices = max_vertices;
+    if (max_memory)
+        lim.max_memory = max_memory;
+    lim.flags = flags;
+    err_clear(&err);
+    Py_BEGIN_ALLOW_THREADS
+    st = erd_decode_file(PyBytes_AS_STRING(path), &lim, NULL, &mesh, &err);
+    Py_END_ALLOW_THREADS
+    Py_DECREF(path);
+    if (st != ERD_OK)
+        return raise_err(st, &err);
+    return wrap_mesh(mesh);
+}
+
 /* ------------------------------------------------------ introspection */
 
 static PyObject *py_version(PyObject *self, PyObject *unused)
@@ -856,6 +888,7 @@ static PyMethodDef module_methods[] = {
     {"psnr", py_psnr, METH_VARARGS, NULL},
     {"generate", py_generate, METH_VARARGS, NULL},
     {"decode", py_decode, METH_VARARGS, NULL},
+    {"decode_file", py_decode_file, METH_VARARGS, NULL},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module_def = {

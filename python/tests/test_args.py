@@ -164,7 +164,7 @@ def test_decode_arguments(small):
     assert erd.decode(bytearray(data)).vertex_count == erd.decode(memoryview(data)).vertex_count
     assert erd.decode(np.frombuffer(data, np.uint8)).vertex_count > 0
     with pytest.raises(TypeError):
-        erd.decode("not bytes")
+        erd.decode(12)
     with pytest.raises(TypeError):
         erd.decode(data, max_pixels=1.5)
     with pytest.raises(ValueError):

@@ -68,6 +68,21 @@ def test_decode_limits(erd_bytes):
     assert erd.decode(erd_bytes, max_pixels=64 * 48).width == 64
 
 
+def test_decode_files(tmp_path, erd_bytes):
+    f = tmp_path / "m.erd"
+    f.write_bytes(erd_bytes)
+    assert erd.decode(f).to_bytes() == erd.decode(str(f)).to_bytes() == erd_bytes
+    with pytest.raises(erd.IOError) as e:
+        erd.decode(tmp_path / "missing.erd")
+    check(e, erd.IOError, "ERD_E_IO")
+    f.write_bytes(erd_bytes[:-3])
+    with pytest.raises(erd.FormatError):
+        erd.decode(f)
+    f.write_bytes(erd_bytes)
+    with pytest.raises(erd.LimitError):
+        erd.decode(f, max_pixels=100)
+
+
 def test_read_image_errors_carry_the_librarys_message(tmp_path):
     with pytest.raises(erd.FormatError) as e:
         erd.read_image(b"\x89PNG\r\n\x1a\nbroken")

@@ -47,10 +47,12 @@ def test_gil_released_in_every_call_that_works(tmp_path):
     big = np.tile(img, (4, 4))
     pgm = erd.encode_image(big, format="pgm")
     (tmp_path / "big.pgm").write_bytes(pgm)
+    (tmp_path / "m.erd").write_bytes(data)
     calls = {
         "generate": lambda: erd.generate(img, density=0.02),
         "encode": lambda: mesh.to_bytes(),
         "decode": lambda: erd.decode(data),
+        "decode file": lambda: erd.decode(tmp_path / "m.erd"),
         "render": lambda: mesh.render(),
         "mesh.psnr": lambda: mesh.psnr(img),
         "wedges": lambda: mesh.wedges,
