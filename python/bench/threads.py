@@ -1,16 +1,19 @@
 #!/usr/bin/env python3
 """Throughput of erd.encode on a thread pool of 2 against one thread.
 
-    python bench/threads.py [IMAGES_DIR] [--rounds 3] [--workers 2]
+    python bench/threads.py [IMAGES_DIR] [--rounds 10] [--workers 2]
 
 Encodes the same 8 images (read beforehand) with ThreadPoolExecutor(1) and
 ThreadPoolExecutor(N), alternately, `rounds` times, and prints the best wall
-time of each and the throughput ratio. Both runs share the machine's
-conditions; the ratio is what the GIL release buys.
+time of each and the throughput ratio, with each round's own ratio. The
+minimum over many rounds approximates each time on an idle machine; the
+2-thread runs' CPU/wall says how many cores the machine actually gave
+(about 2 when the GIL is released and no other work competes).
 """
 import argparse
 import concurrent.futures
 import pathlib
+import statistics
 import sys
 import time
 
@@ -31,7 +34,7 @@ def run(pool_size, images):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("images", nargs="?", default=str(ROOT.parent / "shared/images"))
-    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--rounds", type=int, default=10)
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
     d = pathlib.Path(args.images)
@@ -53,7 +56,8 @@ def main():
           f"CPU/wall {[round(c, 2) for c in cpu]}")
     print(f"throughput ratio: {min(one) / min(many):.2f}")
     # The ratio of each round's pair, measured back to back:
-    print(f"per-round ratios: {[round(a / b, 2) for a, b in zip(one, many)]}")
+    ratios = [a / b for a, b in zip(one, many)]
+    print(f"per-round ratios: {[round(r, 2) for r in ratios]}, median {statistics.median(ratios):.2f}")
     return 0
 
 
