@@ -59,8 +59,9 @@ ERD_API void erd_encode_options_init(erd_encode_options *o);
 ERD_API erd_status erd_encode(const erd_mesh *mesh, const erd_encode_options *o,
                               erd_buffer *out, erd_error *err);
 
-/** erd_encode() written to a file (path "-" is not special here).
- *  Adds ERD_E_IO. */
+/** erd_encode() written to a file (path "-" is not special here), replaced
+ *  only once complete, as erd_image_write_file() does: on any error the old
+ *  file is unchanged and nothing partial is left. Adds ERD_E_IO. */
 ERD_API erd_status erd_encode_file(const erd_mesh *mesh, const erd_encode_options *o,
                                    const char *path, erd_error *err);
 

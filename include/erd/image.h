@@ -174,11 +174,17 @@ ERD_API erd_status erd_image_write_buffer(const erd_image *image,
                                           erd_buffer *out, erd_error *err);
 
 /**
- * Encode an image as erd_image_write_buffer() does and write it to `path`
- * (replacing the file). ERD_FORMAT_AUTO chooses by extension.
+ * Encode an image as erd_image_write_buffer() does and write it to `path`.
+ * ERD_FORMAT_AUTO chooses by extension. The file is replaced only once it
+ * is complete: the bytes go to a new temporary file in the same directory
+ * (with the old file's permissions), which is renamed over `path` on
+ * success and removed on every error, so a failed call leaves the old file
+ * as it was and nothing partial behind. A symbolic link is followed (the
+ * file it names is replaced); a target that is not a regular file (a
+ * device such as /dev/null, a FIFO) is written in place.
  * @return as erd_image_write_buffer(), plus ERD_E_IO when the file cannot be
- *         written (a partial file is removed) and ERD_E_INVALID_ARG for AUTO
- *         with an unknown extension.
+ *         written (the message names the step and the system's reason) and
+ *         ERD_E_INVALID_ARG for AUTO with an unknown extension.
  */
 ERD_API erd_status erd_image_write_file(const erd_image *image, const char *path,
                                         erd_image_format format, erd_error *err);

@@ -143,24 +143,14 @@ erd_status erd_encode_file(const erd_mesh *mesh, const erd_encode_options *o,
 {
     erd_buffer b;
     erd_status st;
-    FILE *f;
     if (path == NULL)
         return erdp_fail(err, ERD_E_INVALID_ARG, "NULL path");
     if (mesh == NULL)
         return erdp_fail(err, ERD_E_INVALID_ARG, "NULL mesh");
     erd_buffer_init(&b, &mesh->alloc);
     st = erd_encode(mesh, o, &b, err);
-    if (st != ERD_OK)
-        return st;
-    f = fopen(path, "wb");
-    if (f == NULL) {
-        erd_buffer_free(&b);
-        return erdp_fail(err, ERD_E_IO, "cannot open for writing");
-    }
-    if (fwrite(b.data, 1, b.size, f) != b.size)
-        st = erdp_fail(err, ERD_E_IO, "write failed");
-    if (fclose(f) != 0 && st == ERD_OK)
-        st = erdp_fail(err, ERD_E_IO, "write failed");
+    if (st == ERD_OK)
+        st = erdp_write_file(path, b.data, b.size, err);
     erd_buffer_free(&b);
     return st;
 }

@@ -1,7 +1,5 @@
 /* Image writers: argument checks, format choice, and the path writer that
- * encodes to memory and then writes the file in one go. */
-#include <errno.h>
-#include <stdio.h>
+ * encodes to memory and then replaces the file in one go. */
 #include <string.h>
 
 #include "image/image_io.h"
@@ -89,9 +87,7 @@ erd_status erd_image_write_file(const erd_image *image, const char *path,
                                 erd_image_format format, erd_error *err)
 {
     erd_buffer b;
-    FILE *f;
     erd_status st;
-    int bad;
     if (image == NULL || path == NULL)
         return erdp_fail(err, ERD_E_INVALID_ARG, "NULL image or path");
     if (format == ERD_FORMAT_AUTO && erd_image_format_from_path(path, &format) != ERD_OK)
@@ -101,20 +97,8 @@ erd_status erd_image_write_file(const erd_image *image, const char *path,
     if (st != ERD_OK)
         return erdp_fail(err, st, "bad allocator");
     st = erd_image_write_buffer(image, format, &b, err);
-    if (st == ERD_OK) {
-        f = fopen(path, "wb");
-        if (f == NULL) {
-            st = erdp_fail(err, ERD_E_IO, "cannot create: %s", strerror(errno));
-        } else {
-            bad = b.size > 0 && fwrite(b.data, 1, b.size, f) != b.size;
-            if (bad)
-                st = erdp_fail(err, ERD_E_IO, "write error: %s", strerror(errno));
-            if (fclose(f) != 0 && !bad)
-                st = erdp_fail(err, ERD_E_IO, "write error on close: %s", strerror(errno));
-            if (st != ERD_OK)
-                remove(path);
-        }
-    }
+    if (st == ERD_OK)
+        st = erdp_write_file(path, b.data, b.size, err);
     erd_buffer_free(&b);
     return st;
 }

@@ -1,1 +1,2 @@
-decoder_sources += files('alloc.c', 'buffer.c', 'status.c', 'vec.c', 'versioned.c')
+decoder_sources += files('alloc.c', 'buffer.c', 'status.c', 'vec.c', 'versioned.c',
+  'file_write.c', 'replace_file.c')

@@ -77,4 +77,10 @@ erd_status erdp_output_write(void *dst, const void *src, size_t src_size, size_t
 erd_status erdp_buffer_reserve(erd_buffer *b, size_t extra);
 erd_status erdp_buffer_append(erd_buffer *b, const void *data, size_t n);
 
+/* Write `size` bytes to `path`, replacing the file only once they are all
+ * written (util/replace_file.h: a temporary file in the same directory,
+ * renamed; removed on any error; devices and FIFOs written in place).
+ * ERD_OK or ERD_E_IO with the failed step and the system's reason. */
+erd_status erdp_write_file(const char *path, const void *data, size_t size, erd_error *err);
+
 #endif /* ERDP_UTIL_H */

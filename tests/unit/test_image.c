@@ -3,8 +3,10 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -346,6 +348,96 @@ START_TEST(writers_refuse_bad_images_and_keep_the_buffer)
     erd_buffer_free(&b);
     erd_image_destroy(rgb);
     erd_image_destroy(img);
+}
+END_TEST
+
+/* Entries of tmpdir other than "." and "..". */
+static int tmpdir_entries(void)
+{
+    DIR *d = opendir(tmpdir);
+    struct dirent *e;
+    int n = 0;
+    ck_assert_ptr_nonnull(d);
+    while ((e = readdir(d)) != NULL)
+        n += strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+    closedir(d);
+    return n;
+}
+
+/* erd_image_write_file and erd_encode_file replace a file only once it is
+ * complete: a failed write (here the file size limit, as `ulimit -f`)
+ * leaves the old file as it was and no temporary file; the old mode and a
+ * symbolic link survive; devices are written in place. */
+START_TEST(file_writers_never_leave_partial_files)
+{
+    char p[600];
+    erd_image *small = random_image(8, 8, 8, 1), *big = random_image(300, 300, 8, 2), *back = NULL;
+    erd_mesh *mesh = NULL;
+    erd_mesh_desc d;
+    struct rlimit old, lim;
+    struct stat st;
+    erd_error err;
+    char target[600];
+    int before;
+    snprintf(p, sizeof p, "%s", tmp_path("keep.pgm"));
+    ck_assert_status(erd_image_write_file(small, p, ERD_FORMAT_AUTO, NULL), ERD_OK);
+    ck_assert_int_eq(chmod(p, 0640), 0);
+    before = tmpdir_entries();
+    ck_assert_int_eq(getrlimit(RLIMIT_FSIZE, &old), 0);
+    lim = old;
+    lim.rlim_cur = 4096; /* the big image needs 90 kB */
+    signal(SIGXFSZ, SIG_IGN); /* so that write() fails with EFBIG */
+    ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &lim), 0);
+    ck_assert_status(erd_image_write_file(big, p, ERD_FORMAT_AUTO, &err), ERD_E_IO);
+    ck_assert_msg(strstr(err.message, "write error") != NULL, "%s", err.message);
+    erd_mesh_desc_init(&d);
+    d.width = 2000;
+    d.height = 2000;
+    ck_assert_status(erd_mesh_create(&d, NULL, &mesh, NULL), ERD_OK);
+    {
+        /* an .erd file of many points would exceed it too; a tiny one does not */
+        ck_assert_status(erd_encode_file(mesh, NULL, tmp_path("m.erd"), &err), ERD_OK);
+        ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &old), 0);
+        lim.rlim_cur = 10; /* below the 32 bytes of any .erd file */
+        ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &lim), 0);
+        ck_assert_status(erd_encode_file(mesh, NULL, tmp_path("m.erd"), &err), ERD_E_IO);
+    }
+    ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &old), 0);
+    signal(SIGXFSZ, SIG_DFL);
+    ck_assert_int_eq(tmpdir_entries(), before + 1); /* m.erd from the first call, no temporaries */
+    {
+        erd_mesh *m2 = NULL; /* the file of the successful call is intact */
+        ck_assert_status(erd_decode_file(tmp_path("m.erd"), NULL, NULL, &m2, NULL), ERD_OK);
+        erd_mesh_destroy(m2);
+    }
+    ck_assert_status(erd_image_read_file(p, NULL, &back, NULL), ERD_OK);
+    assert_same_image(small, back, "the old file");
+    erd_image_destroy(back);
+    /* the mode of the replaced file is kept */
+    ck_assert_status(erd_image_write_file(big, p, ERD_FORMAT_AUTO, NULL), ERD_OK);
+    ck_assert_int_eq(stat(p, &st), 0);
+    ck_assert_uint_eq(st.st_mode & 0777, 0640);
+    /* a symbolic link is followed and kept */
+    snprintf(target, sizeof target, "%s", tmp_path("link.pgm"));
+    ck_assert_int_eq(symlink("keep.pgm", target), 0);
+    ck_assert_status(erd_image_write_file(small, target, ERD_FORMAT_AUTO, NULL), ERD_OK);
+    ck_assert_int_eq(lstat(target, &st), 0);
+    ck_assert(S_ISLNK(st.st_mode));
+    ck_assert_status(erd_image_read_file(p, NULL, &back, NULL), ERD_OK);
+    assert_same_image(small, back, "through the link");
+    erd_image_destroy(back);
+    /* a device is written in place, never replaced; a directory is refused */
+    ck_assert_status(erd_image_write_file(small, "/dev/null", ERD_FORMAT_PGM, &err), ERD_OK);
+    ck_assert_int_eq(stat("/dev/null", &st), 0);
+    ck_assert(S_ISCHR(st.st_mode));
+    ck_assert_status(erd_image_write_file(small, tmpdir, ERD_FORMAT_PGM, &err), ERD_E_IO);
+    ck_assert_msg(strstr(err.message, "directory") != NULL, "%s", err.message);
+    remove(target);
+    remove(p);
+    remove(tmp_path("m.erd"));
+    erd_mesh_destroy(mesh);
+    erd_image_destroy(small);
+    erd_image_destroy(big);
 }
 END_TEST
 
@@ -1503,6 +1595,7 @@ int main(void)
     tcase_add_test(io, writers_append_to_the_buffer);
     tcase_add_test(io, writers_refuse_bad_images_and_keep_the_buffer);
     tcase_add_test(io, format_names_and_detection);
+    tcase_add_test(io, file_writers_never_leave_partial_files);
     tcase_add_test(io, committed_sample_matches_the_shared_camera);
 #if ERD_HAVE_PNG
     tcase_add_test(io, png_colour_is_refused_or_converted);
