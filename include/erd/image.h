@@ -77,6 +77,9 @@ typedef enum erd_image_format {
 /** Default largest width*height a reader accepts (2^28 pixels). */
 #define ERD_READ_DEFAULT_MAX_PIXELS (UINT64_C(1) << 28)
 
+/** Default largest memory a reader allocates (2^30 bytes, 1 GiB). */
+#define ERD_READ_DEFAULT_MAX_BYTES (UINT64_C(1) << 30)
+
 /**
  * Reader options. Initialise with erd_read_options_init(), then change
  * fields. New fields will only ever be added at the end.
@@ -89,6 +92,12 @@ typedef struct erd_read_options {
     const erd_allocator *alloc;  /**< allocator for the image and all
                                       temporary memory (NULL: malloc); also
                                       used by libpng. libtiff uses its own. */
+    /** Largest memory in bytes the reader may allocate: the image (2 bytes
+     *  a pixel), its decoding buffers and, for erd_image_read_file(), the
+     *  copy of the file. Checked from the header, before any allocation of
+     *  the image's size; more gives ERD_E_LIMIT. Default
+     *  ERD_READ_DEFAULT_MAX_BYTES; raise it for larger images. */
+    uint64_t max_bytes;
 } erd_read_options;
 
 /** Fill `options` with the defaults. NULL is a no-op. */
@@ -122,8 +131,13 @@ ERD_API void erd_read_options_init(erd_read_options *options);
  *         data, zero width or height); ERD_E_UNSUPPORTED (colour without
  *         ERD_READ_TO_GREY, a feature liberd does not read, or a format left
  *         out of this build); ERD_E_LIMIT (width or height above
- *         ERD_MAX_DIMENSION, or more than max_pixels pixels: refused before
- *         any allocation of that size); ERD_E_NOMEM.
+ *         ERD_MAX_DIMENSION, more than max_pixels pixels or more than
+ *         max_bytes of memory: refused before any allocation of that size);
+ *         ERD_E_NOMEM.
+ * A header that declares more samples than the file's image data can hold
+ * (a PNG's IDAT chunks expand at most 1032 times; an uncompressed, deflate,
+ * LZW or PackBits TIFF strip by its codec's largest ratio; a PGM raster
+ * needs its bytes) is ERD_E_FORMAT, also found before allocating.
  */
 ERD_API erd_status erd_image_read_memory(const void *data, size_t size,
                                          const erd_read_options *options,
@@ -131,8 +145,10 @@ ERD_API erd_status erd_image_read_memory(const void *data, size_t size,
 
 /**
  * Read and decode an image file; as erd_image_read_memory() otherwise.
- * Files larger than 8 bytes per allowed pixel plus 64 MiB are refused with
- * ERD_E_LIMIT. Also returns ERD_E_IO when the file cannot be opened or read.
+ * The file is loaded whole; one larger than max_bytes is refused with
+ * ERD_E_LIMIT as soon as that many bytes were read, and its size counts
+ * against max_bytes. Also returns ERD_E_IO when the file cannot be opened
+ * or read.
  */
 ERD_API erd_status erd_image_read_file(const char *path,
                                        const erd_read_options *options,

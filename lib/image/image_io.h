@@ -11,6 +11,8 @@ typedef struct erdp_read_ctx {
     erd_allocator alloc;
     uint32_t flags;      /* ERD_READ_* */
     uint64_t max_pixels; /* >= 1 */
+    uint64_t max_bytes;  /* >= 1 */
+    uint64_t held;       /* bytes the caller holds for the reader (erd_image_read_file's copy of the file) */
     erd_error *err;      /* optional */
 } erdp_read_ctx;
 
@@ -18,6 +20,24 @@ typedef struct erdp_read_ctx {
  * ctx->max_pixels pixels -> ERD_E_LIMIT. `what` names the format. */
 erd_status erdp_read_check_size(const erdp_read_ctx *ctx, const char *what,
                                 uint64_t width, uint64_t height);
+
+/* Before a reader allocates a w x h image (2 bytes a sample, 1 channel)
+ * and `work` bytes of its own buffers: that, plus ctx->held, must fit
+ * ctx->max_bytes, else ERD_E_LIMIT. w and h passed erdp_read_check_size. */
+erd_status erdp_read_check_memory(const erdp_read_ctx *ctx, const char *what, uint64_t width,
+                                  uint64_t height, uint64_t work);
+
+/* Before a reader allocates anything of the image's size: `coded` bytes of
+ * image data that expand at most `ratio` times (deflate: 1032) must be able
+ * to hold the `need` bytes of samples the header declares, else the file
+ * is truncated or lies about its size: ERD_E_FORMAT. ratio 0: no bound
+ * known (the check passes). */
+erd_status erdp_read_check_data(const erdp_read_ctx *ctx, const char *what, uint64_t width,
+                                uint64_t height, uint64_t need, uint64_t coded, uint64_t ratio);
+
+/* The largest expansion of a deflate (zlib) stream: 258 bytes from a
+ * 1-bit length and a 1-bit distance code. */
+#define ERDP_DEFLATE_MAX_RATIO 1032u
 
 /* The colour-input rule: ERD_E_UNSUPPORTED with a message unless the caller
  * asked for ERD_READ_TO_GREY. `kind` describes the input, e.g. "RGB PNG". */

@@ -118,6 +118,16 @@ erd_status erdp_read_pgm(const uint8_t *data, size_t size, const erdp_read_ctx *
     if (c.pos >= c.n || !is_space(c.d[c.pos]))
         return erdp_fail(ctx->err, ERD_E_FORMAT, "PGM: header truncated after maxval");
     c.pos++;
+    /* The raster must be there before the image is allocated: P5 holds 1 or
+     * 2 bytes a sample, P2 at least a digit and a separator (but the last). */
+    st = erdp_read_check_memory(ctx, "PGM", w, h, 0);
+    if (st == ERD_OK)
+        st = erdp_read_check_data(ctx, "PGM", w, h,
+                                  (uint64_t)w * h * (plain ? 2u : maxval > 255 ? 2u : 1u) -
+                                      (plain ? 1u : 0u),
+                                  c.n - c.pos, 1);
+    if (st != ERD_OK)
+        return st;
     st = erd_image_create(w, h, 1, erdp_bits_for_max(maxval), &ctx->alloc, &img);
     if (st != ERD_OK)
         return erdp_fail(ctx->err, st, "PGM: cannot create a %ux%u image", w, h);

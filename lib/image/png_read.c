@@ -35,17 +35,52 @@ static void read_cb(png_structp png, png_bytep out, size_t n)
     r->pos += n;
 }
 
-/* IHDR must come first (PNG 11.2.2); check its size before libpng runs, so
- * absurd dimensions get ERD_E_LIMIT whatever libpng's limits say. */
+static uint64_t be32(const uint8_t *d)
+{
+    return ((uint64_t)d[0] << 24) | ((uint64_t)d[1] << 16) | ((uint64_t)d[2] << 8) | d[3];
+}
+
+/* IHDR must come first (PNG 11.2.2): check what it declares before libpng
+ * runs, so that absurd dimensions get ERD_E_LIMIT whatever libpng's limits
+ * say, and a header whose image data cannot hold the samples it declares
+ * (a few bytes claiming 16000 x 16000 at 16 bits) is refused before the
+ * image is allocated. Malformed headers are left to libpng. */
 static erd_status precheck_ihdr(const png_reader *r)
 {
+    static const uint8_t channels[7] = {1, 0, 3, 1, 2, 0, 4}; /* by colour type; 0: invalid */
     const uint8_t *d = r->data;
-    uint64_t w, h;
-    if (r->size < 24 || memcmp(d + 12, "IHDR", 4) != 0)
+    uint64_t w, h, depth, spp, idat = 0, need, work, rowbytes;
+    size_t pos;
+    erd_status st;
+    if (r->size < 33 || memcmp(d + 12, "IHDR", 4) != 0)
         return ERD_OK; /* libpng reports the malformed file */
-    w = ((uint64_t)d[16] << 24) | ((uint64_t)d[17] << 16) | ((uint64_t)d[18] << 8) | d[19];
-    h = ((uint64_t)d[20] << 24) | ((uint64_t)d[21] << 16) | ((uint64_t)d[22] << 8) | d[23];
-    return erdp_read_check_size(r->ctx, "PNG", w, h);
+    w = be32(d + 16);
+    h = be32(d + 20);
+    st = erdp_read_check_size(r->ctx, "PNG", w, h);
+    if (st != ERD_OK)
+        return st;
+    depth = d[24];
+    spp = d[25] < 7 ? channels[d[25]] : 0;
+    if (spp == 0 || depth < 1 || depth > 16)
+        return ERD_OK;
+    /* the reader's row buffer: one byte per sample below 8 bits, 2 at 16;
+     * every row at once for an interlaced image */
+    rowbytes = w * spp * (depth == 16 ? 2u : 1u);
+    work = d[28] != 0 ? rowbytes * h + h * sizeof(void *) : rowbytes;
+    st = erdp_read_check_memory(r->ctx, "PNG", w, h, work);
+    if (st != ERD_OK)
+        return st;
+    /* The IDAT chunks present (a truncated chunk counts what is there). */
+    for (pos = 8; r->size - pos >= 8;) {
+        uint64_t len = be32(d + pos), room = r->size - pos - 8;
+        if (memcmp(d + pos + 4, "IDAT", 4) == 0)
+            idat += len < room ? len : room;
+        if (memcmp(d + pos + 4, "IEND", 4) == 0 || len + 4 > room)
+            break;
+        pos += 12 + (size_t)len;
+    }
+    need = (w * h * spp * depth) / 8u; /* the samples alone, without filter bytes */
+    return erdp_read_check_data(r->ctx, "PNG", w, h, need, idat, ERDP_DEFLATE_MAX_RATIO);
 }
 
 /* Palette: grey entries give grey values; colour entries need the flag. */

@@ -14,6 +14,7 @@ void erd_read_options_init(erd_read_options *options)
     options->size = sizeof *options;
     options->flags = 0;
     options->max_pixels = ERD_READ_DEFAULT_MAX_PIXELS;
+    options->max_bytes = ERD_READ_DEFAULT_MAX_BYTES;
     options->alloc = NULL;
 }
 
@@ -60,6 +61,41 @@ erd_status erdp_read_check_size(const erdp_read_ctx *ctx, const char *what,
     return ERD_OK;
 }
 
+static uint64_t sat_add(uint64_t a, uint64_t b)
+{
+    return a > UINT64_MAX - b ? UINT64_MAX : a + b;
+}
+
+erd_status erdp_read_check_memory(const erdp_read_ctx *ctx, const char *what, uint64_t width,
+                                  uint64_t height, uint64_t work)
+{
+    /* width, height <= 65535: the image's bytes fit 2^33 */
+    uint64_t need = sat_add(sat_add(width * height * 2u, work), ctx->held);
+    if (need > ctx->max_bytes)
+        return erdp_fail(ctx->err, ERD_E_LIMIT,
+                         "%s: %llux%llu needs %llu bytes, more than the limit of %llu "
+                         "(erd_read_options.max_bytes)",
+                         what, (unsigned long long)width, (unsigned long long)height,
+                         (unsigned long long)need, (unsigned long long)ctx->max_bytes);
+    return ERD_OK;
+}
+
+erd_status erdp_read_check_data(const erdp_read_ctx *ctx, const char *what, uint64_t width,
+                                uint64_t height, uint64_t need, uint64_t coded, uint64_t ratio)
+{
+    /* a little slack for the coder's own framing */
+    uint64_t most = coded > (UINT64_MAX - 4096u) / (ratio ? ratio : 1u)
+                        ? UINT64_MAX
+                        : coded * ratio + 4096u;
+    if (ratio != 0 && need > most)
+        return erdp_fail(ctx->err, ERD_E_FORMAT,
+                         "%s: truncated: %llu bytes of image data cannot hold the %llu bytes "
+                         "of a %llux%llu image",
+                         what, (unsigned long long)coded, (unsigned long long)need,
+                         (unsigned long long)width, (unsigned long long)height);
+    return ERD_OK;
+}
+
 erd_status erdp_read_need_grey_flag(const erdp_read_ctx *ctx, const char *kind)
 {
     if (ctx->flags & ERD_READ_TO_GREY)
@@ -92,13 +128,29 @@ static erd_status resolve_options(const erd_read_options *o, erd_error *err, erd
                          (unsigned)(o->flags & ~(uint32_t)ERD_READ_TO_GREY));
     if (o->max_pixels == 0)
         return erdp_fail(err, ERD_E_INVALID_ARG, "max_pixels is 0");
+    if (o->max_bytes == 0)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "max_bytes is 0");
     st = erdp_allocator_resolve(o->alloc, &ctx->alloc);
     if (st != ERD_OK)
         return erdp_fail(err, st, "incomplete allocator");
     ctx->flags = o->flags;
     ctx->max_pixels = o->max_pixels;
+    ctx->max_bytes = o->max_bytes;
+    ctx->held = 0;
     ctx->err = err;
     return ERD_OK;
+}
+
+static erd_status read_detected(erd_image_format fmt, const uint8_t *data, size_t size,
+                                const erdp_read_ctx *ctx, erd_image **out)
+{
+    switch (fmt) {
+    case ERD_FORMAT_PNG: return erdp_read_png(data, size, ctx, out);
+    case ERD_FORMAT_TIFF: return erdp_read_tiff(data, size, ctx, out);
+    case ERD_FORMAT_PGM: return erdp_read_pgm(data, size, ctx, out);
+    case ERD_FORMAT_AUTO: break;
+    }
+    return erdp_fail(ctx->err, ERD_E_INTERNAL, "format detection returned AUTO");
 }
 
 erd_status erd_image_read_memory(const void *data, size_t size, const erd_read_options *options,
@@ -116,13 +168,7 @@ erd_status erd_image_read_memory(const void *data, size_t size, const erd_read_o
         return erdp_fail(err, ERD_E_FORMAT, "empty input");
     if (erd_image_detect_format(data, size, &fmt) != ERD_OK)
         return erdp_fail(err, ERD_E_FORMAT, "not a PNG, TIFF or PGM file (unknown signature)");
-    switch (fmt) {
-    case ERD_FORMAT_PNG: return erdp_read_png(data, size, &ctx, out);
-    case ERD_FORMAT_TIFF: return erdp_read_tiff(data, size, &ctx, out);
-    case ERD_FORMAT_PGM: return erdp_read_pgm(data, size, &ctx, out);
-    case ERD_FORMAT_AUTO: break;
-    }
-    return erdp_fail(err, ERD_E_INTERNAL, "format detection returned AUTO");
+    return read_detected(fmt, data, size, &ctx, out);
 }
 
 /* Load a whole file through the caller's allocator, at most `limit` bytes. */
@@ -135,7 +181,8 @@ static erd_status slurp(FILE *f, uint64_t limit, erd_buffer *b, erd_error *err)
         n = fread(chunk, 1, sizeof chunk, f);
         if (n > 0) {
             if ((uint64_t)b->size + n > limit)
-                return erdp_fail(err, ERD_E_LIMIT, "file is larger than %llu bytes",
+                return erdp_fail(err, ERD_E_LIMIT,
+                                 "file is larger than %llu bytes (erd_read_options.max_bytes)",
                                  (unsigned long long)limit);
             st = erdp_buffer_append(b, chunk, n);
             if (st != ERD_OK)
@@ -154,7 +201,6 @@ erd_status erd_image_read_file(const char *path, const erd_read_options *options
 {
     erdp_read_ctx ctx;
     erd_buffer b;
-    uint64_t limit;
     FILE *f;
     erd_status st;
     if (path == NULL || out == NULL)
@@ -162,26 +208,24 @@ erd_status erd_image_read_file(const char *path, const erd_read_options *options
     st = resolve_options(options, err, &ctx);
     if (st != ERD_OK)
         return st;
-    /* Generous bound: a 16-bit RGBA pixel is 8 bytes uncompressed; P2 text
-     * and metadata get the extra 64 MiB. Bounds reading /dev/zero too. */
-    limit = ctx.max_pixels > (UINT64_MAX - (UINT64_C(64) << 20)) / 8
-                ? UINT64_MAX
-                : ctx.max_pixels * 8 + (UINT64_C(64) << 20);
     f = fopen(path, "rb");
     if (f == NULL)
         return erdp_fail(err, ERD_E_IO, "cannot open: %s", strerror(errno));
     st = erd_buffer_init(&b, &ctx.alloc);
+    /* The copy of the file counts against max_bytes; the limit also bounds
+     * reading an endless file such as /dev/zero. */
     if (st == ERD_OK)
-        st = slurp(f, limit, &b, err);
+        st = slurp(f, ctx.max_bytes, &b, err);
     fclose(f);
     if (st == ERD_OK) {
-        /* Same options, but the resolved allocator (already validated). */
-        erd_read_options o;
-        erd_read_options_init(&o);
-        o.flags = ctx.flags;
-        o.max_pixels = ctx.max_pixels;
-        o.alloc = &ctx.alloc;
-        st = erd_image_read_memory(b.data, b.size, &o, out, err);
+        erd_image_format fmt;
+        ctx.held = b.size;
+        if (b.size == 0)
+            st = erdp_fail(err, ERD_E_FORMAT, "empty input");
+        else if (erd_image_detect_format(b.data, b.size, &fmt) != ERD_OK)
+            st = erdp_fail(err, ERD_E_FORMAT, "not a PNG, TIFF or PGM file (unknown signature)");
+        else
+            st = read_detected(fmt, b.data, b.size, &ctx, out);
     }
     erd_buffer_free(&b);
     return st;

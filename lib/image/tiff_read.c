@@ -191,9 +191,58 @@ static void apply_max_sample_value(tiff_reader *t)
         t->img->bits = erdp_bits_for_max(m);
 }
 
+/* Largest expansion of a strip or tile by its compression, 0 when no bound
+ * is known: none 1; deflate 1032; LZW about 1460 (a full code table of
+ * ever longer strings, 9 to 12 bits a code), bounded by 2048; PackBits 64
+ * (a 2-byte run of 128 bytes). */
+static uint64_t codec_ratio(uint16_t compression)
+{
+    switch (compression) {
+    case COMPRESSION_NONE: return 1;
+    case COMPRESSION_ADOBE_DEFLATE:
+    case COMPRESSION_DEFLATE: return ERDP_DEFLATE_MAX_RATIO;
+    case COMPRESSION_LZW: return 2048;
+    case COMPRESSION_PACKBITS: return 64;
+    default: return 0;
+    }
+}
+
+/* Before the image is allocated: the memory limit (image plus the strip or
+ * tile buffer) and whether the strips or tiles the file holds can hold the
+ * samples the directory declares. */
+static erd_status precheck(tiff_reader *t)
+{
+    uint64_t work, need, coded = 0, n, i;
+    uint16_t compression = COMPRESSION_NONE;
+    erd_status st;
+    if (TIFFIsTiled(t->tif)) {
+        work = TIFFTileSize64(t->tif);
+        n = TIFFNumberOfTiles(t->tif);
+    } else {
+        uint32_t rps = 0;
+        if (!TIFFGetFieldDefaulted(t->tif, TIFFTAG_ROWSPERSTRIP, &rps) || rps == 0 || rps > t->h)
+            rps = t->h;
+        work = TIFFScanlineSize64(t->tif) * rps; /* < 2^16 * 2^7 * 2^16 */
+        n = TIFFNumberOfStrips(t->tif);
+    }
+    st = erdp_read_check_memory(t->ctx, "TIFF", t->w, t->h, work);
+    if (st != ERD_OK)
+        return st;
+    TIFFGetFieldDefaulted(t->tif, TIFFTAG_COMPRESSION, &compression);
+    for (i = 0; i < n; i++) {
+        uint64_t c = TIFFGetStrileByteCount(t->tif, (uint32_t)i);
+        coded += c < t->s->rsize ? c : t->s->rsize; /* at most the file each */
+    }
+    need = (uint64_t)t->w * t->h * t->spp * t->bps / 8u;
+    return erdp_read_check_data(t->ctx, "TIFF", t->w, t->h, need, coded,
+                                codec_ratio(compression));
+}
+
 static erd_status decode(tiff_reader *t)
 {
     erd_status st = check_directory(t);
+    if (st == ERD_OK)
+        st = precheck(t);
     if (st != ERD_OK)
         return st;
     st = erd_image_create(t->w, t->h, 1, t->bps, &t->ctx->alloc, &t->img);

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "erd_config.h"
@@ -1290,6 +1291,90 @@ START_TEST(absurd_dimensions_are_refused_before_allocating)
 }
 END_TEST
 
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Issue 15: a 69-byte PNG whose header claims 16000 x 16000 at 16 bits took
+ * 2.7 s and 504 MB before it was refused. Its 12 bytes of IDAT cannot hold
+ * 512 MB of samples (deflate expands at most 1032 times): refused from the
+ * header, in well under 10 ms, with under 1 MiB allocated. The same for a
+ * TIFF strip and a PGM raster; a memory limit of the caller's is met
+ * before allocating too. */
+START_TEST(header_claims_beyond_the_data_are_refused_before_allocating)
+{
+    uint8_t f[160];
+    size_t n = 0;
+    tu_alloc_counter c;
+    erd_allocator a;
+    erd_read_options o;
+    erd_image *img = NULL;
+    erd_error err;
+    double t0, ms;
+    int i;
+    tu_alloc_counter_init(&c);
+    a = tu_allocator(&c);
+    erd_read_options_init(&o);
+    o.alloc = &a;
+#if ERD_HAVE_PNG
+    n = png_header_only(f, 16000, 16000, 16, 0);
+    put_be32(f + n, 12);
+    memcpy(f + n + 4, "IDAT", 4);
+    memcpy(f + n + 8, "\x78\x9c\xed\xc1\x01\x0d\x00\x00\x00\xc2\xa0\xf7", 12);
+    put_be32(f + n + 20, tu_crc32(f + n + 4, 16));
+    n += 24;
+    put_be32(f + n, 0);
+    memcpy(f + n + 4, "IEND", 4);
+    put_be32(f + n + 8, tu_crc32(f + n + 4, 4));
+    n += 12;
+    ck_assert_uint_eq(n, 69);
+    t0 = now_seconds();
+    for (i = 0; i < 10; i++)
+        ck_assert_status(erd_image_read_memory(f, n, &o, &img, &err), ERD_E_FORMAT);
+    ms = (now_seconds() - t0) * 100.0; /* per call */
+    ck_assert_msg(strstr(err.message, "truncated") != NULL, "%s", err.message);
+    ck_assert_msg(ms < 10.0, "%.3f ms", ms);
+    ck_assert_msg(c.peak_bytes < (1u << 20), "%zu bytes allocated", c.peak_bytes);
+    printf("16000x16000 16-bit PNG claim in 69 bytes: refused in %.3f ms, peak %zu bytes\n", ms,
+           c.peak_bytes);
+    {
+        FILE *fp = fopen(tmp_path("claim.png"), "wb");
+        ck_assert_ptr_nonnull(fp);
+        ck_assert_uint_eq(fwrite(f, 1, n, fp), n);
+        ck_assert_int_eq(fclose(fp), 0);
+        ck_assert_status(erd_image_read_file(tmp_path("claim.png"), &o, &img, &err), ERD_E_FORMAT);
+        remove(tmp_path("claim.png"));
+    }
+    /* A real size within the pixel limit but above the caller's memory limit. */
+    n = png_header_only(f, 3000, 3000, 8, 0);
+    o.max_bytes = 1000000;
+    ck_assert_status(erd_image_read_memory(f, n, &o, &img, &err), ERD_E_LIMIT);
+    ck_assert_msg(strstr(err.message, "max_bytes") != NULL, "%s", err.message);
+    o.max_bytes = ERD_READ_DEFAULT_MAX_BYTES;
+#endif
+#if ERD_HAVE_TIFF
+    n = tiff_header_only(f, 16000, 16000);
+    ck_assert_status(erd_image_read_memory(f, n, &o, &img, &err), ERD_E_FORMAT);
+#endif
+    ck_assert_status(erd_image_read_memory("P5 16000 16000 65535\n\1\2", 23, &o, &img, &err),
+                     ERD_E_FORMAT);
+    ck_assert_status(erd_image_read_memory("P2 16000 16000 255\n1 2 3", 24, &o, &img, &err),
+                     ERD_E_FORMAT);
+    o.max_bytes = 100;
+    ck_assert_status(erd_image_read_memory("P5 10 10 255\n", 13, &o, &img, &err), ERD_E_LIMIT);
+    o.max_bytes = 0;
+    ck_assert_status(erd_image_read_memory("P5 1 1 255\n\1", 12, &o, &img, &err),
+                     ERD_E_INVALID_ARG);
+    ck_assert_ptr_null(img);
+    ck_assert_int_eq(c.live, 0);
+    ck_assert_msg(c.peak_bytes < (1u << 20), "%zu bytes allocated", c.peak_bytes);
+    (void)n;
+}
+END_TEST
+
 START_TEST(bad_options_are_refused)
 {
     erd_read_options o;
@@ -1618,6 +1703,7 @@ int main(void)
     tcase_add_test(bad, libraries_print_nothing_on_bad_input);
     tcase_add_test(bad, wrong_magic_is_a_format_error);
     tcase_add_test(bad, absurd_dimensions_are_refused_before_allocating);
+    tcase_add_test(bad, header_claims_beyond_the_data_are_refused_before_allocating);
     tcase_add_test(bad, bad_options_are_refused);
     tcase_add_test(bad, allocation_failures_leak_nothing);
     tcase_add_test(bad, pgm_malformed_headers_and_samples);
