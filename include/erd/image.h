@@ -108,11 +108,13 @@ ERD_API void erd_read_options_init(erd_read_options *options);
  * from the content, never from a name. The result has 1 channel and the
  * true depth of the data:
  *  - PNG: grey 1/2/4/8/16-bit; an sBIT chunk with s bits below the PNG depth
- *    gives depth s. Values are kept as stored when they all fit in s bits
- *    (the convention of liberd's writer and of 12-in-16-bit medical data);
- *    otherwise the file follows the PNG specification's scaled convention
- *    and values are shifted right by (PNG depth - s). A palette whose entries
- *    are all grey gives an 8-bit grey image.
+ *    d gives depth s. Samples scaled to the full range as the PNG
+ *    specification says (liberd's writer, and a left shift or bit
+ *    replication) are shifted right by d - s, which gives liberd's values
+ *    back exactly. A file whose samples all fit s bits and are not all of
+ *    such a scaled form holds the true values as stored (older liberd
+ *    files, 12-in-16-bit medical data): kept. A palette whose entries are
+ *    all grey gives an 8-bit grey image.
  *  - TIFF: 1/2/4/8/16-bit unsigned grey (MinIsBlack or MinIsWhite, which is
  *    inverted), strips or tiles, any compression libtiff was built with. A
  *    MaxSampleValue tag m below 2^BitsPerSample-1 that every sample obeys
@@ -173,9 +175,12 @@ ERD_API erd_status erd_image_format_from_path(const char *path,
 /**
  * Encode a 1-channel image and append the file to `out`, which must have
  * been initialised with erd_buffer_init(). On error out->size is unchanged.
- *  - PNG: grey at the smallest PNG depth (1/2/4/8/16) that holds the image's
- *    bits, with an sBIT chunk when the two differ; values are stored as they
- *    are (not scaled up), which erd_image_read_* reads back exactly.
+ *  - PNG: grey at the smallest PNG depth d (1/2/4/8/16) that holds the
+ *    image's bits b. When the two differ, the samples are scaled to the full
+ *    range as the PNG specification requires, v -> round(v (2^d - 1) /
+ *    (2^b - 1)) (halves up), with an sBIT chunk of b: viewers show the
+ *    image as it is, and erd_image_read_* (or any reader that shifts right
+ *    by d - sBIT) gets v back exactly.
  *  - TIFF: deflate-compressed strips when libtiff has deflate, else
  *    uncompressed; BitsPerSample 1 (1-bit images), 8 (2..8 bits) or 16
  *    (9..16 bits), with MaxSampleValue = 2^bits-1 when bits is not 1, 8, 16.

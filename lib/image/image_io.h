@@ -58,6 +58,11 @@ uint32_t erdp_image_max_sample(const erd_image *img);
 /* Writers check that every sample fits the image's bits. */
 erd_status erdp_write_check(const erd_image *img, const char *what, erd_error *err);
 
+/* PNG sample scaling (png_write.c): value v of a `bits`-bit image stored
+ * at PNG depth d >= bits, round(v * (2^d - 1) / (2^bits - 1)); the identity
+ * when bits == d. The reader inverts it with a right shift. */
+uint32_t erdp_png_scale(uint32_t v, uint32_t bits, uint32_t d);
+
 /* Per-format codecs. Readers: `data` holds `size` >= 1 bytes whose signature
  * matched. Writers append to an initialised buffer; on error they restore
  * out->size. Without the library a codec returns ERD_E_UNSUPPORTED. */

@@ -140,13 +140,33 @@ static erd_status convert_row(png_reader *r, const uint8_t *raw, uint16_t *dst)
     return ERD_OK;
 }
 
-/* The sBIT rule of erd_image_read_memory(): true depth s, values either
- * stored as they are (all fit s bits) or scaled up per the PNG spec. */
+/* Whether x could be a scaled sample of a value with k fewer bits: it is
+ * the exact rounding liberd writes (erdp_png_scale), a plain left shift, or
+ * the bit replication the PNG specification also suggests. */
+static int looks_scaled(uint32_t x, uint32_t s, uint32_t d)
+{
+    uint32_t k = d - s, v = x >> k, rep = 0, filled = 0;
+    if ((x & ((1u << k) - 1u)) == 0 || x == erdp_png_scale(v, s, d))
+        return 1;
+    while (filled < d) {
+        rep = (rep << s) | v;
+        filled += s;
+    }
+    return x == rep >> (filled - d);
+}
+
+/* The sBIT rule of erd_image_read_memory(): true depth s; samples scaled
+ * up as the PNG specification says are shifted back. Files whose samples
+ * all fit s bits and are not all of a scaled form hold the true values as
+ * they are (liberd's writer before it scaled, and 12-in-16-bit medical
+ * data): kept. A scaled file is always recognised (its samples are all of
+ * the scaled form), so liberd's own files read back exactly. */
 static void apply_sbit(png_reader *r)
 {
     png_color_8p sig = NULL;
-    uint32_t s = 0, shift;
+    uint32_t s = 0, shift, d = (uint32_t)r->depth;
     size_t i, n;
+    int scaled = 1;
     erd_image *img = r->img;
     if (r->ctype == PNG_COLOR_TYPE_PALETTE ||
         png_get_sBIT(r->png, r->info, &sig) != PNG_INFO_sBIT || sig == NULL)
@@ -157,11 +177,14 @@ static void apply_sbit(png_reader *r)
     } else {
         s = sig->gray;
     }
-    if (s < 1 || s >= (uint32_t)r->depth)
+    if (s < 1 || s >= d)
         return;
-    if (erdp_image_max_sample(img) > (1u << s) - 1u) {
-        shift = (uint32_t)r->depth - s;
-        n = (size_t)img->width * img->height;
+    n = (size_t)img->width * img->height;
+    if (erdp_image_max_sample(img) <= (1u << s) - 1u)
+        for (i = 0; i < n && scaled; i++)
+            scaled = looks_scaled(img->data[i], s, d);
+    if (scaled) {
+        shift = d - s;
         for (i = 0; i < n; i++)
             img->data[i] = (uint16_t)(img->data[i] >> shift);
     }

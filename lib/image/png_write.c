@@ -1,5 +1,8 @@
 /* PNG writer through libpng: grey at the smallest PNG depth holding the
- * image's bits, sBIT when they differ, values stored unscaled. */
+ * image's bits, with sBIT and the samples scaled to the full range of that
+ * depth when the two differ (PNG specification 12.5: a viewer shows a
+ * 12-bit image as it is, a reader that knows sBIT shifts the true values
+ * back out). */
 #include "erd_config.h"
 #include "image/image_io.h"
 
@@ -39,20 +42,35 @@ static int png_depth_for(uint32_t bits)
     return bits <= 1 ? 1 : bits <= 2 ? 2 : bits <= 4 ? 4 : bits <= 8 ? 8 : 16;
 }
 
-/* Pack one image row MSB first (depth < 8), as bytes, or big-endian pairs. */
+/* The sample stored for value v of a `bits`-bit image at PNG depth d:
+ * round(v * (2^d - 1) / (2^bits - 1)), halves up. v comes back exactly as
+ * stored >> (d - bits): the stored value lies in [v << (d - bits),
+ * (v + 1) << (d - bits)), because the factor is 2^(d - bits) plus less than
+ * 2^(d - bits) / v. */
+uint32_t erdp_png_scale(uint32_t v, uint32_t bits, uint32_t d)
+{
+    uint64_t in = (1u << bits) - 1u, top = (1u << d) - 1u;
+    if (bits == d)
+        return v;
+    return (uint32_t)((2u * (uint64_t)v * top + in) / (2u * in));
+}
+
+/* Pack one image row MSB first (depth < 8), as bytes, or big-endian pairs,
+ * each sample scaled to the depth. */
 static void pack_row(const png_writer *w, const uint16_t *src, uint8_t *dst, size_t rowbytes)
 {
-    uint32_t x, width = w->img->width;
+    uint32_t x, width = w->img->width, bits = w->img->bits, d = (uint32_t)w->depth;
     memset(dst, 0, rowbytes);
     for (x = 0; x < width; x++) {
-        if (w->depth == 16) {
-            dst[2 * (size_t)x] = (uint8_t)(src[x] >> 8);
-            dst[2 * (size_t)x + 1] = (uint8_t)src[x];
-        } else if (w->depth == 8) {
-            dst[x] = (uint8_t)src[x];
+        uint32_t v = erdp_png_scale(src[x], bits, d);
+        if (d == 16) {
+            dst[2 * (size_t)x] = (uint8_t)(v >> 8);
+            dst[2 * (size_t)x + 1] = (uint8_t)v;
+        } else if (d == 8) {
+            dst[x] = (uint8_t)v;
         } else {
-            uint32_t per = 8u / (uint32_t)w->depth, slot = x % per;
-            dst[x / per] |= (uint8_t)(src[x] << (8u - (uint32_t)w->depth * (slot + 1)));
+            uint32_t per = 8u / d, slot = x % per;
+            dst[x / per] |= (uint8_t)(v << (8u - d * (slot + 1)));
         }
     }
 }

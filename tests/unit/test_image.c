@@ -819,6 +819,88 @@ START_TEST(png_low_depths_interlace_and_sbit)
 }
 END_TEST
 
+typedef struct mem_reader {
+    const uint8_t *d;
+    size_t n, pos;
+} mem_reader;
+
+static void mem_read(png_structp p, png_bytep out, size_t n)
+{
+    mem_reader *m = png_get_io_ptr(p);
+    if (m->n - m->pos < n)
+        png_error(p, "truncated");
+    memcpy(out, m->d + m->pos, n);
+    m->pos += n;
+}
+
+/* The samples of a grey PNG as libpng stores them, unpacked but unscaled
+ * (what a viewer that ignores sBIT shows); w*h values into out. */
+static void raw_png_samples(const erd_buffer *b, uint32_t w, uint32_t h, uint32_t *out)
+{
+    png_structp p = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png_infop info = png_create_info_struct(p);
+    mem_reader m = {b->data, b->size, 0};
+    uint8_t row[2 * 4096];
+    uint32_t x, y;
+    int depth;
+    if (setjmp(png_jmpbuf(p)))
+        ck_abort_msg("libpng failed to read the PNG");
+    png_set_read_fn(p, &m, mem_read);
+    png_read_info(p, info);
+    depth = png_get_bit_depth(p, info);
+    if (depth < 8)
+        png_set_packing(p);
+    png_read_update_info(p, info);
+    ck_assert_uint_le(png_get_rowbytes(p, info), sizeof row);
+    for (y = 0; y < h; y++) {
+        png_read_row(p, row, NULL);
+        for (x = 0; x < w; x++)
+            out[(size_t)y * w + x] = depth == 16 ? (uint32_t)row[2 * x] << 8 | row[2 * x + 1] : row[x];
+    }
+    png_destroy_read_struct(&p, &info, NULL);
+}
+
+/* Issue 15: 10-, 12- and 16-bit... outputs stored raw values in 16-bit
+ * PNGs, which every viewer shows almost black. The writer scales to the
+ * full range of the PNG depth by the exact rule round(v (2^d - 1) /
+ * (2^bits - 1)), with sBIT; the reader gets every value back exactly, for
+ * every depth, also for a dark image whose scaled samples all fit the true
+ * depth (the case the reader must not take for unscaled data). */
+START_TEST(png_writer_scales_to_the_full_range)
+{
+    uint32_t bits, raw[64 * 8];
+    for (bits = 1; bits <= 16; bits++) {
+        uint32_t d = bits <= 1 ? 1 : bits <= 2 ? 2 : bits <= 4 ? 4 : bits <= 8 ? 8 : 16;
+        uint32_t M = (1u << bits) - 1u, top = (1u << d) - 1u, pass;
+        for (pass = 0; pass < 3; pass++) {
+            erd_image *img = random_image(64, 8, bits, 40 + bits), *back = NULL;
+            uint16_t *px = erd_image_data(img);
+            erd_buffer b;
+            size_t i;
+            if (pass == 1) /* dark: the scaled samples all fit `bits` bits */
+                for (i = 0; i < 64 * 8; i++)
+                    px[i] = (uint16_t)(px[i] >> (d - bits + 1));
+            if (pass == 2) /* every value once, where they fit */
+                for (i = 0; i < 64 * 8; i++)
+                    px[i] = (uint16_t)(i <= M ? i : M - (i % (M + 1)));
+            encode(img, ERD_FORMAT_PNG, &b);
+            raw_png_samples(&b, 64, 8, raw);
+            for (i = 0; i < 64 * 8; i++) {
+                uint32_t want = (uint32_t)((2u * (uint64_t)px[i] * top + M) / (2u * M));
+                ck_assert_msg(raw[i] == want, "%u bits: sample %zu (%u) stored as %u, expected %u",
+                              bits, i, px[i], raw[i], want);
+            }
+            ck_assert_uint_eq(erdp_png_scale(M, bits, d), top); /* the maximum to the maximum */
+            ck_assert_status(read_mem(b.data, b.size, 0, &back, NULL), ERD_OK);
+            assert_same_image(img, back, "scaled PNG");
+            erd_image_destroy(back);
+            erd_buffer_free(&b);
+            erd_image_destroy(img);
+        }
+    }
+}
+END_TEST
+
 START_TEST(png_writer_uses_the_smallest_depth_and_sbit)
 {
     static const struct { uint32_t bits; uint8_t depth, sbit; } cases[] = {
@@ -1687,6 +1769,7 @@ int main(void)
     tcase_add_test(io, png_palettes);
     tcase_add_test(io, png_low_depths_interlace_and_sbit);
     tcase_add_test(io, png_writer_uses_the_smallest_depth_and_sbit);
+    tcase_add_test(io, png_writer_scales_to_the_full_range);
 #endif
 #if ERD_HAVE_TIFF
     tcase_add_test(io, tiff_depths_strips_tiles_and_byte_orders);
