@@ -1,5 +1,6 @@
-/* erd-decode IN.erd -o OUT: decode an .erd file and rasterise it; optionally
- * draw the mesh as SVG and write an error image against the original. */
+/* erd-decode IN.erd -o OUT, or IN.erd... -O DIR: decode .erd files and
+ * rasterise them; optionally draw the mesh as SVG and write an error image
+ * against the original. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,109 +8,69 @@
 #include "cli.h"
 #include "cli_io.h"
 
-static void usage(FILE *f)
-{
-    fprintf(f,
-            "usage: erd-decode IN.erd -o OUT.png|.tif|.pgm [--mesh-svg F.svg [--svg-image]]\n"
-            "                  [--error-image ORIGINAL F.png [--error-scale S]]\n"
-            "Decode an .erd file (\"-\": stdin) and write the rasterised image; the format\n"
-            "follows the extension (\"-\" writes PGM to stdout unless --format is given).\n"
-            "options:\n"
-            "  -o FILE                 output image\n"
-            "  --format png|tif|pgm    output format regardless of the extension\n"
-            "  --mesh-svg F.svg        draw the triangulation, constrained edges thick\n"
-            "  --svg-image             ... over the decoded image (embedded PNG data URI)\n"
-            "  --error-image ORIG F    write the error image against ORIG (darker = larger\n"
-            "                          error, as the paper's Fig. 7)\n"
-            "  --error-scale S         error magnification (default 1)\n"
-            "  --help, --version\n"
-            "exit status: 0 on success, 1 on error, 2 on a usage error.\n");
-}
+enum {
+    O_OUTPUT,
+    O_OUTDIR,
+    O_FORMAT,
+    O_SVG,
+    O_SVG_IMAGE,
+    O_ERROR_IMAGE,
+    O_ERROR_SCALE,
+    O_MAXPX,
+    O_MAXB
+};
 
-static const char b64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+static const cli_opt options[] = {
+    {"output", 'o', "FILE", O_OUTPUT,
+     "the decoded image; the format follows the extension (.png, .tif,\n"
+     ".tiff, .pgm) unless --format is given; \"-\" and devices such as\n"
+     "/dev/null get PGM unless --format is given"},
+    {"output-dir", 'O', "DIR", O_OUTDIR,
+     "decode each input into DIR, named after the input with the\n"
+     "extension of --format (default .png); several inputs: each failure\n"
+     "is reported and the others are still decoded"},
+    {"format", 'f', "png|tif|pgm", O_FORMAT, "output format, whatever the extension"},
+    {"mesh-svg", 0, "F.svg", O_SVG, "draw the triangulation as SVG, constrained edges thick"},
+    {"svg-image", 0, NULL, O_SVG_IMAGE,
+     "with --mesh-svg: draw it over the decoded image (embedded PNG)"},
+    {"error-image", 0, "ORIGINAL F", O_ERROR_IMAGE,
+     "write the error image against ORIGINAL to F (darker = larger error,\n"
+     "as the paper's Fig. 7); ORIGINAL must have the mesh's size"},
+    {"error-scale", 0, "S", O_ERROR_SCALE,
+     "with --error-image: error magnification (default 1)"},
+    CLI_LIMIT_OPTIONS(O_MAXPX, O_MAXB),
+    {NULL, 0, NULL, 0, NULL},
+};
 
-static void put_base64(FILE *f, const uint8_t *p, size_t n)
-{
-    size_t i;
-    for (i = 0; i + 2 < n; i += 3) {
-        uint32_t v = (uint32_t)p[i] << 16 | (uint32_t)p[i + 1] << 8 | p[i + 2];
-        fputc(b64[v >> 18], f);
-        fputc(b64[(v >> 12) & 63], f);
-        fputc(b64[(v >> 6) & 63], f);
-        fputc(b64[v & 63], f);
-    }
-    if (n - i == 1) {
-        uint32_t v = (uint32_t)p[i] << 16;
-        fprintf(f, "%c%c==", b64[v >> 18], b64[(v >> 12) & 63]);
-    } else if (n - i == 2) {
-        uint32_t v = (uint32_t)p[i] << 16 | (uint32_t)p[i + 1] << 8;
-        fprintf(f, "%c%c%c=", b64[v >> 18], b64[(v >> 12) & 63], b64[(v >> 6) & 63]);
-    }
-}
+static const cli_spec spec = {
+    "decode ERD triangle-mesh models (.erd files) to images",
+    "erd-decode [options] IN.erd [-o OUT [-f png|tif|pgm]]\n"
+    "           [--mesh-svg F.svg [--svg-image]]\n"
+    "           [--error-image ORIGINAL F [--error-scale S]]\n"
+    "erd-decode [options] IN.erd... -O DIR",
+    "Decode an .erd file (\"-\": stdin) and write the rasterised image (the\n"
+    "bit-exact rasteriser of formats/raster.md), the triangulation as SVG, or the\n"
+    "error image against the original; at least one of -o, --mesh-svg and\n"
+    "--error-image is needed with one input.\n"
+    "\n"
+    "Every output is computed first and written to a temporary file in its\n"
+    "directory; all are renamed into place only when all were written, so an\n"
+    "error, a signal or a full disk leaves no partial file. An output that is the\n"
+    "same file as an input is refused before anything is read.",
+    options,
+    "Options take their value as \"-o x.png\", \"-ox.png\", \"--output x.png\" or\n"
+    "\"--output=x.png\"; long names may be shortened to a unique prefix.",
+};
 
-static int write_svg(const char *path, const erd_mesh *mesh, const erd_image *img, int embed)
-{
-    uint32_t w = erd_mesh_width(mesh), h = erd_mesh_height(mesh), t, nt;
-    FILE *f = strcmp(path, "-") == 0 ? stdout : fopen(path, "w");
-    int bad;
-    if (f == NULL) {
-        cli_error(path, "cannot open for writing");
-        return 1;
-    }
-    /* Pixel centres sit at integer coordinates: the view box is offset by 0.5. */
-    fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-               "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"%u\" height=\"%u\" "
-               "viewBox=\"-0.5 -0.5 %u %u\">\n", (unsigned)w, (unsigned)h, (unsigned)w,
-            (unsigned)h);
-    if (embed) {
-        erd_buffer png;
-        erd_buffer_init(&png, NULL);
-        if (erd_image_write_buffer(img, ERD_FORMAT_PNG, &png, NULL) == ERD_OK) {
-            fprintf(f, "<image x=\"-0.5\" y=\"-0.5\" width=\"%u\" height=\"%u\" "
-                       "style=\"image-rendering:pixelated\" xlink:href=\"data:image/png;base64,",
-                    (unsigned)w, (unsigned)h);
-            put_base64(f, png.data, png.size);
-            fprintf(f, "\"/>\n");
-        }
-        erd_buffer_free(&png);
-    }
-    fprintf(f, "<g fill=\"none\" stroke=\"#2060ff\" stroke-width=\"0.35\" "
-               "stroke-linejoin=\"round\">\n");
-    nt = erd_mesh_triangle_count(mesh);
-    for (t = 0; t < nt; t++) {
-        uint32_t v[3];
-        int32_t x[3], y[3];
-        int k;
-        if (erd_mesh_triangle(mesh, t, v, NULL) != ERD_OK)
-            continue;
-        for (k = 0; k < 3; k++)
-            erd_mesh_vertex(mesh, v[k], &x[k], &y[k]);
-        fprintf(f, "<path d=\"M%d %dL%d %dL%d %dZ\"/>\n", x[0], y[0], x[1], y[1], x[2], y[2]);
-    }
-    fprintf(f, "</g>\n<g stroke=\"#ff2020\" stroke-width=\"1.6\" stroke-linecap=\"round\">\n");
-    {
-        uint32_t ne = erd_mesh_constrained_edge_count(mesh), got = 0, i;
-        uint32_t *pairs = malloc((size_t)ne * 2 * sizeof *pairs + 8);
-        if (pairs != NULL && ne > 0 &&
-            erd_cdt_constrained_edges(erd_mesh_cdt(mesh), pairs, ne, &got) == ERD_OK) {
-            for (i = 0; i < got; i++) {
-                int32_t ax, ay, bx, by;
-                erd_mesh_vertex(mesh, pairs[2 * i], &ax, &ay);
-                erd_mesh_vertex(mesh, pairs[2 * i + 1], &bx, &by);
-                fprintf(f, "<line x1=\"%d\" y1=\"%d\" x2=\"%d\" y2=\"%d\"/>\n", ax, ay, bx, by);
-            }
-        }
-        free(pairs);
-    }
-    fprintf(f, "</g>\n</svg>\n");
-    bad = ferror(f);
-    bad |= f == stdout ? fflush(f) != 0 : fclose(f) != 0;
-    if (bad) {
-        cli_error(path, "write error");
-        return 1;
-    }
-    return 0;
-}
+typedef struct args {
+    const char **inputs;
+    int ninputs;
+    const char *out, *outdir, *svg, *orig, *errimg;
+    double error_scale;
+    int have_error_scale, embed, have_fmt;
+    erd_image_format fmt;
+    cli_limits lim;
+} args;
 
 static int parse_format(const char *s, erd_image_format *fmt)
 {
@@ -124,127 +85,359 @@ static int parse_format(const char *s, erd_image_format *fmt)
     return 0;
 }
 
-static int write_image(const erd_image *img, const char *path, int have_fmt,
-                       erd_image_format fmt)
+static int on_option(void *ud, int id, const char *opt, const char *val, const char *val2)
 {
-    erd_buffer b;
+    args *a = ud;
+    switch (id) {
+    case CLI_OPERAND:
+        a->inputs[a->ninputs++] = val;
+        return 0;
+    case O_OUTPUT:
+        a->out = val;
+        return 0;
+    case O_OUTDIR:
+        a->outdir = val;
+        return 0;
+    case O_FORMAT:
+        if (parse_format(val, &a->fmt) != 0) {
+            return cli_usage_error(opt, val, "unknown format (png, tif or pgm)");
+        }
+        a->have_fmt = 1;
+        return 0;
+    case O_SVG:
+        a->svg = val;
+        return 0;
+    case O_SVG_IMAGE:
+        a->embed = 1;
+        return 0;
+    case O_ERROR_IMAGE:
+        a->orig = val;
+        a->errimg = val2;
+        return 0;
+    case O_ERROR_SCALE:
+        if (cli_parse_double(val, &a->error_scale) != 0) {
+            return cli_usage_error(opt, val, "needs a non-negative number");
+        }
+        a->have_error_scale = 1;
+        return 0;
+    case O_MAXPX:
+        return cli_parse_limit(&a->lim, 0, opt, val);
+    case O_MAXB:
+        return cli_parse_limit(&a->lim, 1, opt, val);
+    default:
+        return 2;
+    }
+}
+
+/* The format of an image output: --format (when `forced`), else by the
+ * extension; "-" and devices get PGM. 0, or 2 after a usage error. */
+static int output_format(const char *path, int forced, erd_image_format fmt,
+                         erd_image_format *out)
+{
+    if (forced) {
+        *out = fmt;
+        return 0;
+    }
+    if (erd_image_format_from_path(path, out) == ERD_OK)
+        return 0;
+    if (cli_is_stream(path)) {
+        *out = ERD_FORMAT_PGM;
+        return 0;
+    }
+    cli_error(path, "unknown image extension (use .png, .tif or .pgm, or --format)");
+    return 2;
+}
+
+static const char b64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+static void put_base64(cli_buf *f, const uint8_t *p, size_t n)
+{
+    size_t i;
+    for (i = 0; i + 2 < n; i += 3) {
+        uint32_t v = (uint32_t)p[i] << 16 | (uint32_t)p[i + 1] << 8 | p[i + 2];
+        char q[4] = {b64[v >> 18], b64[(v >> 12) & 63], b64[(v >> 6) & 63], b64[v & 63]};
+        cli_buf_append(f, q, 4);
+    }
+    if (n - i == 1) {
+        uint32_t v = (uint32_t)p[i] << 16;
+        cli_buf_printf(f, "%c%c==", b64[v >> 18], b64[(v >> 12) & 63]);
+    } else if (n - i == 2) {
+        uint32_t v = (uint32_t)p[i] << 16 | (uint32_t)p[i + 1] << 8;
+        cli_buf_printf(f, "%c%c%c=", b64[v >> 18], b64[(v >> 12) & 63], b64[(v >> 6) & 63]);
+    }
+}
+
+/* The triangulation as SVG, into f (img: the decoded image to embed, or NULL). */
+static void build_svg(cli_buf *f, const erd_mesh *mesh, const erd_image *img)
+{
+    uint32_t w = erd_mesh_width(mesh), h = erd_mesh_height(mesh), t, nt;
+    /* Pixel centres sit at integer coordinates: the view box is offset by 0.5. */
+    cli_buf_printf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+                      "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"%u\" height=\"%u\" "
+                      "viewBox=\"-0.5 -0.5 %u %u\">\n",
+                   (unsigned)w, (unsigned)h, (unsigned)w, (unsigned)h);
+    if (img != NULL) {
+        erd_buffer png;
+        erd_buffer_init(&png, NULL);
+        if (erd_image_write_buffer(img, ERD_FORMAT_PNG, &png, NULL) == ERD_OK) {
+            cli_buf_printf(f, "<image x=\"-0.5\" y=\"-0.5\" width=\"%u\" height=\"%u\" "
+                              "style=\"image-rendering:pixelated\" xlink:href=\"data:image/png;base64,",
+                           (unsigned)w, (unsigned)h);
+            put_base64(f, png.data, png.size);
+            cli_buf_printf(f, "\"/>\n");
+        } else {
+            f->failed = 1;
+        }
+        erd_buffer_free(&png);
+    }
+    cli_buf_printf(f, "<g fill=\"none\" stroke=\"#2060ff\" stroke-width=\"0.35\" "
+                      "stroke-linejoin=\"round\">\n");
+    nt = erd_mesh_triangle_count(mesh);
+    for (t = 0; t < nt; t++) {
+        uint32_t v[3];
+        int32_t x[3], y[3];
+        int k;
+        if (erd_mesh_triangle(mesh, t, v, NULL) != ERD_OK)
+            continue;
+        for (k = 0; k < 3; k++)
+            erd_mesh_vertex(mesh, v[k], &x[k], &y[k]);
+        cli_buf_printf(f, "<path d=\"M%d %dL%d %dL%d %dZ\"/>\n", x[0], y[0], x[1], y[1], x[2],
+                       y[2]);
+    }
+    cli_buf_printf(f, "</g>\n<g stroke=\"#ff2020\" stroke-width=\"1.6\" stroke-linecap=\"round\">\n");
+    {
+        uint32_t ne = erd_mesh_constrained_edge_count(mesh), got = 0, i;
+        uint32_t *pairs = malloc((size_t)ne * 2 * sizeof *pairs + 8);
+        if (pairs == NULL)
+            f->failed = 1;
+        else if (ne > 0 &&
+                 erd_cdt_constrained_edges(erd_mesh_cdt(mesh), pairs, ne, &got) == ERD_OK) {
+            for (i = 0; i < got; i++) {
+                int32_t ax, ay, bx, by;
+                erd_mesh_vertex(mesh, pairs[2 * i], &ax, &ay);
+                erd_mesh_vertex(mesh, pairs[2 * i + 1], &bx, &by);
+                cli_buf_printf(f, "<line x1=\"%d\" y1=\"%d\" x2=\"%d\" y2=\"%d\"/>\n", ax, ay,
+                               bx, by);
+            }
+        }
+        free(pairs);
+    }
+    cli_buf_printf(f, "</g>\n</svg>\n");
+}
+
+/* Encode img in fmt into b; 0 or 1 after printing the error. */
+static int encode_image(const erd_image *img, erd_image_format fmt, const char *path,
+                        erd_buffer *b)
+{
     erd_error err;
     erd_status st;
-    int rc;
-    if (!have_fmt) {
-        if (strcmp(path, "-") == 0)
-            fmt = ERD_FORMAT_PGM;
-        else if (erd_image_format_from_path(path, &fmt) != ERD_OK) {
-            cli_error(path, "unknown image extension (use .png, .tif or .pgm, or --format)");
-            return 1;
-        }
-    }
-    erd_buffer_init(&b, NULL);
     err.message[0] = '\0';
-    st = erd_image_write_buffer(img, fmt, &b, &err);
+    st = erd_image_write_buffer(img, fmt, b, &err);
+    return st == ERD_OK ? 0 : cli_status_error(path, st, &err);
+}
+
+/* The error image of `img` against the original at a->orig, encoded for
+ * a->errimg into b. 0 or 1 after printing the error. */
+static int error_image(const args *a, const erd_image *img, erd_buffer *b)
+{
+    erd_image *o = NULL, *e = NULL;
+    erd_read_options ro;
+    erd_image_format fmt;
+    erd_error err;
+    erd_status st;
+    uint8_t *data = NULL;
+    size_t size = 0;
+    int rc;
+    output_format(a->errimg, 0, ERD_FORMAT_PGM, &fmt); /* checked before decoding */
+    cli_read_options(&a->lim, ERD_READ_TO_GREY, &ro);
+    if (cli_read_all(a->orig, ro.max_bytes, &data, &size) != 0)
+        return 1;
+    err.message[0] = '\0';
+    st = erd_image_read_memory(data, size, &ro, &o, &err);
+    free(data);
     if (st != ERD_OK)
-        return cli_status_error(path, st, &err);
-    rc = cli_write_all(path, b.data, b.size);
-    erd_buffer_free(&b);
+        return cli_status_error(a->orig, st, &err);
+    if (erd_image_width(o) != erd_image_width(img) || erd_image_height(o) != erd_image_height(img)) {
+        cli_errorf(a->orig, "sizes differ: %ux%u and %ux%u (the original must have the mesh's size)",
+                   (unsigned)erd_image_width(img), (unsigned)erd_image_height(img),
+                   (unsigned)erd_image_width(o), (unsigned)erd_image_height(o));
+        rc = 1;
+    } else if ((st = erd_image_error_map(o, img, a->have_error_scale ? a->error_scale : 1.0,
+                                         &e)) != ERD_OK) {
+        rc = cli_status_error(a->orig, st, NULL);
+    } else {
+        rc = encode_image(e, fmt, a->errimg, b);
+    }
+    erd_image_destroy(o);
+    erd_image_destroy(e);
     return rc;
 }
 
-int main(int argc, char **argv)
+/* Decode `in` and write `out` (the image, or NULL) and, for a single input,
+ * the SVG and the error image: all computed, then all written. */
+static int decode_one(const args *a, const char *in, const char *out, erd_image_format fmt)
 {
-    const char *in = NULL, *out = NULL, *svg = NULL, *orig = NULL, *errimg = NULL;
-    double scale = 1.0;
-    int i, embed = 0, have_fmt = 0, rc = 1;
-    erd_image_format fmt = ERD_FORMAT_PGM;
+    erd_decode_limits lim;
     erd_mesh *mesh = NULL;
     erd_image *img = NULL;
+    erd_buffer bimg, berr;
+    cli_buf svg;
+    cli_output outs[CLI_MAX_OUTPUTS];
     erd_error err;
     erd_status st;
     uint8_t *data;
     size_t size;
+    int rc = 0, n = 0;
 
-    cli_tool_name = "erd-decode";
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "--help") == 0) {
-            usage(stdout);
-            return 0;
-        } else if (strcmp(a, "--version") == 0) {
-            cli_print_version();
-            return 0;
-        } else if (strcmp(a, "-o") == 0 && val) {
-            out = val;
-            i++;
-        } else if (strcmp(a, "--format") == 0 && val) {
-            if (parse_format(val, &fmt) != 0) {
-                cli_error(val, "unknown format (png, tif or pgm)");
-                return 2;
-            }
-            have_fmt = 1;
-            i++;
-        } else if (strcmp(a, "--mesh-svg") == 0 && val) {
-            svg = val;
-            i++;
-        } else if (strcmp(a, "--svg-image") == 0) {
-            embed = 1;
-        } else if (strcmp(a, "--error-image") == 0 && val && i + 2 < argc) {
-            orig = val;
-            errimg = argv[i + 2];
-            i += 2;
-        } else if (strcmp(a, "--error-scale") == 0 && val) {
-            if (cli_parse_double(val, &scale) != 0) {
-                cli_error(val, "--error-scale needs a non-negative number");
-                return 2;
-            }
-            i++;
-        } else if (a[0] == '-' && a[1] != '\0') {
-            cli_error(a, "unknown option or missing value (see --help)");
-            return 2;
-        } else if (in == NULL) {
-            in = a;
-        } else {
-            cli_error(a, "only one input file is allowed");
-            return 2;
-        }
-    }
-    if (in == NULL || (out == NULL && svg == NULL && errimg == NULL)) {
-        cli_error(NULL, "expected IN.erd and -o OUT (see --help)");
-        return 2;
-    }
-    if (cli_read_all(in, &data, &size) != 0)
+    cli_decode_limits(&a->lim, &lim);
+    if (cli_read_all(in, lim.max_memory, &data, &size) != 0)
         return 1;
     err.message[0] = '\0';
-    st = erd_decode(data, size, NULL, NULL, &mesh, &err);
+    st = erd_decode(data, size, &lim, NULL, &mesh, &err);
     free(data);
     if (st != ERD_OK)
         return cli_status_error(in, st, &err);
+    erd_buffer_init(&bimg, NULL);
+    erd_buffer_init(&berr, NULL);
+    memset(&svg, 0, sizeof svg);
     st = erd_mesh_render(mesh, &img);
-    if (st != ERD_OK) {
+    if (st != ERD_OK)
         rc = cli_status_error(in, st, NULL);
-        goto done;
+    if (rc == 0 && out != NULL && (rc = encode_image(img, fmt, out, &bimg)) == 0) {
+        outs[n].path = out;
+        outs[n].data = bimg.data;
+        outs[n++].size = bimg.size;
     }
-    rc = 0;
-    if (out != NULL)
-        rc = write_image(img, out, have_fmt, fmt);
-    if (rc == 0 && svg != NULL)
-        rc = write_svg(svg, mesh, img, embed);
-    if (rc == 0 && errimg != NULL) {
-        erd_image *o = NULL, *e = NULL;
-        erd_read_options ro;
-        erd_read_options_init(&ro);
-        ro.flags = ERD_READ_TO_GREY;
-        st = erd_image_read_file(orig, &ro, &o, &err);
-        if (st != ERD_OK)
-            rc = cli_status_error(orig, st, &err);
-        else if ((st = erd_image_error_map(o, img, scale, &e)) != ERD_OK)
-            rc = cli_status_error(orig, st, NULL);
-        else
-            rc = write_image(e, errimg, 0, fmt);
-        erd_image_destroy(o);
-        erd_image_destroy(e);
+    if (rc == 0 && a->svg != NULL) {
+        build_svg(&svg, mesh, a->embed ? img : NULL);
+        if (svg.failed)
+            rc = cli_status_error(a->svg, ERD_E_NOMEM, NULL);
+        outs[n].path = a->svg;
+        outs[n].data = svg.data;
+        outs[n++].size = svg.size;
     }
-done:
+    if (rc == 0 && a->errimg != NULL && (rc = error_image(a, img, &berr)) == 0) {
+        outs[n].path = a->errimg;
+        outs[n].data = berr.data;
+        outs[n++].size = berr.size;
+    }
+    if (rc == 0)
+        rc = cli_write_outputs(outs, n);
+    cli_buf_free(&svg);
+    erd_buffer_free(&berr);
+    erd_buffer_free(&bimg);
     erd_image_destroy(img);
     erd_mesh_destroy(mesh);
+    return rc;
+}
+
+/* Usage checks of one run before anything is read: 0 or 2. */
+static int check_args(const args *a)
+{
+    const char *outs[3];
+    int n = 0, i, j;
+    if (a->ninputs == 0) {
+        cli_error(NULL, "expected IN.erd (see --help)");
+        return 2;
+    }
+    if (a->outdir != NULL && (a->out != NULL || a->svg != NULL || a->errimg != NULL)) {
+        cli_error("-O", "writes one image per input; -o, --mesh-svg and --error-image take one "
+                        "input without -O");
+        return 2;
+    }
+    if (a->outdir == NULL && a->ninputs > 1) {
+        cli_error(NULL, "several inputs need -O DIR (see --help)");
+        return 2;
+    }
+    if (a->outdir == NULL && a->out == NULL && a->svg == NULL && a->errimg == NULL) {
+        cli_error(NULL, "expected -o OUT, --mesh-svg F.svg or --error-image ORIGINAL F (see --help)");
+        return 2;
+    }
+    if (a->embed && a->svg == NULL) {
+        cli_error("--svg-image", "needs --mesh-svg F.svg");
+        return 2;
+    }
+    if (a->have_error_scale && a->errimg == NULL) {
+        cli_error("--error-scale", "needs --error-image ORIGINAL F");
+        return 2;
+    }
+    if (a->out != NULL)
+        outs[n++] = a->out;
+    if (a->svg != NULL)
+        outs[n++] = a->svg;
+    if (a->errimg != NULL)
+        outs[n++] = a->errimg;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < i; j++)
+            if (strcmp(outs[i], outs[j]) == 0 && !(cli_is_stream(outs[i]) && strcmp(outs[i], "-") != 0)) {
+                cli_error(outs[i], "named for two outputs");
+                return 2;
+            }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    args a;
+    erd_image_format fmt = ERD_FORMAT_PNG;
+    char path[4096];
+    int i, rc = 0, prc;
+
+    cli_tool_name = "erd-decode";
+    cli_io_init();
+    memset(&a, 0, sizeof a);
+    a.fmt = ERD_FORMAT_PNG;
+    a.inputs = malloc(sizeof *a.inputs * (size_t)(argc > 0 ? argc : 1));
+    if (a.inputs == NULL) {
+        cli_error(NULL, "out of memory");
+        return 1;
+    }
+    prc = cli_parse(&spec, argc, argv, on_option, &a);
+    if (prc >= 0) {
+        free(a.inputs);
+        return prc;
+    }
+    prc = check_args(&a);
+    if (prc == 0 && a.out != NULL)
+        prc = output_format(a.out, a.have_fmt, a.fmt, &fmt);
+    if (prc == 0 && a.errimg != NULL) {
+        erd_image_format efmt;
+        prc = output_format(a.errimg, 0, ERD_FORMAT_PGM, &efmt);
+    }
+    if (prc != 0) {
+        free(a.inputs);
+        return prc;
+    }
+    if (a.outdir != NULL)
+        fmt = a.fmt;
+    for (i = 0; i < a.ninputs; i++) {
+        const char *in = a.inputs[i], *out = a.out;
+        const char *targets[3];
+        int r = 0, t, nt = 0;
+        if (a.outdir != NULL) {
+            static const char *const ext[] = {"", ".png", ".tif", ".pgm"};
+            if (cli_output_name(a.outdir, in, ext[fmt], path, sizeof path) != 0) {
+                rc = rc > 1 ? rc : 1;
+                continue;
+            }
+            out = path;
+        }
+        if (out != NULL)
+            targets[nt++] = out;
+        if (a.svg != NULL)
+            targets[nt++] = a.svg;
+        if (a.errimg != NULL)
+            targets[nt++] = a.errimg;
+        for (t = 0; t < nt && r == 0; t++)
+            if (cli_same_file(in, targets[t]) ||
+                (a.orig != NULL && cli_same_file(a.orig, targets[t]))) {
+                cli_errorf(targets[t], "is an input file itself: refused");
+                r = 1;
+            }
+        if (r == 0)
+            r = decode_one(&a, in, out, fmt);
+        rc = r > rc ? r : rc;
+    }
+    free(a.inputs);
     return rc;
 }

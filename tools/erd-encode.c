@@ -1,5 +1,5 @@
-/* erd-encode IN -o OUT.erd: generate the ERD mesh of an image and write it
- * as an .erd file. */
+/* erd-encode IN -o OUT.erd, or IN... -O DIR: generate the ERD mesh of each
+ * image and write it as an .erd file. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,39 +9,184 @@
 #include "cli.h"
 #include "cli_io.h"
 
-static void usage(FILE *f)
+enum {
+    O_OUTPUT,
+    O_OUTDIR,
+    O_POINTS,
+    O_DENSITY,
+    O_METHOD,
+    O_STEP,
+    O_SET,
+    O_LIST,
+    O_GREY,
+    O_VERBOSE,
+    O_MAXPX,
+    O_MAXB
+};
+
+static const cli_opt options[] = {
+    {"output", 'o', "FILE", O_OUTPUT, "the .erd file to write (\"-\": stdout); one input only"},
+    {"output-dir", 'O', "DIR", O_OUTDIR,
+     "write each input's file into DIR, named after the input with the\n"
+     "extension .erd (several inputs: each failure is reported and the\n"
+     "others are still encoded)"},
+    {"points", 'n', "N", O_POINTS, "mesh size in vertices, corners included (4 .. every pixel)"},
+    {"density", 'd', "PERCENT", O_DENSITY,
+     "sampling density in percent of the pixels, in (0, 100] (default 2)"},
+    {"method", 0, "M", O_METHOD,
+     "wedge values: joint (default: joint least squares), paper\n"
+     "(Mostafavian & Adams), erded (Tu & Adams)"},
+    {"step", 0, "S|auto", O_STEP,
+     "wedge-value grid step 1..2^bits; the values are fitted on the grid\n"
+     "(1: every integer); auto (default): the step that gives the most\n"
+     "quality per byte, from the mesh's own error (sqrt(2.4 MSE);\n"
+     "0.2-0.4 dB below exact values, for 25-45 % fewer bytes)"},
+    {"set", 0, "NAME=VALUE", O_SET,
+     "set a tuning option of the generator, e.g. edge_high=0.06 or\n"
+     "ed_refine_passes=0; repeatable (see --list-options)"},
+    {"list-options", 0, NULL, O_LIST, "list the tuning options with their defaults and ranges"},
+    {"grey", 0, NULL, O_GREY, "convert colour input to grey (BT.709 luma) instead of refusing it"},
+    {"verbose", 'v', NULL, O_VERBOSE,
+     "print points, wedges, bytes, bits per vertex, bpp, PSNR and time on\n"
+     "stderr"},
+    CLI_LIMIT_OPTIONS(O_MAXPX, O_MAXB),
+    {NULL, 0, NULL, 0, NULL},
+};
+
+static const cli_spec spec = {
+    "encode grey images as ERD triangle-mesh models (.erd files)",
+    "erd-encode [options] IN -o OUT.erd\n"
+    "erd-encode [options] IN... -O DIR",
+    "Generate the ERD triangle-mesh model of each grey image (PNG, TIFF or PGM,\n"
+    "found by content; \"-\" reads stdin) and write it as an .erd file. The mesh is\n"
+    "a constrained Delaunay triangulation of lattice points whose constrained edges\n"
+    "follow the image's edges, with one value per wedge; its size is set by -n or\n"
+    "-d.\n"
+    "\n"
+    "Outputs are written to a temporary file in the target's directory and renamed\n"
+    "only on success, so an error, a signal or a full disk never leaves a partial\n"
+    "file. An output that is the same file as its input is refused before anything\n"
+    "is read.",
+    options,
+    "Options take their value as \"-d 2\", \"-d2\", \"--density 2\" or\n"
+    "\"--density=2\"; long names may be shortened to a unique prefix.",
+};
+
+typedef struct args {
+    const char **inputs;
+    int ninputs;
+    const char *out, *outdir;
+    unsigned long points;
+    double density; /* percent, -1: not given */
+    const char *step_text;
+    erd_generate_options go;
+    uint32_t flags;
+    cli_limits lim;
+    int verbose, list;
+} args;
+
+static int on_option(void *ud, int id, const char *opt, const char *val, const char *val2)
 {
-    fprintf(f,
-            "usage: erd-encode IN -o OUT.erd [-n POINTS | -d DENSITY%%] [--method M] [options]\n"
-            "Generate the ERD triangle-mesh model of a grey image (PNG, TIFF or PGM, found\n"
-            "by content; \"-\" reads stdin) and write it as an .erd file (\"-\": stdout).\n"
-            "options:\n"
-            "  -o FILE           output file (required)\n"
-            "  -n POINTS         mesh size in vertices, corners included\n"
-            "  -d DENSITY        sampling density in percent of the pixels (default 2)\n"
-            "  --method M        joint (default: joint least squares), paper (Mostafavian &\n"
-            "                    Adams), erded (Tu & Adams)\n"
-            "  --step S|auto     wedge-value grid step; the values are fitted on the grid\n"
-            "                    (1: every integer); auto (default): the step that gives\n"
-            "                    the most quality per byte, from the mesh's own error\n"
-            "                    (sqrt(2.4 MSE); 0.2-0.4 dB below exact values, for\n"
-            "                    25-45 %% fewer bytes)\n"
-            "  --set NAME=VALUE  set a tuning option of the generator, e.g. edge_high=0.06\n"
-            "                    or ed_refine_passes=0; repeatable (see --list-options)\n"
-            "  --list-options    list the tuning options with their defaults and ranges\n"
-            "  --grey            convert colour input to grey instead of refusing it\n"
-            "  -v                print points, wedges, bytes, bits per vertex, bpp, PSNR and\n"
-            "                    time on stderr\n"
-            "  --help, --version\n"
-            "exit status: 0 on success, 1 on error, 2 on a usage error.\n");
+    args *a = ud;
+    (void)val2;
+    switch (id) {
+    case CLI_OPERAND:
+        a->inputs[a->ninputs++] = val;
+        return 0;
+    case O_OUTPUT:
+        a->out = val;
+        return 0;
+    case O_OUTDIR:
+        a->outdir = val;
+        return 0;
+    case O_POINTS:
+        if (cli_parse_uint(val, 1, 0xFFFFFFFFul, &a->points) != 0) {
+            return cli_usage_error(opt, val, "needs a positive integer");
+        }
+        return 0;
+    case O_DENSITY: {
+        char tmp[64];
+        size_t n = strlen(val);
+        if (n > 0 && n < sizeof tmp) {
+            memcpy(tmp, val, n + 1);
+            if (tmp[n - 1] == '%')
+                tmp[n - 1] = '\0';
+        }
+        if (n == 0 || n >= sizeof tmp || cli_parse_double(tmp, &a->density) != 0 ||
+            !(a->density > 0) || a->density > 100) {
+            return cli_usage_error(opt, val, "needs a percentage in (0, 100]");
+        }
+        return 0;
+    }
+    case O_METHOD:
+        if (strcmp(val, "joint") == 0)
+            a->go.method = ERD_METHOD_JOINT;
+        else if (strcmp(val, "paper") == 0)
+            a->go.method = ERD_METHOD_PAPER;
+        else if (strcmp(val, "erded") == 0)
+            a->go.method = ERD_METHOD_ERDED;
+        else {
+            return cli_usage_error(opt, val, "unknown method (joint, paper or erded)");
+        }
+        return 0;
+    case O_STEP: {
+        unsigned long step;
+        if (strcmp(val, "auto") == 0) {
+            a->go.value_step = 0;
+        } else if (cli_parse_uint(val, 1, 65536, &step) != 0) {
+            return cli_usage_error(opt, val, "needs auto or an integer in 1..65536");
+        } else {
+            a->go.value_step = (uint32_t)step; /* checked against 2^bits per image */
+        }
+        a->step_text = val;
+        return 0;
+    }
+    case O_SET:
+        return cli_set_generate_option(&a->go, val);
+    case O_LIST:
+        a->list = 1;
+        return 0;
+    case O_GREY:
+        a->flags |= ERD_READ_TO_GREY;
+        return 0;
+    case O_VERBOSE:
+        a->verbose = 1;
+        return 0;
+    case O_MAXPX:
+        return cli_parse_limit(&a->lim, 0, opt, val);
+    case O_MAXB:
+        return cli_parse_limit(&a->lim, 1, opt, val);
+    default:
+        return 2;
+    }
 }
 
-int main(int argc, char **argv)
+/* The options that depend on the image, checked once it is read: usage
+ * errors (exit 2), named after the option. */
+static int check_for_image(const args *a, const char *in, const erd_image *img)
 {
-    const char *in = NULL, *out = NULL;
-    unsigned long points = 0, step;
-    double density = -1;
-    erd_generate_options go;
+    uint32_t w = erd_image_width(img), h = erd_image_height(img), bits = erd_image_bits(img);
+    uint64_t pixels = (uint64_t)w * h;
+    unsigned long corners = w > 1 && h > 1 ? 4 : w * h > 1 ? 2 : 1;
+    char what[64];
+    if (a->points != 0 && (a->points < corners || a->points > pixels)) {
+        snprintf(what, sizeof what, "-n %lu", a->points);
+        cli_errorf(what, "%s is %ux%u: needs %lu .. %llu points (its corners .. every pixel)",
+                   in, (unsigned)w, (unsigned)h, corners, (unsigned long long)pixels);
+        return 2;
+    }
+    if (a->go.value_step > (1u << bits)) {
+        snprintf(what, sizeof what, "--step %s", a->step_text);
+        cli_errorf(what, "%s is %u-bit: the step must be at most 2^%u = %u", in, (unsigned)bits,
+                   (unsigned)bits, 1u << bits);
+        return 2;
+    }
+    return 0;
+}
+
+static int encode_one(const args *a, const char *in, const char *out)
+{
+    erd_generate_options go = a->go;
     erd_generate_report gr;
     erd_encode_options eo;
     erd_read_options ro;
@@ -52,139 +197,122 @@ int main(int argc, char **argv)
     erd_status st;
     uint8_t *data = NULL;
     size_t size = 0;
-    int i, verbose = 0, rc = 1;
+    int rc;
     clock_t t0, t1;
 
-    cli_tool_name = "erd-encode";
-    erd_generate_options_init_codec(&go); /* quality per byte */
-    erd_read_options_init(&ro);
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(a, "--help") == 0) {
-            usage(stdout);
-            return 0;
-        } else if (strcmp(a, "--list-options") == 0) {
-            cli_list_generate_options(stdout);
-            return 0;
-        } else if (strcmp(a, "--version") == 0) {
-            cli_print_version();
-            return 0;
-        } else if (strcmp(a, "-v") == 0) {
-            verbose = 1;
-        } else if (strcmp(a, "--grey") == 0 || strcmp(a, "--gray") == 0) {
-            ro.flags |= ERD_READ_TO_GREY;
-        } else if (strcmp(a, "-o") == 0 && val) {
-            out = val;
-            i++;
-        } else if (strcmp(a, "-n") == 0 && val) {
-            if (cli_parse_uint(val, 1, 0xFFFFFFFFul, &points) != 0) {
-                cli_error(val, "-n needs a positive integer");
-                return 2;
-            }
-            i++;
-        } else if (strcmp(a, "-d") == 0 && val) {
-            char tmp[64];
-            size_t n = strlen(val);
-            if (n == 0 || n >= sizeof tmp) {
-                cli_error(val, "-d needs a percentage in (0, 100]");
-                return 2;
-            }
-            memcpy(tmp, val, n + 1);
-            if (tmp[n - 1] == '%')
-                tmp[n - 1] = '\0';
-            if (cli_parse_double(tmp, &density) != 0 || !(density > 0) || density > 100) {
-                cli_error(val, "-d needs a percentage in (0, 100]");
-                return 2;
-            }
-            i++;
-        } else if (strcmp(a, "--method") == 0 && val) {
-            if (strcmp(val, "joint") == 0)
-                go.method = ERD_METHOD_JOINT;
-            else if (strcmp(val, "paper") == 0)
-                go.method = ERD_METHOD_PAPER;
-            else if (strcmp(val, "erded") == 0)
-                go.method = ERD_METHOD_ERDED;
-            else {
-                cli_error(val, "unknown method (joint, paper or erded)");
-                return 2;
-            }
-            i++;
-        } else if (strcmp(a, "--set") == 0 && val) {
-            if (cli_set_generate_option(&go, val) != 0)
-                return 2;
-            i++;
-        } else if (strcmp(a, "--step") == 0 && val && strcmp(val, "auto") == 0) {
-            go.value_step = 0;
-            i++;
-        } else if (strcmp(a, "--step") == 0 && val) {
-            if (cli_parse_uint(val, 1, 65536, &step) != 0) {
-                cli_error(val, "--step needs an integer in 1..65536");
-                return 2;
-            }
-            go.value_step = (uint32_t)step; /* above 2^bits: erd_generate refuses it */
-            i++;
-        } else if (a[0] == '-' && a[1] != '\0') {
-            cli_error(a, "unknown option or missing value (see --help)");
-            return 2;
-        } else if (in == NULL) {
-            in = a;
-        } else {
-            cli_error(a, "only one input file is allowed");
-            return 2;
-        }
-    }
-    if (in == NULL || out == NULL) {
-        cli_error(NULL, "expected IN and -o OUT (see --help)");
-        return 2;
-    }
-    if (points > 0 && density > 0) {
-        cli_error(NULL, "-n and -d are exclusive");
-        return 2;
-    }
-    if (points > 0)
-        go.points = (uint32_t)points;
-    else if (density > 0)
-        go.density = density / 100.0;
-    if (cli_read_all(in, &data, &size) != 0)
+    cli_read_options(&a->lim, a->flags, &ro);
+    if (cli_read_all(in, ro.max_bytes, &data, &size) != 0)
         return 1;
     err.message[0] = '\0';
     st = erd_image_read_memory(data, size, &ro, &img, &err);
     free(data);
     if (st != ERD_OK)
         return cli_status_error(in, st, &err);
+    if ((rc = check_for_image(a, in, img)) != 0) {
+        erd_image_destroy(img);
+        return rc;
+    }
+    if (a->points > 0)
+        go.points = (uint32_t)a->points;
+    else if (a->density > 0)
+        go.density = a->density / 100.0;
+    erd_buffer_init(&buf, NULL);
     t0 = clock();
     erd_generate_report_init(&gr);
     st = erd_generate_with_report(img, &go, &mesh, &gr, &err);
-    if (st != ERD_OK) {
-        rc = cli_status_error(in, st, &err);
-        goto done;
+    if (st == ERD_OK) {
+        erd_encode_options_init(&eo); /* value_step 0: the grid's step, found exactly */
+        st = erd_encode(mesh, &eo, &buf, &err);
     }
-    erd_encode_options_init(&eo); /* value_step 0: the grid's step, found exactly */
-    erd_buffer_init(&buf, NULL);
-    st = erd_encode(mesh, &eo, &buf, &err);
     t1 = clock();
-    if (st != ERD_OK) {
-        rc = cli_status_error(out, st, &err);
-        goto done;
-    }
-    rc = cli_write_all(out, buf.data, buf.size);
-    if (rc == 0 && verbose) {
+    rc = st != ERD_OK ? cli_status_error(in, st, &err) : cli_write_all(out, buf.data, buf.size);
+    if (rc == 0 && a->verbose) {
         double psnr = 0, pixels = (double)erd_image_width(img) * erd_image_height(img);
         uint32_t nv = erd_mesh_vertex_count(mesh);
         erd_mesh_psnr(mesh, img, &psnr); /* the file stores these values exactly */
+        if (a->ninputs > 1)
+            fprintf(stderr, "file %s\n", in);
         fprintf(stderr,
                 "points %u\nwedges %u\nconstrained_edges %u\nvalue_step %lu\nbytes %zu\n"
                 "bits_per_vertex %.3f\nbpp %.4f\npsnr %.3f dB\ntime %.3f s\n",
                 (unsigned)nv, (unsigned)erd_mesh_wedge_count(mesh),
                 (unsigned)erd_mesh_constrained_edge_count(mesh), (unsigned long)gr.value_step,
-                buf.size,
-                8.0 * (double)buf.size / nv, 8.0 * (double)buf.size / pixels, psnr,
+                buf.size, 8.0 * (double)buf.size / nv, 8.0 * (double)buf.size / pixels, psnr,
                 (double)(t1 - t0) / CLOCKS_PER_SEC);
     }
     erd_buffer_free(&buf);
-done:
     erd_mesh_destroy(mesh);
     erd_image_destroy(img);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    args a;
+    char (*names)[4096] = NULL;
+    int i, j, rc = 0, prc;
+
+    cli_tool_name = "erd-encode";
+    cli_io_init();
+    memset(&a, 0, sizeof a);
+    a.density = -1;
+    erd_generate_options_init_codec(&a.go); /* quality per byte */
+    a.inputs = malloc(sizeof *a.inputs * (size_t)(argc > 0 ? argc : 1));
+    if (a.inputs == NULL) {
+        cli_error(NULL, "out of memory");
+        return 1;
+    }
+    prc = cli_parse(&spec, argc, argv, on_option, &a);
+    if (prc >= 0 || a.list) {
+        if (prc < 0)
+            cli_list_generate_options(stdout);
+        free(a.inputs);
+        return prc >= 0 ? prc : 0;
+    }
+    if (a.ninputs == 0 || (a.out == NULL) == (a.outdir == NULL) ||
+        (a.out != NULL && a.ninputs > 1)) {
+        cli_error(NULL, a.ninputs > 1 && a.out != NULL
+                            ? "-o takes one input; use -O DIR for several (see --help)"
+                            : "expected IN -o OUT.erd, or IN... -O DIR (see --help)");
+        free(a.inputs);
+        return 2;
+    }
+    if (a.points > 0 && a.density > 0) {
+        cli_error("-n", "-n and -d are exclusive");
+        free(a.inputs);
+        return 2;
+    }
+    names = malloc(sizeof *names * (size_t)a.ninputs);
+    if (names == NULL) {
+        cli_error(NULL, "out of memory");
+        free(a.inputs);
+        return 1;
+    }
+    for (i = 0; i < a.ninputs; i++) {
+        const char *in = a.inputs[i], *out = a.out;
+        int r = 0, dup = 0;
+        names[i][0] = '\0';
+        if (a.outdir != NULL) {
+            if (cli_output_name(a.outdir, in, ".erd", names[i], sizeof names[i]) != 0) {
+                rc = rc > 1 ? rc : 1;
+                continue;
+            }
+            out = names[i];
+            for (j = 0; j < i; j++)
+                dup |= strcmp(names[j], out) == 0;
+        }
+        if (dup) {
+            cli_errorf(out, "written already (from another input of the same name)");
+            r = 1;
+        } else if (cli_same_file(in, out)) {
+            cli_errorf(out, "is the input file itself: refused");
+            r = 1;
+        } else {
+            r = encode_one(&a, in, out);
+        }
+        rc = r > rc ? r : rc;
+    }
+    free(names);
+    free(a.inputs);
     return rc;
 }

@@ -6,15 +6,51 @@
 #include "cli.h"
 #include "cli_io.h"
 
-static void usage(FILE *f)
+enum { O_NO_CRC, O_MAXPX, O_MAXB };
+
+static const cli_opt options[] = {
+    {"no-crc", 0, NULL, O_NO_CRC, "report a CRC mismatch but decode anyway"},
+    CLI_LIMIT_OPTIONS(O_MAXPX, O_MAXB),
+    {NULL, 0, NULL, 0, NULL},
+};
+
+static const cli_spec spec = {
+    "describe ERD triangle-mesh model files (.erd)",
+    "erd-info [options] IN.erd...",
+    "Decode each .erd file (\"-\": stdin) fully and print, one \"key value\" per line:\n"
+    "header fields, counts of the mesh, payload bytes per section (about a byte\n"
+    "each), bits per vertex and bits per pixel. Files are separated by an empty\n"
+    "line; a file that fails is reported and the others are still described.",
+    options,
+    NULL,
+};
+
+typedef struct args {
+    const char **inputs;
+    int ninputs;
+    erd_decode_limits lim;
+    cli_limits limits;
+    int no_crc;
+} args;
+
+static int on_option(void *ud, int id, const char *opt, const char *val, const char *val2)
 {
-    fprintf(f,
-            "usage: erd-info IN.erd ...\n"
-            "Decode each .erd file (\"-\": stdin) fully and print, one \"key value\" per line:\n"
-            "header fields, counts of the mesh, payload bytes per section (about a byte\n"
-            "each), bits per vertex and bits per pixel.\n"
-            "options: --no-crc (report a CRC mismatch but decode anyway), --help, --version\n"
-            "exit status: 0 when every file decoded, 1 otherwise, 2 on a usage error.\n");
+    args *a = ud;
+    (void)val2;
+    switch (id) {
+    case CLI_OPERAND:
+        a->inputs[a->ninputs++] = val;
+        return 0;
+    case O_NO_CRC:
+        a->no_crc = 1;
+        return 0;
+    case O_MAXPX:
+        return cli_parse_limit(&a->limits, 0, opt, val);
+    case O_MAXB:
+        return cli_parse_limit(&a->limits, 1, opt, val);
+    default:
+        return 2;
+    }
 }
 
 static int info_one(const char *path, const erd_decode_limits *lim)
@@ -25,7 +61,7 @@ static int info_one(const char *path, const erd_decode_limits *lim)
     uint8_t *data;
     size_t size;
     double px;
-    if (cli_read_all(path, &data, &size) != 0)
+    if (cli_read_all(path, lim->max_memory, &data, &size) != 0)
         return 1;
     memset(&fi, 0, sizeof fi);
     fi.size = sizeof fi;
@@ -69,43 +105,33 @@ static int info_one(const char *path, const erd_decode_limits *lim)
 
 int main(int argc, char **argv)
 {
-    erd_decode_limits lim;
-    int i, n = 0, rc = 0, only_files = 0;
+    args a;
+    int i, rc = 0, prc;
     cli_tool_name = "erd-info";
-    erd_decode_limits_init(&lim);
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!only_files && strcmp(a, "--help") == 0) {
-            usage(stdout);
-            return 0;
-        } else if (!only_files && strcmp(a, "--version") == 0) {
-            cli_print_version();
-            return 0;
-        } else if (!only_files && strcmp(a, "--no-crc") == 0) {
-            lim.flags |= ERD_DECODE_IGNORE_CRC;
-        } else if (!only_files && strcmp(a, "--") == 0) {
-            only_files = 1;
-        } else if (!only_files && a[0] == '-' && a[1] != '\0') {
-            cli_error(a, "unknown option (see --help)");
-            return 2;
-        }
+    cli_io_init();
+    memset(&a, 0, sizeof a);
+    a.inputs = malloc(sizeof *a.inputs * (size_t)(argc > 0 ? argc : 1));
+    if (a.inputs == NULL) {
+        cli_error(NULL, "out of memory");
+        return 1;
     }
-    only_files = 0;
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!only_files && strcmp(a, "--") == 0) {
-            only_files = 1;
-            continue;
-        }
-        if (!only_files && a[0] == '-' && a[1] != '\0')
-            continue;
-        if (n++ > 0)
-            printf("\n");
-        rc |= info_one(a, &lim);
-    }
-    if (n == 0) {
+    prc = cli_parse(&spec, argc, argv, on_option, &a);
+    if (prc < 0 && a.ninputs == 0) {
         cli_error(NULL, "expected at least one .erd file (see --help)");
-        return 2;
+        prc = 2;
     }
+    if (prc >= 0) {
+        free(a.inputs);
+        return prc;
+    }
+    cli_decode_limits(&a.limits, &a.lim);
+    if (a.no_crc)
+        a.lim.flags |= ERD_DECODE_IGNORE_CRC;
+    for (i = 0; i < a.ninputs; i++) {
+        if (i > 0)
+            printf("\n");
+        rc |= info_one(a.inputs[i], &a.lim);
+    }
+    free(a.inputs);
     return rc;
 }

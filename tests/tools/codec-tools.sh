@@ -52,7 +52,7 @@ else bad "pipe"; cat "$tmp/err"; fi
 expect_rc() { name=$1 want=$2; shift 2; "$@" >/dev/null 2>"$tmp/err"; rc=$?; [ "$rc" -eq "$want" ] && ok "$name: exit $rc" || { bad "$name: exit $rc, expected $want"; cat "$tmp/err"; }; }
 expect_rc "unknown --set option" 2 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --set no_such_option=1
 expect_rc "--set value out of range" 2 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --set edge_high=7
-expect_rc "--step above 2^bits" 1 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --step 300
+expect_rc "--step above 2^bits" 2 "$enc" "$tmp/cartoon.pgm" -o "$tmp/x.erd" --step 300
 printf 'garbage' >"$tmp/junk.erd"
 expect_rc "decode junk" 1 "$dec" "$tmp/junk.erd" -o "$tmp/x.png"
 case $(cat "$tmp/err") in "erd-decode: $tmp/junk.erd: "*) ok "junk message" ;; *) bad "junk message: $(cat "$tmp/err")" ;; esac
@@ -63,7 +63,7 @@ expect_rc "encode missing" 1 "$enc" "$tmp/nope.png" -o "$tmp/x.erd"
 expect_rc "encode no -o" 2 "$enc" "$sample"
 expect_rc "encode -n and -d" 2 "$enc" "$sample" -o "$tmp/x.erd" -n 10 -d 2
 expect_rc "encode bad method" 2 "$enc" "$sample" -o "$tmp/x.erd" --method nope
-expect_rc "decode bad extension" 1 "$dec" "$tmp/cam.erd" -o "$tmp/x.jpg"
+expect_rc "decode bad extension" 2 "$dec" "$tmp/cam.erd" -o "$tmp/x.jpg"
 for t in "$enc" "$dec" "$info"; do
   "$t" --help | grep -q '^usage:' && ok "$(basename "$t") --help" || bad "$(basename "$t") --help"
   "$t" --version | grep -q 'liberd' && ok "$(basename "$t") --version" || bad "$(basename "$t") --version"

@@ -9,10 +9,12 @@
  * joint), the difference and the generation time (decoded image to finished
  * mesh, single-threaded; the minimum over --repeat runs).
  */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 #include "bench/bench.h"
@@ -174,7 +176,7 @@ int bench_table2(int argc, char **argv)
     unsigned long repeat = 1;
     size_t c, m;
     erd_image *img = NULL;
-    const char *loaded = NULL;
+    const char *loaded = NULL, *failed = NULL;
     erd_generate_options base;
     int tuning = 0, ntune = 0;
     const char *tune_names[8];
@@ -235,6 +237,14 @@ int bench_table2(int argc, char **argv)
         list = tune_cases;
         ncases = k;
     }
+    {
+        /* One line when the folder itself is missing, not one per image. */
+        struct stat st;
+        if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+            cli_error(dir, stat(dir, &st) != 0 ? strerror(errno) : strerror(ENOTDIR));
+            return 1;
+        }
+    }
     printf("image\tdensity_pct\tn\tmethod\tpsnr\tpaper_psnr\tdelta_db\tseconds\tcpu_seconds\tn0"
            "\tsegments"
            "\tnote\n");
@@ -242,6 +252,8 @@ int bench_table2(int argc, char **argv)
         const table_case *tc = &list[c];
         if (!listed(tc->image, only_images, nimg))
             continue;
+        if (failed != NULL && strcmp(failed, tc->image) == 0)
+            continue; /* reported once */
         if (loaded == NULL || strcmp(loaded, tc->image) != 0) {
             char path[4096];
             erd_error err;
@@ -253,6 +265,7 @@ int bench_table2(int argc, char **argv)
             st = erd_image_read_file(path, NULL, &img, &err);
             if (st != ERD_OK) {
                 cli_status_error(path, st, &err);
+                failed = tc->image;
                 continue;
             }
             loaded = tc->image;
