@@ -66,6 +66,8 @@ liberd_internal_dep = declare_dependency(link_with: liberd.get_static_lib(),
   dependencies: [m_dep, png_dep, tiff_dep])
 
 install_headers('include/erd.h')
+# file(1) magic for .erd files: file -m $datadir/liberd/erd.magic F.erd
+install_data('formats/erd.magic', install_dir: get_option('datadir') / 'liberd')
 install_subdir('include/erd', install_dir: get_option('includedir'))
 
 pkg = import('pkgconfig')

@@ -19,6 +19,16 @@ foreach t : tool_names
   tool_exes += {t: executable(t, t + '.c', dependencies: [cli_dep, m_dep], install: true)}
 endforeach
 
+# Man pages: each tool prints its own (--man) from the table that also
+# writes its --help, so the two never disagree.
+man_pages = []
+if meson.can_run_host_binaries()
+  foreach t : tool_names
+    man_pages += custom_target(t + '.1', output: t + '.1', command: [tool_exes[t], '--man'],
+      capture: true, install: true, install_dir: get_option('mandir') / 'man1')
+  endforeach
+endif
+
 # erd-bench: one executable, one source per subcommand in bench/ (append to
 # bench_sources), plus the optional C++ file with the CGAL timings.
 bench_sources = ['erd-bench.c', 'bench/bench_util.c', 'bench/bench_cdt.c']

@@ -56,6 +56,14 @@ def main(argv):
         if not pc:
             print('FAIL: meson install put no liberd.pc under ' + dest)
             return 1
+        # The tools come with their man pages; file(1) magic always.
+        if not find(dest, 'erd.magic'):
+            print('FAIL: meson install put no erd.magic under ' + dest)
+            return 1
+        for tool in ('erd-encode', 'erd-decode', 'erd-info', 'erd-compare'):
+            if find(dest, tool) and not find(dest, tool + '.1'):
+                print('FAIL: %s is installed without its man page %s.1' % (tool, tool))
+                return 1
         env = dict(os.environ)
         env.pop('LD_LIBRARY_PATH', None)   # only the installed copy may be found
         env['PKG_CONFIG_PATH'] = os.path.dirname(pc)
@@ -110,7 +118,8 @@ def main(argv):
                 print('FAIL: the static consumer still loads liberd:\n' + out)
                 return 1
         print(run([sexe, version], env, what='running the consumer (static)').rstrip())
-    print('installed liberd %s: pkg-config, header and both libraries work' % version)
+    print('installed liberd %s: pkg-config, header, both libraries, man pages and magic'
+          % version)
     return 0
 
 

@@ -27,6 +27,7 @@ if meson_prog.found()
     foreach _name, exe : tool_exes
       install_deps += exe
     endforeach
+    install_deps += man_pages
   endif
   test('installed-consumer', find_program('install_consumer.py'),
     args: [meson_prog.full_path(), meson.project_build_root(), files('consumer.c'),
