@@ -24,6 +24,8 @@ static const bench_command commands[] = {
      "case pixels vertices seconds mpixels_per_s"},
     {"rd", bench_rd, "Rate-distortion: .erd vs JPEG, JPEG 2000 and WebP at matched file sizes",
      "image codec param bytes bpp psnr decode_ms"},
+    {"scale", bench_scale, "A mesh rendered at FACTOR x its size vs a bicubic upscale of its 1x image",
+     "file width height factor out_width out_height decode_ms render_1x_ms scaled_ms bicubic_ms"},
     {"table2", bench_table2, "Table II of Mostafavian & Adams: PSNR of every method vs the paper",
      "image density_pct n method psnr paper_psnr delta_db seconds cpu_seconds n0 segments note"},
 };

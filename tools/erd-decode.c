@@ -1,6 +1,7 @@
 /* erd-decode IN.erd -o OUT, or IN.erd... -O DIR: decode .erd files and
  * rasterise them; optionally draw the mesh as SVG and write an error image
  * against the original. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +17,9 @@ enum {
     O_SVG_IMAGE,
     O_ERROR_IMAGE,
     O_ERROR_SCALE,
+    O_SCALE,
+    O_WIDTH,
+    O_HEIGHT,
     O_MAXPX,
     O_MAXB
 };
@@ -30,6 +34,14 @@ static const cli_opt options[] = {
      "extension of --format (default .png); several inputs: each failure\n"
      "is reported and the others are still decoded"},
     {"format", 'f', "png|tif|pgm", O_FORMAT, "output format, whatever the extension"},
+    {"scale", 's', "F", O_SCALE,
+     "render the image F times the mesh's size (F > 0, e.g. 4 or 0.5): the\n"
+     "mesh rendered at that resolution (formats/resample.md), its\n"
+     "constrained edges sharp at any size"},
+    {"width", 0, "W", O_WIDTH,
+     "render the image W pixels wide (with --height: that size; alone: the\n"
+     "mesh's aspect ratio)"},
+    {"height", 0, "H", O_HEIGHT, "render the image H pixels high (see --width)"},
     {"mesh-svg", 0, "F.svg", O_SVG, "draw the triangulation as SVG, constrained edges thick"},
     {"svg-image", 0, NULL, O_SVG_IMAGE,
      "with --mesh-svg: draw it over the decoded image (embedded PNG)"},
@@ -44,14 +56,17 @@ static const cli_opt options[] = {
 
 static const cli_spec spec = {
     "decode ERD triangle-mesh models (.erd files) to images",
-    "erd-decode [options] IN.erd [-o OUT [-f png|tif|pgm]]\n"
+    "erd-decode [options] IN.erd [-o OUT [-f png|tif|pgm] [-s F]]\n"
     "           [--mesh-svg F.svg [--svg-image]]\n"
     "           [--error-image ORIGINAL F [--error-scale S]]\n"
     "erd-decode [options] IN.erd... -O DIR",
     "Decode an .erd file (\"-\": stdin) and write the rasterised image (the\n"
     "bit-exact rasteriser of formats/raster.md), the triangulation as SVG, or the\n"
     "error image against the original; at least one of -o, --mesh-svg and\n"
-    "--error-image is needed with one input.\n"
+    "--error-image is needed with one input. --scale, --width and --height render\n"
+    "the mesh at another resolution, bit-exactly (formats/resample.md): each\n"
+    "output sample takes the value of the face that owns its position, so edges\n"
+    "stay sharp where an upscaled image would blur them.\n"
     "\n"
     "Every output is computed first and written to a temporary file in its\n"
     "directory; all are renamed into place only when all were written, so an\n"
@@ -66,7 +81,9 @@ typedef struct args {
     const char **inputs;
     int ninputs;
     const char *out, *outdir, *svg, *orig, *errimg;
-    double error_scale;
+    double error_scale, scale;
+    unsigned long width, height;
+    const char *scale_text;
     int have_error_scale, embed, have_fmt;
     erd_image_format fmt;
     cli_limits lim;
@@ -120,6 +137,16 @@ static int on_option(void *ud, int id, const char *opt, const char *val, const c
         }
         a->have_error_scale = 1;
         return 0;
+    case O_SCALE:
+        if (cli_parse_double(val, &a->scale) != 0 || !(a->scale > 0))
+            return cli_usage_error(opt, val, "needs a positive number");
+        a->scale_text = val;
+        return 0;
+    case O_WIDTH:
+    case O_HEIGHT:
+        if (cli_parse_uint(val, 1, ERD_MAX_DIMENSION, id == O_WIDTH ? &a->width : &a->height) != 0)
+            return cli_usage_error(opt, val, "needs an integer in 1..%u", ERD_MAX_DIMENSION);
+        return 0;
     case O_MAXPX:
         return cli_parse_limit(&a->lim, 0, opt, val);
     case O_MAXB:
@@ -127,6 +154,38 @@ static int on_option(void *ud, int id, const char *opt, const char *val, const c
     default:
         return 2;
     }
+}
+
+/* The output size for a mesh of w x h (formats/resample.md section 5):
+ * 0, or 2 after a usage error (a size beyond ERD_MAX_DIMENSION). */
+static int output_size(const args *a, uint32_t w, uint32_t h, uint32_t *ow, uint32_t *oh)
+{
+    double fw = w, fh = h;
+    if (a->scale > 0) {
+        fw = floor(a->scale * w + 0.5);
+        fh = floor(a->scale * h + 0.5);
+    } else if (a->width != 0 && a->height != 0) {
+        fw = (double)a->width;
+        fh = (double)a->height;
+    } else if (a->width != 0) {
+        fw = (double)a->width;
+        fh = floor((double)a->width * h / w + 0.5);
+    } else if (a->height != 0) {
+        fh = (double)a->height;
+        fw = floor((double)a->height * w / h + 0.5);
+    }
+    fw = fw < 1 ? 1 : fw;
+    fh = fh < 1 ? 1 : fh;
+    if (fw > ERD_MAX_DIMENSION || fh > ERD_MAX_DIMENSION) {
+        char what[96];
+        snprintf(what, sizeof what, "%s", a->scale > 0 ? "--scale" : "--width/--height");
+        return cli_usage_error(what, a->scale > 0 ? a->scale_text : "",
+                               "a %ux%u mesh would be %.0fx%.0f, more than %u a side",
+                               (unsigned)w, (unsigned)h, fw, fh, ERD_MAX_DIMENSION);
+    }
+    *ow = (uint32_t)fw;
+    *oh = (uint32_t)fh;
+    return 0;
 }
 
 /* The format of an image output: --format (when `forced`), else by the
@@ -279,7 +338,7 @@ static int decode_one(const args *a, const char *in, const char *out, erd_image_
 {
     erd_decode_limits lim;
     erd_mesh *mesh = NULL;
-    erd_image *img = NULL;
+    erd_image *img = NULL, *scaled = NULL;
     erd_buffer bimg, berr;
     cli_buf svg;
     cli_output outs[CLI_MAX_OUTPUTS];
@@ -303,7 +362,14 @@ static int decode_one(const args *a, const char *in, const char *out, erd_image_
     st = erd_mesh_render(mesh, &img);
     if (st != ERD_OK)
         rc = cli_status_error(in, st, NULL);
-    if (rc == 0 && out != NULL && (rc = encode_image(img, fmt, out, &bimg)) == 0) {
+    if (rc == 0 && out != NULL && (a->scale > 0 || a->width != 0 || a->height != 0)) {
+        uint32_t ow = 0, oh = 0;
+        rc = output_size(a, erd_mesh_width(mesh), erd_mesh_height(mesh), &ow, &oh);
+        if (rc == 0 && (st = erd_mesh_render_scaled(mesh, ow, oh, &scaled)) != ERD_OK)
+            rc = cli_status_error(in, st, NULL);
+    }
+    if (rc == 0 && out != NULL &&
+        (rc = encode_image(scaled != NULL ? scaled : img, fmt, out, &bimg)) == 0) {
         outs[n].path = out;
         outs[n].data = bimg.data;
         outs[n++].size = bimg.size;
@@ -326,6 +392,7 @@ static int decode_one(const args *a, const char *in, const char *out, erd_image_
     cli_buf_free(&svg);
     erd_buffer_free(&berr);
     erd_buffer_free(&bimg);
+    erd_image_destroy(scaled);
     erd_image_destroy(img);
     erd_mesh_destroy(mesh);
     return rc;
@@ -351,6 +418,15 @@ static int check_args(const args *a)
     }
     if (a->outdir == NULL && a->out == NULL && a->svg == NULL && a->errimg == NULL) {
         cli_error(NULL, "expected -o OUT, --mesh-svg F.svg or --error-image ORIGINAL F (see --help)");
+        return 2;
+    }
+    if (a->scale > 0 && (a->width != 0 || a->height != 0)) {
+        cli_error("--scale", "and --width/--height are exclusive");
+        return 2;
+    }
+    if ((a->scale > 0 || a->width != 0 || a->height != 0) && a->out == NULL && a->outdir == NULL) {
+        cli_error(a->scale > 0 ? "--scale" : a->width != 0 ? "--width" : "--height",
+                  "sizes the image of -o or -O (the SVG and the error image keep the mesh's)");
         return 2;
     }
     if (a->embed && a->svg == NULL) {

@@ -264,6 +264,23 @@ ERD_API erd_status erd_mesh_render(const erd_mesh *mesh, erd_image **out);
 ERD_API erd_status erd_mesh_render_into(const erd_mesh *mesh, erd_image *dst);
 
 /**
+ * Rasterise the model at another resolution, bit-exactly
+ * (formats/resample.md): a new width x height, 1-channel image of the
+ * mesh's bit depth, allocated with the mesh's allocator. Output sample
+ * (i, j) takes the model's value at the source position
+ * ((i + 1/2) W / width - 1/2, (j + 1/2) H / height - 1/2) (pixel centres
+ * aligned, as image scalers do), rounded to 1/65536 of a pixel and clamped
+ * into the lattice; the face that owns that position, by the ownership rule
+ * of formats/raster.md, gives the value, so constrained edges stay sharp at
+ * any size. width == W and height == H give exactly erd_mesh_render().
+ * @param width, height 1..ERD_MAX_DIMENSION each
+ * @return ERD_OK, ERD_E_INVALID_ARG (NULL, a size out of range),
+ *         ERD_E_LIMIT, ERD_E_NOMEM.
+ */
+ERD_API erd_status erd_mesh_render_scaled(const erd_mesh *mesh, uint32_t width,
+                                          uint32_t height, erd_image **out);
+
+/**
  * Rasterise the plain continuous model on the mesh's triangulation: one value
  * per vertex, linear on every face, no discontinuity at constrained edges;
  * same ownership and rounding. @param vertex_values vertex_count values

@@ -40,6 +40,12 @@ if "$bench" decode -r 2 "$root/formats/vectors/v4-64x48-12bit.erd" >"$tmp/dec" 2
     && ok "decode row" || bad "decode: $(cat "$tmp/dec")"
 else bad "decode (exit $?)"; cat "$tmp/err"; fi
 
+# scale: the mesh at 3x and a bicubic upscale, with the comparison picture.
+if "$bench" scale -s 3 -r 1 --picture "$tmp/cmp.png" --crop 8,8,16,16 "$root/formats/vectors/v4-64x48-12bit.erd" >"$tmp/sc" 2>"$tmp/err"; then
+  awk -F'\t' 'NR == 2 && $2 == 64 && $5 == 192 && $6 == 144 {f = 1} END {exit !f}' "$tmp/sc" \
+    && [ -s "$tmp/cmp.png" ] && ok "scale row and picture" || bad "scale: $(cat "$tmp/sc")"
+else bad "scale (exit $?)"; cat "$tmp/err"; fi
+
 # usage errors exit 2.
 "$bench" no-such-subcommand >/dev/null 2>&1; rc=$?
 [ "$rc" -eq 2 ] && ok "unknown subcommand: exit 2" || bad "unknown subcommand: exit $rc"

@@ -148,7 +148,7 @@ expect "unknown extension" 2 "erd-decode: $tmp/x.jpg: " "$dec" "$tmp/cam.erd" -o
 expect "unknown extension with --format" 0 "" "$dec" "$tmp/cam.erd" -o "$tmp/x.jpg" --format pgm
 expect "--mesh-svg without -o" 0 "" "$dec" "$tmp/cam.erd" --mesh-svg "$tmp/only.svg"
 [ -s "$tmp/only.svg" ] && ok "svg written alone" || bad "svg alone"
-"$dec" --help | head -2 | grep -q '\[-o OUT \[-f png|tif|pgm\]\]' && ok "usage shows -o optional and --format" \
+"$dec" --help | head -2 | grep -q '\[-o OUT \[-f png|tif|pgm\]' && ok "usage shows -o optional and --format" \
   || bad "usage line: $("$dec" --help | head -2)"
 expect "table2 without its images" 1 "erd-bench: $tmp/noimages: No such file or directory" \
   "$bench" table2 --images "$tmp/noimages"
@@ -156,7 +156,7 @@ expect "table2 without its images" 1 "erd-bench: $tmp/noimages: No such file or 
 # ------------------------------------------------------- several inputs
 awk 'BEGIN{print "P2";print "40 30";print 255;for(y=0;y<30;y++)for(x=0;x<40;x++)print (x+y<35)?30:220}' >"$tmp/a.pgm"
 cp "$tmp/a.pgm" "$tmp/b.pgm"
-mkdir "$tmp/od"
+mkdir -p "$tmp/od"
 expect "encode several, one missing" 1 "erd-encode: $tmp/missing.pgm: " "$enc" "$tmp/a.pgm" "$tmp/missing.pgm" "$tmp/b.pgm" -O "$tmp/od" -n 40
 [ -s "$tmp/od/a.erd" ] && [ -s "$tmp/od/b.erd" ] && ok "the others were encoded" || bad "outputs: $(ls "$tmp/od")"
 printf 'junk' >"$tmp/od/j.erd"
@@ -166,6 +166,23 @@ expect "decode several, one junk" 1 "erd-decode: $tmp/od/j.erd: " "$dec" "$tmp/o
 expect "decode several to TIFF" 0 "" "$dec" "$tmp/od/a.erd" "$tmp/od/b.erd" -O "$tmp/od2" -f tif
 [ -s "$tmp/od2/a.tif" ] && [ -s "$tmp/od2/b.tif" ] && ok "-O with --format" || bad "tif outputs: $(ls "$tmp/od2")"
 expect "-o with several inputs" 2 "erd-encode: " "$enc" "$tmp/a.pgm" "$tmp/b.pgm" -o "$tmp/x.erd"
+
+# ------------------------------------------------------- any resolution
+"$dec" "$tmp/cam.erd" -o "$tmp/s1.pgm"
+expect "--scale 1 is the decode" 0 "" "$dec" "$tmp/cam.erd" -o "$tmp/s1b.pgm" --scale 1
+cmp -s "$tmp/s1.pgm" "$tmp/s1b.pgm" && ok "--scale 1: the same bytes" || bad "--scale 1 differs"
+expect "--scale 4" 0 "" "$dec" "$tmp/cam.erd" -o "$tmp/s4.pgm" --scale 4
+head -c 20 "$tmp/s4.pgm" | grep -q '2048 2048' && ok "--scale 4: 2048 x 2048" || bad "--scale 4 size: $(head -c 20 "$tmp/s4.pgm")"
+expect "--width alone" 0 "" "$dec" "$tmp/cam.erd" -o "$tmp/w.pgm" --width 300
+head -c 20 "$tmp/w.pgm" | grep -q '300 300' && ok "--width keeps the aspect" || bad "--width: $(head -c 20 "$tmp/w.pgm")"
+expect "--width and --height" 0 "" "$dec" "$tmp/cam.erd" -o "$tmp/wh.pgm" --width 64 --height=16
+head -c 20 "$tmp/wh.pgm" | grep -q '64 16' && ok "--width --height" || bad "--width --height: $(head -c 20 "$tmp/wh.pgm")"
+expect "--scale=0.25 -O" 0 "" "$dec" "$tmp/cam.erd" -O "$tmp/od" --scale=0.25 -f pgm
+head -c 20 "$tmp/od/cam.pgm" | grep -q '128 128' && ok "-O --scale" || bad "-O --scale: $(head -c 20 "$tmp/od/cam.pgm")"
+expect "--scale with --width" 2 "erd-decode: --scale: " "$dec" "$tmp/cam.erd" -o "$tmp/x.png" --scale 2 --width 9
+expect "--scale without -o" 2 "erd-decode: --scale: " "$dec" "$tmp/cam.erd" --mesh-svg "$tmp/x.svg" --scale 2
+expect "--scale too large" 2 "erd-decode: --scale 200: " "$dec" "$tmp/cam.erd" -o "$tmp/x.png" --scale 200
+expect "--scale 0" 2 "erd-decode: --scale 0: " "$dec" "$tmp/cam.erd" -o "$tmp/x.png" --scale 0
 
 # ------------------------------------------------------------ option forms
 "$enc" "$tmp/a.pgm" -o "$tmp/f1.erd" -d 5

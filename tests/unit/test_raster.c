@@ -460,6 +460,255 @@ START_TEST(continuous_model_and_error_image)
 }
 END_TEST
 
+/* ------------------------------------------ rendering at any resolution */
+
+/* formats/resample.md, literally: the source position of output index i. */
+static int64_t ref_position(uint32_t i, uint32_t n_src, uint32_t n_out)
+{
+    /* round half up of 2^16 ((2i+1) n_src - n_out) / (2 n_out), by floor
+     * division of a possibly negative numerator, then clamped */
+    int64_t a = ((int64_t)2 * i + 1) * n_src - n_out, b = 2 * (int64_t)n_out;
+    int64_t num = 2 * a * 65536 + b, den = 2 * b, q = num / den;
+    if (num % den != 0 && num < 0)
+        q--;
+    if (q < 0)
+        q = 0;
+    if (q > ((int64_t)n_src - 1) * 65536)
+        q = ((int64_t)n_src - 1) * 65536;
+    return q;
+}
+
+/* raster.md section 3 at the fine point (X, Y) / 2^16, literally. */
+static int ref_owns(const erd_mesh *m, uint32_t f, int64_t X, int64_t Y)
+{
+    int64_t sx = X < ((int64_t)m->width - 1) * 65536 ? 1 : -1;
+    int64_t sy = Y < ((int64_t)m->height - 1) * 65536 ? 1 : -1;
+    int k;
+    for (k = 0; k < 3; k++) {
+        const int32_t *u = m->vxy + 2 * (size_t)m->face_v[3 * (size_t)f + k];
+        const int32_t *v = m->vxy + 2 * (size_t)m->face_v[3 * (size_t)f + (k + 1) % 3];
+        int64_t e = ((int64_t)v[0] - u[0]) * (Y - (int64_t)u[1] * 65536) -
+                    ((int64_t)v[1] - u[1]) * (X - (int64_t)u[0] * 65536);
+        int64_t gx = (int64_t)u[1] - v[1], gy = (int64_t)v[0] - u[0], side;
+        side = e > 0 ? 1 : e < 0 ? -1 : gx != 0 ? (gx * sx > 0 ? 1 : -1) : (gy * sy > 0 ? 1 : -1);
+        if (side < 0)
+            return 0;
+    }
+    return 1;
+}
+
+/* The value of face f at (X, Y) / 2^16 by raster.md section 4 with those
+ * weights (8-bit meshes: everything fits int64 here). */
+static int64_t ref_value(const erd_mesh *m, uint32_t f, int64_t X, int64_t Y)
+{
+    int64_t px[3], py[3], w[3], D, num = 0;
+    int k;
+    for (k = 0; k < 3; k++) {
+        px[k] = m->vxy[2 * (size_t)m->face_v[3 * (size_t)f + k]];
+        py[k] = m->vxy[2 * (size_t)m->face_v[3 * (size_t)f + k] + 1];
+    }
+    D = ((px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0])) * 65536;
+    for (k = 0; k < 3; k++) {
+        int a = (k + 1) % 3, b = (k + 2) % 3; /* w_k = orient(P_a, P_b, p) */
+        w[k] = (px[b] - px[a]) * (Y - py[a] * 65536) - (py[b] - py[a]) * (X - px[a] * 65536);
+        num += w[k] * m->values[m->face_w[3 * (size_t)f + k]];
+    }
+    return (2 * num + D) / (2 * D);
+}
+
+/* Every output sample of a few random meshes at several sizes has exactly
+ * one owner face, and its value is that face's, by the specification. */
+START_TEST(scaled_render_follows_the_specification)
+{
+    static const uint32_t sizes[][2] = {{58, 38}, {87, 57}, {29, 19}, {10, 40}, {200, 7},
+                                        {1, 1},   {67, 44}, {14, 9}};
+    uint64_t rng = 900 + (uint64_t)_i;
+    erd_mesh *m = _i % 2 ? tm_trap_mesh(29, 19, 8, 6, 5, 40, &rng)
+                         : tm_regular_mesh(29, 19, 8, 5, 4, 50, &rng);
+    size_t s;
+    tm_random_values(m, &rng);
+    for (s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+        uint32_t ow = sizes[s][0], oh = sizes[s][1], i, j, f;
+        erd_image *img = NULL;
+        ck_assert_status(erd_mesh_render_scaled(m, ow, oh, &img), ERD_OK);
+        ck_assert_uint_eq(erd_image_width(img), ow);
+        ck_assert_uint_eq(erd_image_height(img), oh);
+        ck_assert_uint_eq(erd_image_bits(img), 8);
+        for (j = 0; j < oh; j++)
+            for (i = 0; i < ow; i++) {
+                int64_t X = ref_position(i, 29, ow), Y = ref_position(j, 19, oh);
+                uint32_t owners = 0, owner = 0;
+                for (f = 0; f < m->nfaces; f++)
+                    if (ref_owns(m, f, X, Y)) {
+                        owners++;
+                        owner = f;
+                    }
+                ck_assert_msg(owners == 1, "%ux%u: sample (%u, %u) has %u owners", ow, oh, i, j,
+                              owners);
+                ck_assert_msg(erd_image_cdata(img)[(size_t)j * ow + i] ==
+                                  ref_value(m, owner, X, Y),
+                              "%ux%u: sample (%u, %u) is %u, expected %lld", ow, oh, i, j,
+                              erd_image_cdata(img)[(size_t)j * ow + i],
+                              (long long)ref_value(m, owner, X, Y));
+            }
+        erd_image_destroy(img);
+    }
+    erd_mesh_destroy(m);
+}
+END_TEST
+
+/* The mesh's own size is erd_mesh_render(), bit for bit, on triangulations
+ * of every kind, 16-bit values included. */
+START_TEST(scaled_render_at_the_mesh_size_is_the_render)
+{
+    uint64_t rng = 77 + (uint64_t)_i;
+    int constrained;
+    erd_mesh *m = _i < 2 ? tm_cdt_mesh(97, 61, _i ? 16 : 8, 150, 6, &rng, &constrained)
+                         : tm_trap_mesh(64 + _i, 33, 12, 9, 7, 30, &rng);
+    erd_image *a = NULL, *b = NULL;
+    tm_random_values(m, &rng);
+    ck_assert_status(erd_mesh_render(m, &a), ERD_OK);
+    ck_assert_status(erd_mesh_render_scaled(m, erd_mesh_width(m), erd_mesh_height(m), &b),
+                     ERD_OK);
+    ck_assert_int_eq(memcmp(erd_image_cdata(a), erd_image_cdata(b),
+                            (size_t)erd_mesh_width(m) * erd_mesh_height(m) * 2),
+                     0);
+    erd_image_destroy(a);
+    erd_image_destroy(b);
+    erd_mesh_destroy(m);
+}
+END_TEST
+
+/* A step across a constrained edge stays a step at 4x: on every row the
+ * samples are the two sides' values and nothing between them, while the
+ * same step across an unconstrained edge is a ramp. */
+START_TEST(scaled_render_keeps_constrained_edges_sharp)
+{
+    /* 16 x 8: a constrained vertical edge at x = 7 from top to bottom */
+    static const int32_t xy[] = {7, 0, 7, 7};
+    static const uint32_t seg[] = {0, 1};
+    erd_mesh *m = NULL;
+    erd_image *img = NULL;
+    erd_error err;
+    uint32_t k, i, j, ramps = 0;
+    uint16_t v[16];
+    ck_assert_status(tu_mesh_create(16, 8, 8, 2, xy, 1, seg, NULL, &m, &err), ERD_OK);
+    /* the wedges left of the edge 20, right of it 220 */
+    for (k = 0; k < erd_mesh_wedge_count(m); k++) {
+        uint32_t vert;
+        int32_t x, y;
+        ck_assert_status(erd_mesh_wedge_vertex(m, k, &vert), ERD_OK);
+        ck_assert_status(erd_mesh_vertex(m, vert, &x, &y), ERD_OK);
+        v[k] = x < 7 ? 20 : x > 7 ? 220 : 0;
+    }
+    for (k = 0; k < erd_mesh_wedge_count(m); k++)
+        if (v[k] == 0) { /* a vertex on the edge: its wedges take their side */
+            uint32_t t, c, w;
+            for (t = 0; t < erd_mesh_triangle_count(m); t++)
+                for (c = 0; c < 3; c++) {
+                    uint32_t tv[3];
+                    int32_t x0, y0, x1, y1, x2, y2;
+                    ck_assert_status(erd_mesh_corner_wedge(m, t, c, &w), ERD_OK);
+                    if (w != k)
+                        continue;
+                    erd_mesh_triangle(m, t, tv, NULL);
+                    erd_mesh_vertex(m, tv[0], &x0, &y0);
+                    erd_mesh_vertex(m, tv[1], &x1, &y1);
+                    erd_mesh_vertex(m, tv[2], &x2, &y2);
+                    v[k] = x0 + x1 + x2 < 21 ? 20 : 220;
+                }
+        }
+    ck_assert_status(erd_mesh_set_wedge_values(m, v, erd_mesh_wedge_count(m)), ERD_OK);
+    ck_assert_status(erd_mesh_render_scaled(m, 64, 32, &img), ERD_OK);
+    for (j = 0; j < 32; j++)
+        for (i = 0; i < 64; i++) {
+            uint16_t q = erd_image_cdata(img)[j * 64 + i];
+            ck_assert_msg(q == 20 || q == 220, "(%u, %u) is %u", i, j, q);
+            ck_assert_uint_eq(q, (i * 16 + 8) < 7 * 64 + 32 ? 20 : 220); /* x < 7: left */
+        }
+    erd_image_destroy(img);
+    /* unconstrained: the same points and values make a ramp */
+    erd_mesh_destroy(m);
+    m = NULL;
+    ck_assert_status(tu_mesh_create(16, 8, 8, 2, xy, 0, NULL, NULL, &m, &err), ERD_OK);
+    for (k = 0; k < erd_mesh_wedge_count(m); k++) {
+        uint32_t vert;
+        int32_t x, y;
+        erd_mesh_wedge_vertex(m, k, &vert);
+        erd_mesh_vertex(m, vert, &x, &y);
+        v[k] = x < 7 ? 20 : 220;
+    }
+    ck_assert_status(erd_mesh_set_wedge_values(m, v, erd_mesh_wedge_count(m)), ERD_OK);
+    ck_assert_status(erd_mesh_render_scaled(m, 64, 32, &img), ERD_OK);
+    for (i = 0; i < 64 * 32; i++)
+        ramps += erd_image_cdata(img)[i] != 20 && erd_image_cdata(img)[i] != 220;
+    ck_assert_uint_gt(ramps, 64);
+    erd_image_destroy(img);
+    erd_mesh_destroy(m);
+}
+END_TEST
+
+/* 1-D domains interpolate along the line at any size; the cross axis
+ * repeats; a 1 x 1 domain is its value everywhere. Bad sizes are refused. */
+START_TEST(scaled_render_of_one_d_domains)
+{
+    static const int32_t row[] = {5, 0, 11, 0};
+    static const int32_t col[] = {0, 3, 0, 9};
+    erd_mesh *m = NULL;
+    erd_image *img = NULL, *one = NULL;
+    erd_error err;
+    uint16_t v[4] = {10, 200, 40, 90};
+    uint32_t i, j, n;
+    ck_assert_status(tu_mesh_create(30, 1, 8, 2, row, 0, NULL, NULL, &m, &err), ERD_OK);
+    ck_assert_status(erd_mesh_set_wedge_values(m, v, 4), ERD_OK);
+    ck_assert_status(erd_mesh_render(m, &one), ERD_OK);
+    ck_assert_status(erd_mesh_render_scaled(m, 30, 3, &img), ERD_OK);
+    for (j = 0; j < 3; j++)
+        ck_assert_int_eq(memcmp(erd_image_cdata(img) + 30 * j, erd_image_cdata(one), 60), 0);
+    erd_image_destroy(img);
+    ck_assert_status(erd_mesh_render_scaled(m, 120, 2, &img), ERD_OK);
+    for (i = 0; i < 120; i++) { /* between the neighbours' values along the line */
+        int64_t t = ref_position(i, 30, 120);
+        uint16_t q = erd_image_cdata(img)[i], lo = 255, hi = 0;
+        for (n = 0; n < 30; n++)
+            if ((int64_t)n * 65536 >= t - 65536 && (int64_t)n * 65536 <= t + 65536) {
+                uint16_t s = erd_image_cdata(one)[n];
+                lo = s < lo ? s : lo;
+                hi = s > hi ? s : hi;
+            }
+        ck_assert_msg(q >= lo && q <= hi, "%u: %u not in [%u, %u]", i, q, lo, hi);
+        ck_assert_uint_eq(erd_image_cdata(img)[120 + i], q);
+    }
+    erd_image_destroy(img);
+    erd_image_destroy(one);
+    erd_mesh_destroy(m);
+    ck_assert_status(tu_mesh_create(1, 12, 8, 2, col, 0, NULL, NULL, &m, &err), ERD_OK);
+    ck_assert_status(erd_mesh_set_wedge_values(m, v, 4), ERD_OK);
+    ck_assert_status(erd_mesh_render(m, &one), ERD_OK);
+    ck_assert_status(erd_mesh_render_scaled(m, 5, 12, &img), ERD_OK);
+    for (j = 0; j < 12; j++)
+        for (i = 0; i < 5; i++)
+            ck_assert_uint_eq(erd_image_cdata(img)[j * 5 + i], erd_image_cdata(one)[j]);
+    erd_image_destroy(img);
+    erd_image_destroy(one);
+    erd_mesh_destroy(m);
+    ck_assert_status(tu_mesh_create(1, 1, 8, 0, NULL, 0, NULL, NULL, &m, &err), ERD_OK);
+    v[0] = 77;
+    ck_assert_status(erd_mesh_set_wedge_values(m, v, 1), ERD_OK);
+    ck_assert_status(erd_mesh_render_scaled(m, 4, 3, &img), ERD_OK);
+    for (i = 0; i < 12; i++)
+        ck_assert_uint_eq(erd_image_cdata(img)[i], 77);
+    erd_image_destroy(img);
+    img = NULL;
+    ck_assert_status(erd_mesh_render_scaled(m, 0, 3, &img), ERD_E_INVALID_ARG);
+    ck_assert_status(erd_mesh_render_scaled(m, 3, 65536, &img), ERD_E_INVALID_ARG);
+    ck_assert_status(erd_mesh_render_scaled(NULL, 3, 3, &img), ERD_E_INVALID_ARG);
+    ck_assert_status(erd_mesh_render_scaled(m, 3, 3, NULL), ERD_E_INVALID_ARG);
+    ck_assert_ptr_null(img);
+    erd_mesh_destroy(m);
+}
+END_TEST
+
 START_TEST(render_into_checks_the_image)
 {
     uint64_t rng = 3;
@@ -491,6 +740,10 @@ int main(void)
     tcase_add_test(tc, one_d_meshes_from_points);
     tcase_add_test(tc, wide_domain_values_are_exact);
     tcase_add_test(tc, render_into_checks_the_image);
+    tcase_add_loop_test(tc, scaled_render_follows_the_specification, 0, 4);
+    tcase_add_loop_test(tc, scaled_render_at_the_mesh_size_is_the_render, 0, 4);
+    tcase_add_test(tc, scaled_render_keeps_constrained_edges_sharp);
+    tcase_add_test(tc, scaled_render_of_one_d_domains);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }

@@ -29,6 +29,7 @@ int bench_decode(int argc, char **argv);
 int bench_table2(int argc, char **argv);
 int bench_raster(int argc, char **argv);
 int bench_rd(int argc, char **argv);
+int bench_scale(int argc, char **argv);
 
 /* ---------------------------------------------------------------- helpers */
 
