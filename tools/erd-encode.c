@@ -14,6 +14,8 @@ enum {
     O_OUTDIR,
     O_POINTS,
     O_DENSITY,
+    O_SIZE,
+    O_PSNR,
     O_METHOD,
     O_STEP,
     O_SET,
@@ -33,6 +35,13 @@ static const cli_opt options[] = {
     {"points", 'n', "N", O_POINTS, "mesh size in vertices, corners included (4 .. every pixel)"},
     {"density", 'd', "PERCENT", O_DENSITY,
      "sampling density in percent of the pixels, in (0, 100] (default 2)"},
+    {"size", 's', "BYTES", O_SIZE,
+     "rate control: the largest file, in bytes (suffixes k = 1000, Ki =\n"
+     "1024, M, Mi: \"4k\", \"16KiB\"); the file is never larger and lands\n"
+     "within 3 % below it whenever the search finds such a file (the\n"
+     "mesh size and value step are searched)"},
+    {"psnr", 0, "DB", O_PSNR,
+     "rate control: the smallest file found whose PSNR reaches DB"},
     {"method", 0, "M", O_METHOD,
      "wedge values: joint (default: joint least squares), paper\n"
      "(Mostafavian & Adams), erded (Tu & Adams)"},
@@ -55,13 +64,13 @@ static const cli_opt options[] = {
 
 static const cli_spec spec = {
     "encode grey images as ERD triangle-mesh models (.erd files)",
-    "erd-encode [options] IN -o OUT.erd\n"
+    "erd-encode [options] IN -o OUT.erd [-n N | -d % | -s BYTES | --psnr DB]\n"
     "erd-encode [options] IN... -O DIR",
     "Generate the ERD triangle-mesh model of each grey image (PNG, TIFF or PGM,\n"
     "found by content; \"-\" reads stdin) and write it as an .erd file. The mesh is\n"
     "a constrained Delaunay triangulation of lattice points whose constrained edges\n"
     "follow the image's edges, with one value per wedge; its size is set by -n or\n"
-    "-d.\n"
+    "-d, or by rate control: --size (a file size) or --psnr (a quality).\n"
     "\n"
     "Outputs are written to a temporary file in the target's directory and renamed\n"
     "only on success, so an error, a signal or a full disk never leaves a partial\n"
@@ -78,6 +87,8 @@ typedef struct args {
     const char *out, *outdir;
     unsigned long points;
     double density; /* percent, -1: not given */
+    uint64_t size_target;
+    double psnr_target;
     const char *step_text;
     erd_generate_options go;
     uint32_t flags;
@@ -118,6 +129,14 @@ static int on_option(void *ud, int id, const char *opt, const char *val, const c
         }
         return 0;
     }
+    case O_SIZE:
+        if (cli_parse_bytes(val, &a->size_target) != 0)
+            return cli_usage_error(opt, val, "needs a positive number of bytes");
+        return 0;
+    case O_PSNR:
+        if (cli_parse_double(val, &a->psnr_target) != 0 || !(a->psnr_target > 0))
+            return cli_usage_error(opt, val, "needs a positive number of dB");
+        return 0;
     case O_METHOD:
         if (strcmp(val, "joint") == 0)
             a->go.method = ERD_METHOD_JOINT;
@@ -187,8 +206,8 @@ static int check_for_image(const args *a, const char *in, const erd_image *img)
 static int encode_one(const args *a, const char *in, const char *out)
 {
     erd_generate_options go = a->go;
-    erd_generate_report gr;
-    erd_encode_options eo;
+    erd_rate_options rate;
+    erd_rate_report rep;
     erd_read_options ro;
     erd_image *img = NULL;
     erd_mesh *mesh = NULL;
@@ -216,30 +235,34 @@ static int encode_one(const args *a, const char *in, const char *out)
         go.points = (uint32_t)a->points;
     else if (a->density > 0)
         go.density = a->density / 100.0;
+    erd_rate_options_init(&rate);
+    rate.max_bytes = a->size_target;
+    rate.min_psnr = a->psnr_target;
+    erd_rate_report_init(&rep);
     erd_buffer_init(&buf, NULL);
     t0 = clock();
-    erd_generate_report_init(&gr);
-    st = erd_generate_with_report(img, &go, &mesh, &gr, &err);
-    if (st == ERD_OK) {
-        erd_encode_options_init(&eo); /* value_step 0: the grid's step, found exactly */
-        st = erd_encode(mesh, &eo, &buf, &err);
-    }
+    st = erd_encode_image(img, &go, &rate, &buf, &mesh, &rep, &err);
     t1 = clock();
     rc = st != ERD_OK ? cli_status_error(in, st, &err) : cli_write_all(out, buf.data, buf.size);
     if (rc == 0 && a->verbose) {
-        double psnr = 0, pixels = (double)erd_image_width(img) * erd_image_height(img);
+        double pixels = (double)erd_image_width(img) * erd_image_height(img);
         uint32_t nv = erd_mesh_vertex_count(mesh);
-        erd_mesh_psnr(mesh, img, &psnr); /* the file stores these values exactly */
         if (a->ninputs > 1)
             fprintf(stderr, "file %s\n", in);
         fprintf(stderr,
                 "points %u\nwedges %u\nconstrained_edges %u\nvalue_step %lu\nbytes %zu\n"
-                "bits_per_vertex %.3f\nbpp %.4f\npsnr %.3f dB\ntime %.3f s\n",
+                "bits_per_vertex %.3f\nbpp %.4f\npsnr %.3f dB\n",
                 (unsigned)nv, (unsigned)erd_mesh_wedge_count(mesh),
-                (unsigned)erd_mesh_constrained_edge_count(mesh), (unsigned long)gr.value_step,
-                buf.size, 8.0 * (double)buf.size / nv, 8.0 * (double)buf.size / pixels, psnr,
-                (double)(t1 - t0) / CLOCKS_PER_SEC);
+                (unsigned)erd_mesh_constrained_edge_count(mesh), (unsigned long)rep.value_step,
+                buf.size, 8.0 * (double)buf.size / nv, 8.0 * (double)buf.size / pixels,
+                rep.psnr);
+        if (a->size_target != 0 || a->psnr_target > 0)
+            fprintf(stderr, "trials %u\ntarget_met %d\n", (unsigned)rep.trials, rep.target_met);
+        fprintf(stderr, "time %.3f s\n", (double)(t1 - t0) / CLOCKS_PER_SEC);
     }
+    if (rc == 0 && !rep.target_met)
+        fprintf(stderr, "%s: %s: the size target was not met within %u trials: %zu bytes\n",
+                cli_tool_name, in, (unsigned)rep.trials, buf.size);
     erd_buffer_free(&buf);
     erd_mesh_destroy(mesh);
     erd_image_destroy(img);
@@ -277,8 +300,9 @@ int main(int argc, char **argv)
         free(a.inputs);
         return 2;
     }
-    if (a.points > 0 && a.density > 0) {
-        cli_error("-n", "-n and -d are exclusive");
+    if ((a.points > 0) + (a.density > 0) + (a.size_target > 0) + (a.psnr_target > 0) > 1) {
+        cli_error(a.points > 0 ? "-n" : a.density > 0 ? "-d" : "--size",
+                  "-n, -d, --size and --psnr are exclusive");
         free(a.inputs);
         return 2;
     }

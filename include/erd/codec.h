@@ -22,6 +22,7 @@
 #define ERD_CODEC_H
 
 #include "common.h"
+#include "generate.h"
 #include "mesh.h"
 
 #ifdef __cplusplus
@@ -72,6 +73,77 @@ ERD_API erd_status erd_encode_file(const erd_mesh *mesh, const erd_encode_option
  */
 ERD_API erd_status erd_payload_encode(const erd_mesh *mesh, const erd_encode_options *o,
                                       erd_buffer *out, erd_error *err);
+
+/* -------------------------------------------------------- rate control */
+
+/**
+ * Targets of erd_encode_image(). Initialise with erd_rate_options_init(),
+ * then set one target (or none).
+ */
+typedef struct erd_rate_options {
+    size_t size;          /**< sizeof(erd_rate_options), set by init */
+    /** Size target in bytes (0: none): the file is never larger, and lands
+     *  within `tolerance` below it whenever the search finds such a file
+     *  (erd_rate_report.target_met). */
+    uint64_t max_bytes;
+    /** PSNR target in dB (0: none): the smallest file found whose PSNR
+     *  (peak 2^bits - 1, of the decoded image) is at least this. */
+    double min_psnr;
+    /** Window below max_bytes the search stops in, as a fraction of it, in
+     *  (0, 1); default 0.03. */
+    double tolerance;
+    /** Most meshes the search generates, >= 1; default 8 (a size target
+     *  takes 2 to 4 on photographs). */
+    uint32_t max_trials;
+} erd_rate_options;
+
+/** Fill `o` with the defaults: no target, tolerance 0.03, 8 trials. NULL is
+ *  a no-op. */
+ERD_API void erd_rate_options_init(erd_rate_options *o);
+
+/** What erd_encode_image() found. */
+typedef struct erd_rate_report {
+    size_t size;          /**< sizeof(erd_rate_report), set by init */
+    uint32_t trials;      /**< meshes generated and encoded */
+    uint32_t points;      /**< vertices of the result */
+    uint32_t value_step;  /**< its wedge-value grid step */
+    uint64_t bytes;       /**< its file size */
+    double psnr;          /**< its PSNR in dB (+infinity when exact) */
+    /** 1 when the target is met: the size within the window below
+     *  max_bytes, or the PSNR reached; 0 when the trials ran out with a
+     *  smaller file than the window (never a larger one). */
+    int target_met;
+} erd_rate_report;
+
+/** Zero `r` and set its size. NULL is a no-op. */
+ERD_API void erd_rate_report_init(erd_rate_report *r);
+
+/**
+ * Encode an image as an .erd file of a target size or quality (rate
+ * control, as cwebp -size / -psnr): search the mesh size N, generating the
+ * mesh with `go` at each trial N (its value step follows each mesh's own
+ * error when go->value_step is 0, so density and value step are searched
+ * together; any other option set in `go` is kept) and encoding it. The next
+ * N comes from the secant through the last two trials (file size ~ N^beta,
+ * PSNR linear in ln N), kept inside the bracket the trials have found.
+ * Without a target, the one mesh `go` describes is encoded.
+ * @param go generator options (NULL: erd_generate_options_init_codec());
+ *        points and density are ignored when there is a target
+ * @param ro targets (NULL: none)
+ * @param out receives the file (initialised with erd_buffer_init; its
+ *        contents are replaced); unchanged on error
+ * @param mesh_out optional: receives the mesh of the file (free with
+ *        erd_mesh_destroy)
+ * @param report optional (set up by erd_rate_report_init)
+ * @return ERD_OK; ERD_E_INVALID_ARG (NULL, bad options, both targets);
+ *         ERD_E_LIMIT (no file fits in max_bytes, or the PSNR target was
+ *         not reached within max_trials; the message says which);
+ *         what erd_generate() and erd_encode() return.
+ */
+ERD_API erd_status erd_encode_image(const erd_image *image, const erd_generate_options *go,
+                                    const erd_rate_options *ro, erd_buffer *out,
+                                    erd_mesh **mesh_out, erd_rate_report *report,
+                                    erd_error *err);
 
 /* ------------------------------------------------------------ decoding */
 

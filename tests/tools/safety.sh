@@ -167,6 +167,23 @@ expect "decode several to TIFF" 0 "" "$dec" "$tmp/od/a.erd" "$tmp/od/b.erd" -O "
 [ -s "$tmp/od2/a.tif" ] && [ -s "$tmp/od2/b.tif" ] && ok "-O with --format" || bad "tif outputs: $(ls "$tmp/od2")"
 expect "-o with several inputs" 2 "erd-encode: " "$enc" "$tmp/a.pgm" "$tmp/b.pgm" -o "$tmp/x.erd"
 
+# ------------------------------------------------------------ rate control
+for T in 2000 3000 5000; do
+  "$enc" "$sample" -o "$tmp/r.erd" --size $T -v 2>"$tmp/err"
+  b=$(wc -c <"$tmp/r.erd")
+  [ "$b" -le $T ] && [ "$((b * 100))" -ge "$((T * 97))" ] && grep -q '^trials ' "$tmp/err" \
+    && ok "--size $T: $b bytes" || bad "--size $T: $b bytes: $(cat "$tmp/err")"
+done
+"$enc" "$sample" -o "$tmp/r.erd" --size=4KiB && [ "$(wc -c <"$tmp/r.erd")" -le 4096 ] \
+  && [ "$(wc -c <"$tmp/r.erd")" -ge 3973 ] && ok "--size=4KiB" || bad "--size=4KiB: $(wc -c <"$tmp/r.erd")"
+"$enc" "$sample" -o "$tmp/q.erd" --psnr 27 && "$dec" "$tmp/q.erd" -o "$tmp/q.png" \
+  && p=$("$cmp" "$sample" "$tmp/q.png" | sed -n 's/^psnr \([0-9.]*\) dB$/\1/p') \
+  && awk "BEGIN{exit !($p >= 27)}" && ok "--psnr 27: $p dB, $(wc -c <"$tmp/q.erd") bytes" || bad "--psnr 27: '$p'"
+expect "--size and -n" 2 "erd-encode: -n: " "$enc" "$sample" -o "$tmp/x.erd" --size 3000 -n 500
+expect "--size and --psnr" 2 "erd-encode: --size: " "$enc" "$sample" -o "$tmp/x.erd" --size 3000 --psnr 30
+expect "--size below any file" 1 "erd-encode: $sample: " "$enc" "$sample" -o "$tmp/x.erd" --size 20
+expect "--size malformed" 2 "erd-encode: --size 3x: " "$enc" "$sample" -o "$tmp/x.erd" --size 3x
+
 # ------------------------------------------------------- any resolution
 "$dec" "$tmp/cam.erd" -o "$tmp/s1.pgm"
 expect "--scale 1 is the decode" 0 "" "$dec" "$tmp/cam.erd" -o "$tmp/s1b.pgm" --scale 1

@@ -17,6 +17,7 @@ unit_tests = [
   'generate',
   'segdist',
   'threads',
+  'rate',
 ]
 unit_extra = {}
 unit_extra += {'codec': ['meshgen.c', 'sha256.c', 'vectors.c'], 'frozen': ['sha256.c']}
@@ -25,7 +26,7 @@ unit_deps = {'threads': [dependency('threads')]}
 # Suites with cases that need the benchmark images (testutil.h,
 # tu_images_case): those cases run as '<name>-images', which meson reports
 # as skipped, with the reason, when the images are absent.
-image_suites = ['image', 'codec', 'edges', 'generate']
+image_suites = ['image', 'codec', 'edges', 'generate', 'rate']
 
 if check_dep.found()
   testutil = static_library('testutil', 'testutil.c',
