@@ -16,6 +16,7 @@ enum {
     O_DENSITY,
     O_SIZE,
     O_PSNR,
+    O_EFFORT,
     O_METHOD,
     O_STEP,
     O_SET,
@@ -42,6 +43,11 @@ static const cli_opt options[] = {
      "mesh size and value step are searched)"},
     {"psnr", 0, "DB", O_PSNR,
      "rate control: the smallest file found whose PSNR reaches DB"},
+    {"effort", 0, "0|1", O_EFFORT,
+     "with --size: 0 (default) searches the mesh size and value step; 1\n"
+     "also tries the neighbours in the value step, the density grid and\n"
+     "the polyline share and keeps the best PSNR (0.1-1 dB on some images,\n"
+     "2-3 times the time)"},
     {"method", 0, "M", O_METHOD,
      "wedge values: joint (default: joint least squares), paper\n"
      "(Mostafavian & Adams), erded (Tu & Adams)"},
@@ -89,6 +95,7 @@ typedef struct args {
     double density; /* percent, -1: not given */
     uint64_t size_target;
     double psnr_target;
+    unsigned long effort;
     const char *step_text;
     erd_generate_options go;
     uint32_t flags;
@@ -136,6 +143,10 @@ static int on_option(void *ud, int id, const char *opt, const char *val, const c
     case O_PSNR:
         if (cli_parse_double(val, &a->psnr_target) != 0 || !(a->psnr_target > 0))
             return cli_usage_error(opt, val, "needs a positive number of dB");
+        return 0;
+    case O_EFFORT:
+        if (cli_parse_uint(val, 0, 1, &a->effort) != 0)
+            return cli_usage_error(opt, val, "needs 0 or 1");
         return 0;
     case O_METHOD:
         if (strcmp(val, "joint") == 0)
@@ -238,6 +249,7 @@ static int encode_one(const args *a, const char *in, const char *out)
     erd_rate_options_init(&rate);
     rate.max_bytes = a->size_target;
     rate.min_psnr = a->psnr_target;
+    rate.effort = (uint32_t)a->effort;
     erd_rate_report_init(&rep);
     erd_buffer_init(&buf, NULL);
     t0 = clock();
@@ -256,8 +268,14 @@ static int encode_one(const args *a, const char *in, const char *out)
                 (unsigned)erd_mesh_constrained_edge_count(mesh), (unsigned long)rep.value_step,
                 buf.size, 8.0 * (double)buf.size / nv, 8.0 * (double)buf.size / pixels,
                 rep.psnr);
-        if (a->size_target != 0 || a->psnr_target > 0)
-            fprintf(stderr, "trials %u\ntarget_met %d\n", (unsigned)rep.trials, rep.target_met);
+        if (a->size_target != 0 || a->psnr_target > 0) {
+            double grid = 0, budget = 0;
+            erd_generate_options_get(&rep.options, "ed_grid_block", &grid, NULL);
+            erd_generate_options_get(&rep.options, "edge_budget", &budget, NULL);
+            /* with -n, --step and these --set, erd-encode makes the same file */
+            fprintf(stderr, "trials %u\ntarget_met %d\ned_grid_block %g\nedge_budget %g\n",
+                    (unsigned)rep.trials, rep.target_met, grid, budget);
+        }
         fprintf(stderr, "time %.3f s\n", (double)(t1 - t0) / CLOCKS_PER_SEC);
     }
     if (rc == 0 && !rep.target_met)

@@ -93,8 +93,15 @@ typedef struct erd_rate_options {
      *  (0, 1); default 0.03. */
     double tolerance;
     /** Most meshes the search generates, >= 1; default 8 (a size target
-     *  takes 2 to 4 on photographs). */
+     *  takes 2 to 4 on photographs); with effort 1 and the default, 20. */
     uint32_t max_trials;
+    /** 0 (default): search the mesh size, with the value step the first
+     *  trial predicts for it. 1 (size targets): then also the neighbours
+     *  in the parameters whose best value depends on the image (the value
+     *  step one up and down, a coarser density grid, fewer polyline
+     *  points), each searched to the window, keeping the best PSNR: 0.1 to
+     *  1 dB more on some images, for 2 to 3 times the trials. */
+    uint32_t effort;
 } erd_rate_options;
 
 /** Fill `o` with the defaults: no target, tolerance 0.03, 8 trials. NULL is
@@ -113,6 +120,9 @@ typedef struct erd_rate_report {
      *  max_bytes, or the PSNR reached; 0 when the trials ran out with a
      *  smaller file than the window (never a larger one). */
     int target_met;
+    /** The generator options of the file: erd_generate() with them (and
+     *  erd_encode() with the default options) makes the same bytes. */
+    erd_generate_options options;
 } erd_rate_report;
 
 /** Zero `r` and set its size. NULL is a no-op. */

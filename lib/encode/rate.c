@@ -19,6 +19,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "generate/options.h"
 #include "util/util.h"
 
 /* Bits a vertex costs, for the first guess of a size target (lena and bull
@@ -43,6 +44,13 @@
 /* The value step falls as N^-STEP_EXPONENT (its square is the MSE). */
 #define STEP_EXPONENT (1.0 / 3.0)
 #define DEFAULT_MAX_TRIALS 8u
+/* grid_for(): fewest points a grid cell should hold on average. */
+#define GRID_MIN_PER_CELL 4.0
+#define DEFAULT_MAX_TRIALS_EFFORT 24u
+/* effort 1: most trials a neighbour's search may take (a coarser density
+ * grid can move the file by 15 %: the first trial measures that, the next
+ * ones reach the window). */
+#define TRIALS_PER_NEIGHBOUR 5u
 #define DEFAULT_TOLERANCE 0.03
 
 void erd_rate_options_init(erd_rate_options *o)
@@ -55,6 +63,7 @@ void erd_rate_options_init(erd_rate_options *o)
     o->min_psnr = 0.0;
     o->tolerance = DEFAULT_TOLERANCE;
     o->max_trials = DEFAULT_MAX_TRIALS;
+    o->effort = 0;
 }
 
 void erd_rate_report_init(erd_rate_report *r)
@@ -67,6 +76,7 @@ void erd_rate_report_init(erd_rate_report *r)
 
 /* One trial: the mesh at n points and its file. */
 typedef struct trial {
+    erd_generate_options go; /* what made it (points set) */
     uint32_t n;
     uint64_t bytes;
     double psnr;
@@ -81,6 +91,10 @@ typedef struct search {
     const erd_allocator *alloc;
     uint32_t nmin, nmax;  /* corners .. pixels */
     uint32_t trials;
+    double beta;          /* the last measured exponent of size in N */
+    int auto_step;        /* the caller left the value step to the generator */
+    uint32_t grid_base;   /* the preset's grid block (0: none) */
+    trial fallback;       /* a fitting first trial whose settings were changed */
     erd_error *err;
 } search;
 
@@ -100,6 +114,7 @@ static erd_status run_trial(search *s, uint32_t n, trial *t)
     memset(t, 0, sizeof *t);
     t->n = n;
     go.points = n;
+    t->go = go;
     erd_generate_report_init(&rep);
     st = erd_buffer_init(&t->file, s->alloc);
     if (st == ERD_OK)
@@ -165,6 +180,54 @@ static uint32_t step_near(const search *s, uint32_t s0, uint32_t n0, uint32_t n)
     return v < 1.0 ? 1u : v > top ? (uint32_t)top : (uint32_t)v;
 }
 
+/* The density grid's block for about n points: the preset's block b while
+ * its cells hold GRID_MIN_PER_CELL points or more on average, else 2b, or
+ * 4b when even the cells of 2b hold less than one point (up to 64). Sparse
+ * cells cost more than the points they place. Measured with erd-encode
+ * --size on the tuning images (camera, boat, barbara, man, mandrill at 2,
+ * 4, 8 and 16 kB): where this changes the block, +0.2 to +2.2 dB; where it
+ * keeps it, the other blocks are within 0.15 dB. */
+static uint32_t grid_for(const search *s, uint32_t b, uint32_t n)
+{
+    uint32_t w = erd_image_width(s->image), h = erd_image_height(s->image);
+    double cells = (double)((w + b - 1) / b) * (double)((h + b - 1) / b);
+    double cells2 = (double)((w + 2 * b - 1) / (2 * b)) * (double)((h + 2 * b - 1) / (2 * b));
+    if ((double)n >= GRID_MIN_PER_CELL * cells || 2 * b > 64)
+        return b;
+    if ((double)n >= cells2 || 4 * b > 64)
+        return 2 * b;
+    return 4 * b;
+}
+
+/* After the first trial, the settings that jump with N are chosen once,
+ * for the N the target needs (n): the value step (when automatic) and the
+ * density grid's block (when the caller left it to the preset and the
+ * preset has a grid). The rest of the search then moves N alone, on a
+ * smooth size. 1 when a setting changed (the first trial is then no
+ * longer comparable). */
+static int settle_grid(search *s, uint32_t n)
+{
+    double block = 0;
+    uint32_t b;
+    if (erdp_generate_option_is_set(&s->go, "ed_grid_block") ||
+        erd_generate_options_get(&s->go, "ed_grid_block", &block, NULL) != ERD_OK ||
+        block < 4.0)
+        return 0;
+    b = grid_for(s, s->grid_base, n);
+    return (double)b != block &&
+           erd_generate_options_set_number(&s->go, "ed_grid_block", (double)b, NULL) == ERD_OK;
+}
+
+static int settle_after_first(search *s, const trial *first, uint32_t n)
+{
+    int changed = 0;
+    if (s->auto_step) {
+        s->go.value_step = step_near(s, first->step, first->n, n);
+        changed |= s->go.value_step != first->step;
+    }
+    return settle_grid(s, n) | changed;
+}
+
 /* Keep `cur` as *best when it fits the target and is larger. */
 static void keep_if_better_fit(trial *best, trial *cur, uint64_t target)
 {
@@ -186,17 +249,20 @@ static void keep_if_better_fit(trial *best, trial *cur, uint64_t target)
  * coordinates (regula falsi); before, the secant through the last two
  * trials extrapolates. */
 static erd_status search_size(search *s, uint64_t target, double tol, uint32_t max_trials,
-                              trial *best, int *met)
+                              uint32_t n_start, double beta_start, int settle, trial *best,
+                              int *met)
 {
     double aim = (double)target * (1.0 - tol / 2.0), floor_bytes = (double)target * (1.0 - tol);
-    double beta = FIRST_BETA, next;
+    double beta = beta_start, next;
     uint32_t n, lo = 0, hi = 0; /* lo fits, hi does not (same step as now) */
     uint64_t blo = 0, bhi = 0;
     trial prev, cur;
-    int have_prev = 0, auto_step = s->go.value_step == 0;
+    int have_prev = 0;
     erd_status st = ERD_OK;
     memset(&prev, 0, sizeof prev);
-    n = clamp_n(s, aim * 8.0 / FIRST_BITS_PER_VERTEX);
+    n = n_start != 0 ? n_start : clamp_n(s, aim * 8.0 / FIRST_BITS_PER_VERTEX);
+    if (settle)
+        settle_grid(s, n); /* from the first guess; refined after the first trial */
     while (n != 0 && s->trials < max_trials) {
         st = run_trial(s, n, &cur);
         if (st != ERD_OK)
@@ -217,23 +283,23 @@ static erd_status search_size(search *s, uint64_t target, double tol, uint32_t m
                                              log((double)bhi / (double)blo));
         else
             next = (double)cur.n * pow(aim / (double)cur.bytes, 1.0 / beta);
+        s->beta = beta;
+        if (settle && s->trials == 1 && settle_after_first(s, &cur, clamp_n(s, next))) {
+            /* the first trial leaves the bracket: its settings differ; it
+             * stays the answer only if nothing else fits */
+            if (cur.bytes <= target)
+                keep_if_better_fit(&s->fallback, &cur, target);
+            lo = hi = 0;
+            have_prev = 0;
+            trial_free(&cur);
+            n = clamp_n(s, next);
+            continue;
+        }
         keep_if_better_fit(best, &cur, target);
         if (best->mesh != NULL && (double)best->bytes >= floor_bytes) {
             *met = 1;
             trial_free(&cur);
             break;
-        }
-        if (auto_step && s->trials == 1) {
-            /* fix the step for the rest; the first trial stays in the bracket
-             * only when its step is the one chosen */
-            s->go.value_step = step_near(s, cur.step, cur.n, clamp_n(s, next));
-            if (s->go.value_step != cur.step) {
-                lo = hi = 0;
-                have_prev = 0;
-                trial_free(&cur);
-                n = clamp_n(s, next);
-                continue;
-            }
         }
         prev.n = cur.n;
         prev.bytes = cur.bytes;
@@ -242,6 +308,11 @@ static erd_status search_size(search *s, uint64_t target, double tol, uint32_t m
         if (lo == s->nmax)
             break; /* every pixel fits: nothing larger */
         n = inside(s, next, lo, hi);
+    }
+    if (st == ERD_OK && best->mesh == NULL && s->fallback.mesh != NULL) {
+        *best = s->fallback;
+        memset(&s->fallback, 0, sizeof s->fallback);
+        *met = (double)best->bytes >= floor_bytes;
     }
     if (st == ERD_OK && best->mesh == NULL)
         st = hi == s->nmin
@@ -267,10 +338,11 @@ static erd_status search_psnr(search *s, double target, uint32_t max_trials, tri
 {
     uint32_t lo = 0, hi = 0, n; /* lo fails, hi passes (same step as now) */
     double plo = 0, phi = 0, prev_ln = 0, prev_psnr = 0, best_fail = -1.0, slope, next;
-    int have_prev = 0, auto_step = s->go.value_step == 0;
+    int have_prev = 0;
     trial cur;
     erd_status st = ERD_OK;
     n = clamp_n(s, FIRST_PSNR_DENSITY * (double)s->nmax);
+    settle_grid(s, n);
     while (n != 0 && s->trials < max_trials) {
         double ln;
         slope = FIRST_DB_PER_LN;
@@ -298,6 +370,20 @@ static erd_status search_psnr(search *s, double target, uint32_t max_trials, tri
                                              (phi - plo));
         else
             next = exp(ln + (target + CLOSE_DB / 2 - cur.psnr) / slope);
+        if (s->trials == 1 && settle_after_first(s, &cur, clamp_n(s, next))) {
+            /* the first trial leaves the bracket: its settings differ; it
+             * stays the answer only if nothing else passes */
+            if (cur.psnr >= target) {
+                s->fallback = cur;
+                cur.mesh = NULL;
+                cur.file.data = NULL;
+            }
+            lo = hi = 0;
+            have_prev = 0;
+            trial_free(&cur);
+            n = clamp_n(s, next);
+            continue;
+        }
         if (cur.psnr >= target && (best->mesh == NULL || cur.bytes < best->bytes)) {
             trial_free(best);
             *best = cur;
@@ -310,16 +396,6 @@ static erd_status search_psnr(search *s, double target, uint32_t max_trials, tri
             trial_free(&cur);
             break;
         }
-        if (auto_step && s->trials == 1) {
-            s->go.value_step = step_near(s, cur.step, cur.n, clamp_n(s, next));
-            if (s->go.value_step != cur.step) {
-                lo = hi = 0;
-                have_prev = 0;
-                trial_free(&cur);
-                n = clamp_n(s, next);
-                continue;
-            }
-        }
         prev_ln = ln;
         prev_psnr = cur.psnr;
         have_prev = 1;
@@ -328,12 +404,85 @@ static erd_status search_psnr(search *s, double target, uint32_t max_trials, tri
             break; /* the corners alone pass, or every pixel fails */
         n = inside(s, next, lo, hi);
     }
+    if (st == ERD_OK && best->mesh == NULL && s->fallback.mesh != NULL) {
+        *best = s->fallback;
+        memset(&s->fallback, 0, sizeof s->fallback);
+    }
     if (st == ERD_OK) {
         *met = best->mesh != NULL;
         if (best->mesh == NULL)
             st = erdp_fail(s->err, ERD_E_LIMIT,
                            "PSNR %.2f dB not reached in %u trials (best %.2f dB)", target,
                            (unsigned)s->trials, best_fail);
+    }
+    return st;
+}
+
+/* effort >= 1: the neighbours of the size search's result in the other
+ * parameters that trade bytes for quality differently on different images,
+ * each searched to the window from the result's N (at most
+ * TRIALS_PER_NEIGHBOUR trials each): the value step one up and one down, a
+ * density grid of twice the block (cheaper points), and half the share of
+ * points the edge polylines may take. Greedy: a neighbour that wins becomes
+ * the base of the next, and its direction is followed once more. The best
+ * PSNR inside the window wins; the file is never above the target. */
+static erd_status explore_size(search *s, uint64_t target, double tol, uint32_t max_trials,
+                               trial *best)
+{
+    static const struct {
+        const char *name; /* NULL: the value step */
+        double factor, delta;
+    } alts[] = {{NULL, 1.0, 1.0}, {NULL, 1.0, -1.0}, {"ed_grid_block", 2.0, 0.0},
+                {"edge_budget", 0.5, 0.0}};
+    uint32_t base_step = best->step;
+    size_t a;
+    int again = 0;
+    erd_status st = ERD_OK;
+    for (a = 0; a < sizeof alts / sizeof alts[0] && st == ERD_OK; a += !again) {
+        search sub = *s;
+        trial cand;
+        memset(&sub.fallback, 0, sizeof sub.fallback); /* never shared */
+        int met = 0;
+        double v;
+        memset(&cand, 0, sizeof cand);
+        if (alts[a].name == NULL) {
+            /* from the base step: one up, one down, never a step tried */
+            v = (double)(again ? best->step : base_step) + alts[a].delta;
+            again = 0;
+            if (v < 1.0 || v > (double)(1u << erd_image_bits(s->image)) ||
+                (uint32_t)v == best->step)
+                continue;
+            sub.go.value_step = (uint32_t)v;
+        } else {
+            again = 0;
+            if (erd_generate_options_get(&sub.go, alts[a].name, &v, NULL) != ERD_OK || v == 0.0)
+                continue;
+            if (erd_generate_options_set_number(&sub.go, alts[a].name, v * alts[a].factor,
+                                                NULL) != ERD_OK)
+                continue; /* out of the option's range */
+            sub.go.value_step = best->step;
+        }
+        if (sub.trials + 2 > max_trials)
+            break;
+        sub.err = NULL; /* a failed neighbour is no error of the call */
+        st = search_size(&sub, target, tol,
+                         sub.trials + TRIALS_PER_NEIGHBOUR > max_trials
+                             ? max_trials
+                             : sub.trials + TRIALS_PER_NEIGHBOUR,
+                         best->n, s->beta, 0, &cand, &met);
+        s->trials = sub.trials;
+        if (st == ERD_E_LIMIT) {
+            st = ERD_OK;
+            continue;
+        }
+        if (st == ERD_OK && met && cand.psnr > best->psnr) {
+            trial_free(best);
+            *best = cand;
+            s->go = sub.go;
+            again = 1;
+        } else {
+            trial_free(&cand);
+        }
     }
     return st;
 }
@@ -379,9 +528,17 @@ erd_status erd_encode_image(const erd_image *image, const erd_generate_options *
     h = erd_image_height(image);
     if ((uint64_t)w * h > UINT32_MAX)
         return erdp_fail(err, ERD_E_LIMIT, "image of %ux%u pixels is too large", w, h);
+    s.auto_step = s.go.value_step == 0;
+    {
+        double block = 0;
+        if (erd_generate_options_get(&s.go, "ed_grid_block", &block, NULL) == ERD_OK)
+            s.grid_base = (uint32_t)block;
+    }
     s.nmin = w > 1 && h > 1 ? 4 : (uint64_t)w * h > 1 ? 2 : 1;
     s.nmax = w * h;
     max_trials = r.max_trials;
+    if (r.effort >= 1 && ro != NULL && ro->max_trials == DEFAULT_MAX_TRIALS)
+        max_trials = DEFAULT_MAX_TRIALS_EFFORT; /* room for the neighbours */
     if (r.max_bytes == 0 && r.min_psnr == 0.0) {
         /* no target: the options' own mesh size */
         erd_generate_options g = s.go;
@@ -396,20 +553,28 @@ erd_status erd_encode_image(const erd_image *image, const erd_generate_options *
             st = erd_encode(best.mesh, &eo, &best.file, err);
         if (st == ERD_OK)
             st = erd_mesh_psnr(best.mesh, image, &best.psnr);
+        best.go = g;
         best.n = rep.points;
         best.step = rep.value_step;
         best.bytes = best.file.size;
         s.trials = 1;
         met = 1;
     } else if (r.max_bytes != 0) {
-        st = search_size(&s, r.max_bytes, r.tolerance, max_trials, &best, &met);
+        s.beta = FIRST_BETA;
+        st = search_size(&s, r.max_bytes, r.tolerance, max_trials, 0, FIRST_BETA, 1, &best,
+                         &met);
+        trial_free(&s.fallback);
+        if (st == ERD_OK && met && r.effort >= 1)
+            st = explore_size(&s, r.max_bytes, r.tolerance, max_trials, &best);
     } else {
         st = search_psnr(&s, r.min_psnr, max_trials, &best, &met);
     }
+    trial_free(&s.fallback);
     if (st != ERD_OK) {
         trial_free(&best);
         return st;
     }
+    best.go.points = best.n;
     if (report != NULL) {
         erd_rate_report rr;
         erd_rate_report_init(&rr);
@@ -419,6 +584,8 @@ erd_status erd_encode_image(const erd_image *image, const erd_generate_options *
         rr.bytes = best.bytes;
         rr.psnr = best.psnr;
         rr.target_met = met;
+        rr.value_step = best.step;
+        rr.options = best.go;
         (void)erdp_output_write(report, &rr, sizeof rr, sizeof rr);
     }
     erd_buffer_free(out);

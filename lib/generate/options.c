@@ -237,6 +237,18 @@ erd_status erd_generate_options_set(erd_generate_options *o, const char *name,
     return erd_generate_options_set_number(o, name, v, err);
 }
 
+int erdp_generate_option_is_set(const erd_generate_options *o, const char *name)
+{
+    uint32_t i;
+    int k = knob_find(name);
+    if (o == NULL || k < 0 || !options_ok(o))
+        return 0;
+    for (i = 0; i < o->tuning_count; i++)
+        if (o->tuning[i].key == (uint32_t)k)
+            return 1;
+    return 0;
+}
+
 erd_status erd_generate_options_get(const erd_generate_options *o, const char *name,
                                     double *value, erd_error *err)
 {

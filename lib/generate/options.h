@@ -49,6 +49,10 @@ typedef struct erdp_gen_config {
 erd_status erdp_gen_config_resolve(const erd_generate_options *o, erdp_gen_config *c,
                                    erd_error *err);
 
+/* 1 when tuning option `name` has an override in `o` (set by name), 0 when
+ * it takes the preset's default (or `o` or the name is bad). */
+int erdp_generate_option_is_set(const erd_generate_options *o, const char *name);
+
 /* Parse a decimal number in the C locale's syntax whatever the current
  * locale: [+-] digits [. digits] [(e|E) [+-] digits], or ". digits". The
  * result is the correctly rounded double when the significand has at most

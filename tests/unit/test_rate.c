@@ -59,6 +59,16 @@ static void size_case(const erd_image *img, uint64_t target, const char *what)
            (unsigned long long)target, b.size, 100.0 * (double)b.size / (double)target, r.points,
            r.value_step, r.psnr, r.trials);
     check_file(img, &b, &r);
+    { /* the reported options make the same file */
+        erd_mesh *m = NULL;
+        erd_buffer again;
+        ck_assert_status(erd_generate(img, &r.options, &m, NULL), ERD_OK);
+        tu_encode(m, 0, &again);
+        ck_assert_uint_eq(again.size, b.size);
+        ck_assert_int_eq(memcmp(again.data, b.data, b.size), 0);
+        erd_buffer_free(&again);
+        erd_mesh_destroy(m);
+    }
     erd_buffer_free(&b);
 }
 
@@ -93,9 +103,10 @@ START_TEST(psnr_targets_are_met_with_few_bytes)
     check_file(img, &b, &r);
     printf("camera >= 28 dB: %zu B, %u points, %.3f dB, %u trials\n", b.size, r.points, r.psnr,
            r.trials);
-    /* a mesh 3 % smaller falls short of the target: the search went close */
-    erd_generate_options_init_codec(&go);
-    go.points = (uint32_t)(0.97 * r.points);
+    /* the same settings with 5 % fewer points do not pass by much: the
+     * search went close (PSNR wobbles by about 0.1 dB between neighbours) */
+    go = r.options;
+    go.points = (uint32_t)(0.95 * r.points);
     ck_assert_status(erd_buffer_init(&plain, NULL), ERD_OK);
     {
         erd_rate_options none;
