@@ -187,6 +187,20 @@ int cli_is_stream(const char *path)
     return stat(path, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
 }
 
+int cli_check_dir(const char *dir)
+{
+    struct stat st;
+    if (stat(dir, &st) != 0) {
+        cli_error(dir, strerror(errno));
+        return 1;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        cli_error(dir, strerror(ENOTDIR));
+        return 1;
+    }
+    return 0;
+}
+
 int cli_has_ext(const char *path, const char *ext)
 {
     size_t n = strlen(path), m = strlen(ext), i;

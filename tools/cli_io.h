@@ -47,6 +47,10 @@ int cli_write_all(const char *path, const void *data, size_t size);
  * writing it would destroy the input; 0 otherwise. */
 int cli_same_file(const char *input, const char *output);
 
+/* 0 when `dir` is an existing directory, else 1 after printing why not
+ * (checked before any input of -O DIR is read). */
+int cli_check_dir(const char *dir);
+
 /* Case-insensitive test of a file-name extension such as ".png". */
 int cli_has_ext(const char *path, const char *ext);
 

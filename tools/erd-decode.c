@@ -480,6 +480,8 @@ int main(int argc, char **argv)
         erd_image_format efmt;
         prc = output_format(a.errimg, 0, ERD_FORMAT_PGM, &efmt);
     }
+    if (prc == 0 && a.outdir != NULL && cli_check_dir(a.outdir) != 0)
+        prc = 1;
     if (prc != 0) {
         free(a.inputs);
         return prc;

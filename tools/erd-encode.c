@@ -324,6 +324,10 @@ int main(int argc, char **argv)
         free(a.inputs);
         return 2;
     }
+    if (a.outdir != NULL && cli_check_dir(a.outdir) != 0) {
+        free(a.inputs);
+        return 1;
+    }
     names = malloc(sizeof *names * (size_t)a.ninputs);
     if (names == NULL) {
         cli_error(NULL, "out of memory");

@@ -165,6 +165,8 @@ expect "decode several, one junk" 1 "erd-decode: $tmp/od/j.erd: " "$dec" "$tmp/o
 [ -s "$tmp/od2/a.png" ] && [ -s "$tmp/od2/b.png" ] && [ ! -e "$tmp/od2/j.png" ] && ok "the others were decoded" || bad "outputs: $(ls "$tmp/od2")"
 expect "decode several to TIFF" 0 "" "$dec" "$tmp/od/a.erd" "$tmp/od/b.erd" -O "$tmp/od2" -f tif
 [ -s "$tmp/od2/a.tif" ] && [ -s "$tmp/od2/b.tif" ] && ok "-O with --format" || bad "tif outputs: $(ls "$tmp/od2")"
+expect "encode -O to a missing folder" 1 "erd-encode: $tmp/nodir: No such file or directory" "$enc" "$tmp/a.pgm" -O "$tmp/nodir"
+expect "decode -O to a file" 1 "erd-decode: $tmp/a.pgm: Not a directory" "$dec" "$tmp/cam.erd" -O "$tmp/a.pgm"
 expect "-o with several inputs" 2 "erd-encode: " "$enc" "$tmp/a.pgm" "$tmp/b.pgm" -o "$tmp/x.erd"
 
 # ------------------------------------------------------------ rate control
