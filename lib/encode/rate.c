@@ -44,6 +44,9 @@
 /* The value step falls as N^-STEP_EXPONENT (its square is the MSE). */
 #define STEP_EXPONENT (1.0 / 3.0)
 #define DEFAULT_MAX_TRIALS 8u
+/* A size search whose bracket in N is this narrow (relative) without a
+ * file in the window makes the value step one finer, once. */
+#define NUDGE_GAP 0.01
 /* grid_for(): fewest points a grid cell should hold on average. */
 #define GRID_MIN_PER_CELL 4.0
 #define DEFAULT_MAX_TRIALS_EFFORT 24u
@@ -257,7 +260,7 @@ static erd_status search_size(search *s, uint64_t target, double tol, uint32_t m
     uint32_t n, lo = 0, hi = 0; /* lo fits, hi does not (same step as now) */
     uint64_t blo = 0, bhi = 0;
     trial prev, cur;
-    int have_prev = 0;
+    int have_prev = 0, nudged = 0;
     erd_status st = ERD_OK;
     memset(&prev, 0, sizeof prev);
     n = n_start != 0 ? n_start : clamp_n(s, aim * 8.0 / FIRST_BITS_PER_VERTEX);
@@ -300,6 +303,19 @@ static erd_status search_size(search *s, uint64_t target, double tol, uint32_t m
             *met = 1;
             trial_free(&cur);
             break;
+        }
+        if (settle && s->auto_step && !nudged && lo != 0 && hi != 0 &&
+            (double)(hi - lo) <= (double)lo * NUDGE_GAP + 1.0 && s->go.value_step > 1) {
+            /* The size jumps across the window between neighbouring N (the
+             * polyline budget moves in steps too): one value step finer at
+             * the N that fits adds a few percent instead. */
+            s->go.value_step--;
+            nudged = 1;
+            n = lo;
+            lo = hi = 0;
+            have_prev = 0;
+            trial_free(&cur);
+            continue;
         }
         prev.n = cur.n;
         prev.bytes = cur.bytes;
