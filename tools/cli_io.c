@@ -1,6 +1,5 @@
 #define _POSIX_C_SOURCE 200809L
 
-#include <ctype.h>
 #include <errno.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -199,17 +198,6 @@ int cli_check_dir(const char *dir)
         return 1;
     }
     return 0;
-}
-
-int cli_has_ext(const char *path, const char *ext)
-{
-    size_t n = strlen(path), m = strlen(ext), i;
-    if (n < m)
-        return 0;
-    for (i = 0; i < m; i++)
-        if (tolower((unsigned char)path[n - m + i]) != tolower((unsigned char)ext[i]))
-            return 0;
-    return 1;
 }
 
 static int buf_reserve(cli_buf *b, size_t extra)

@@ -51,9 +51,6 @@ int cli_same_file(const char *input, const char *output);
  * (checked before any input of -O DIR is read). */
 int cli_check_dir(const char *dir);
 
-/* Case-insensitive test of a file-name extension such as ".png". */
-int cli_has_ext(const char *path, const char *ext);
-
 /* 1 when `path` is "-" or an existing file that is not a regular file (a
  * device such as /dev/null, a FIFO): written in place, with no name to
  * choose a format from. */
