@@ -77,6 +77,9 @@ typedef enum erd_image_format {
 /** Default largest width*height a reader accepts (2^28 pixels). */
 #define ERD_READ_DEFAULT_MAX_PIXELS (UINT64_C(1) << 28)
 
+/** Default largest memory a reader allocates (2^30 bytes, 1 GiB). */
+#define ERD_READ_DEFAULT_MAX_BYTES (UINT64_C(1) << 30)
+
 /**
  * Reader options. Initialise with erd_read_options_init(), then change
  * fields. New fields will only ever be added at the end.
@@ -89,6 +92,12 @@ typedef struct erd_read_options {
     const erd_allocator *alloc;  /**< allocator for the image and all
                                       temporary memory (NULL: malloc); also
                                       used by libpng. libtiff uses its own. */
+    /** Largest memory in bytes the reader may allocate: the image (2 bytes
+     *  a pixel), its decoding buffers and, for erd_image_read_file(), the
+     *  copy of the file. Checked from the header, before any allocation of
+     *  the image's size; more gives ERD_E_LIMIT. Default
+     *  ERD_READ_DEFAULT_MAX_BYTES; raise it for larger images. */
+    uint64_t max_bytes;
 } erd_read_options;
 
 /** Fill `options` with the defaults. NULL is a no-op. */
@@ -99,11 +108,13 @@ ERD_API void erd_read_options_init(erd_read_options *options);
  * from the content, never from a name. The result has 1 channel and the
  * true depth of the data:
  *  - PNG: grey 1/2/4/8/16-bit; an sBIT chunk with s bits below the PNG depth
- *    gives depth s. Values are kept as stored when they all fit in s bits
- *    (the convention of liberd's writer and of 12-in-16-bit medical data);
- *    otherwise the file follows the PNG specification's scaled convention
- *    and values are shifted right by (PNG depth - s). A palette whose entries
- *    are all grey gives an 8-bit grey image.
+ *    d gives depth s. Samples scaled to the full range as the PNG
+ *    specification says (liberd's writer, and a left shift or bit
+ *    replication) are shifted right by d - s, which gives liberd's values
+ *    back exactly. A file whose samples all fit s bits and are not all of
+ *    such a scaled form holds the true values as stored (older liberd
+ *    files, 12-in-16-bit medical data): kept. A palette whose entries are
+ *    all grey gives an 8-bit grey image.
  *  - TIFF: 1/2/4/8/16-bit unsigned grey (MinIsBlack or MinIsWhite, which is
  *    inverted), strips or tiles, any compression libtiff was built with. A
  *    MaxSampleValue tag m below 2^BitsPerSample-1 that every sample obeys
@@ -122,8 +133,13 @@ ERD_API void erd_read_options_init(erd_read_options *options);
  *         data, zero width or height); ERD_E_UNSUPPORTED (colour without
  *         ERD_READ_TO_GREY, a feature liberd does not read, or a format left
  *         out of this build); ERD_E_LIMIT (width or height above
- *         ERD_MAX_DIMENSION, or more than max_pixels pixels: refused before
- *         any allocation of that size); ERD_E_NOMEM.
+ *         ERD_MAX_DIMENSION, more than max_pixels pixels or more than
+ *         max_bytes of memory: refused before any allocation of that size);
+ *         ERD_E_NOMEM.
+ * A header that declares more samples than the file's image data can hold
+ * (a PNG's IDAT chunks expand at most 1032 times; an uncompressed, deflate,
+ * LZW or PackBits TIFF strip by its codec's largest ratio; a PGM raster
+ * needs its bytes) is ERD_E_FORMAT, also found before allocating.
  */
 ERD_API erd_status erd_image_read_memory(const void *data, size_t size,
                                          const erd_read_options *options,
@@ -131,8 +147,10 @@ ERD_API erd_status erd_image_read_memory(const void *data, size_t size,
 
 /**
  * Read and decode an image file; as erd_image_read_memory() otherwise.
- * Files larger than 8 bytes per allowed pixel plus 64 MiB are refused with
- * ERD_E_LIMIT. Also returns ERD_E_IO when the file cannot be opened or read.
+ * The file is loaded whole; one larger than max_bytes is refused with
+ * ERD_E_LIMIT as soon as that many bytes were read, and its size counts
+ * against max_bytes. Also returns ERD_E_IO when the file cannot be opened
+ * or read.
  */
 ERD_API erd_status erd_image_read_file(const char *path,
                                        const erd_read_options *options,
@@ -157,9 +175,12 @@ ERD_API erd_status erd_image_format_from_path(const char *path,
 /**
  * Encode a 1-channel image and append the file to `out`, which must have
  * been initialised with erd_buffer_init(). On error out->size is unchanged.
- *  - PNG: grey at the smallest PNG depth (1/2/4/8/16) that holds the image's
- *    bits, with an sBIT chunk when the two differ; values are stored as they
- *    are (not scaled up), which erd_image_read_* reads back exactly.
+ *  - PNG: grey at the smallest PNG depth d (1/2/4/8/16) that holds the
+ *    image's bits b. When the two differ, the samples are scaled to the full
+ *    range as the PNG specification requires, v -> round(v (2^d - 1) /
+ *    (2^b - 1)) (halves up), with an sBIT chunk of b: viewers show the
+ *    image as it is, and erd_image_read_* (or any reader that shifts right
+ *    by d - sBIT) gets v back exactly.
  *  - TIFF: deflate-compressed strips when libtiff has deflate, else
  *    uncompressed; BitsPerSample 1 (1-bit images), 8 (2..8 bits) or 16
  *    (9..16 bits), with MaxSampleValue = 2^bits-1 when bits is not 1, 8, 16.
@@ -174,11 +195,17 @@ ERD_API erd_status erd_image_write_buffer(const erd_image *image,
                                           erd_buffer *out, erd_error *err);
 
 /**
- * Encode an image as erd_image_write_buffer() does and write it to `path`
- * (replacing the file). ERD_FORMAT_AUTO chooses by extension.
+ * Encode an image as erd_image_write_buffer() does and write it to `path`.
+ * ERD_FORMAT_AUTO chooses by extension. The file is replaced only once it
+ * is complete: the bytes go to a new temporary file in the same directory
+ * (with the old file's permissions), which is renamed over `path` on
+ * success and removed on every error, so a failed call leaves the old file
+ * as it was and nothing partial behind. A symbolic link is followed (the
+ * file it names is replaced); a target that is not a regular file (a
+ * device such as /dev/null, a FIFO) is written in place.
  * @return as erd_image_write_buffer(), plus ERD_E_IO when the file cannot be
- *         written (a partial file is removed) and ERD_E_INVALID_ARG for AUTO
- *         with an unknown extension.
+ *         written (the message names the step and the system's reason) and
+ *         ERD_E_INVALID_ARG for AUTO with an unknown extension.
  */
 ERD_API erd_status erd_image_write_file(const erd_image *image, const char *path,
                                         erd_image_format format, erd_error *err);

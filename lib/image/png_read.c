@@ -35,17 +35,52 @@ static void read_cb(png_structp png, png_bytep out, size_t n)
     r->pos += n;
 }
 
-/* IHDR must come first (PNG 11.2.2); check its size before libpng runs, so
- * absurd dimensions get ERD_E_LIMIT whatever libpng's limits say. */
+static uint64_t be32(const uint8_t *d)
+{
+    return ((uint64_t)d[0] << 24) | ((uint64_t)d[1] << 16) | ((uint64_t)d[2] << 8) | d[3];
+}
+
+/* IHDR must come first (PNG 11.2.2): check what it declares before libpng
+ * runs, so that absurd dimensions get ERD_E_LIMIT whatever libpng's limits
+ * say, and a header whose image data cannot hold the samples it declares
+ * (a few bytes claiming 16000 x 16000 at 16 bits) is refused before the
+ * image is allocated. Malformed headers are left to libpng. */
 static erd_status precheck_ihdr(const png_reader *r)
 {
+    static const uint8_t channels[7] = {1, 0, 3, 1, 2, 0, 4}; /* by colour type; 0: invalid */
     const uint8_t *d = r->data;
-    uint64_t w, h;
-    if (r->size < 24 || memcmp(d + 12, "IHDR", 4) != 0)
+    uint64_t w, h, depth, spp, idat = 0, need, work, rowbytes;
+    size_t pos;
+    erd_status st;
+    if (r->size < 33 || memcmp(d + 12, "IHDR", 4) != 0)
         return ERD_OK; /* libpng reports the malformed file */
-    w = ((uint64_t)d[16] << 24) | ((uint64_t)d[17] << 16) | ((uint64_t)d[18] << 8) | d[19];
-    h = ((uint64_t)d[20] << 24) | ((uint64_t)d[21] << 16) | ((uint64_t)d[22] << 8) | d[23];
-    return erdp_read_check_size(r->ctx, "PNG", w, h);
+    w = be32(d + 16);
+    h = be32(d + 20);
+    st = erdp_read_check_size(r->ctx, "PNG", w, h);
+    if (st != ERD_OK)
+        return st;
+    depth = d[24];
+    spp = d[25] < 7 ? channels[d[25]] : 0;
+    if (spp == 0 || depth < 1 || depth > 16)
+        return ERD_OK;
+    /* the reader's row buffer: one byte per sample below 8 bits, 2 at 16;
+     * every row at once for an interlaced image */
+    rowbytes = w * spp * (depth == 16 ? 2u : 1u);
+    work = d[28] != 0 ? rowbytes * h + h * sizeof(void *) : rowbytes;
+    st = erdp_read_check_memory(r->ctx, "PNG", w, h, work);
+    if (st != ERD_OK)
+        return st;
+    /* The IDAT chunks present (a truncated chunk counts what is there). */
+    for (pos = 8; r->size - pos >= 8;) {
+        uint64_t len = be32(d + pos), room = r->size - pos - 8;
+        if (memcmp(d + pos + 4, "IDAT", 4) == 0)
+            idat += len < room ? len : room;
+        if (memcmp(d + pos + 4, "IEND", 4) == 0 || len + 4 > room)
+            break;
+        pos += 12 + (size_t)len;
+    }
+    need = (w * h * spp * depth) / 8u; /* the samples alone, without filter bytes */
+    return erdp_read_check_data(r->ctx, "PNG", w, h, need, idat, ERDP_DEFLATE_MAX_RATIO);
 }
 
 /* Palette: grey entries give grey values; colour entries need the flag. */
@@ -105,13 +140,33 @@ static erd_status convert_row(png_reader *r, const uint8_t *raw, uint16_t *dst)
     return ERD_OK;
 }
 
-/* The sBIT rule of erd_image_read_memory(): true depth s, values either
- * stored as they are (all fit s bits) or scaled up per the PNG spec. */
+/* Whether x could be a scaled sample of a value with k fewer bits: it is
+ * the exact rounding liberd writes (erdp_png_scale), a plain left shift, or
+ * the bit replication the PNG specification also suggests. */
+static int looks_scaled(uint32_t x, uint32_t s, uint32_t d)
+{
+    uint32_t k = d - s, v = x >> k, rep = 0, filled = 0;
+    if ((x & ((1u << k) - 1u)) == 0 || x == erdp_png_scale(v, s, d))
+        return 1;
+    while (filled < d) {
+        rep = (rep << s) | v;
+        filled += s;
+    }
+    return x == rep >> (filled - d);
+}
+
+/* The sBIT rule of erd_image_read_memory(): true depth s; samples scaled
+ * up as the PNG specification says are shifted back. Files whose samples
+ * all fit s bits and are not all of a scaled form hold the true values as
+ * they are (liberd's writer before it scaled, and 12-in-16-bit medical
+ * data): kept. A scaled file is always recognised (its samples are all of
+ * the scaled form), so liberd's own files read back exactly. */
 static void apply_sbit(png_reader *r)
 {
     png_color_8p sig = NULL;
-    uint32_t s = 0, shift;
+    uint32_t s = 0, shift, d = (uint32_t)r->depth;
     size_t i, n;
+    int scaled = 1;
     erd_image *img = r->img;
     if (r->ctype == PNG_COLOR_TYPE_PALETTE ||
         png_get_sBIT(r->png, r->info, &sig) != PNG_INFO_sBIT || sig == NULL)
@@ -122,11 +177,14 @@ static void apply_sbit(png_reader *r)
     } else {
         s = sig->gray;
     }
-    if (s < 1 || s >= (uint32_t)r->depth)
+    if (s < 1 || s >= d)
         return;
-    if (erdp_image_max_sample(img) > (1u << s) - 1u) {
-        shift = (uint32_t)r->depth - s;
-        n = (size_t)img->width * img->height;
+    n = (size_t)img->width * img->height;
+    if (erdp_image_max_sample(img) <= (1u << s) - 1u)
+        for (i = 0; i < n && scaled; i++)
+            scaled = looks_scaled(img->data[i], s, d);
+    if (scaled) {
+        shift = d - s;
         for (i = 0; i < n; i++)
             img->data[i] = (uint16_t)(img->data[i] >> shift);
     }

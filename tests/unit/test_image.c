@@ -3,9 +3,12 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "erd_config.h"
@@ -346,6 +349,96 @@ START_TEST(writers_refuse_bad_images_and_keep_the_buffer)
     erd_buffer_free(&b);
     erd_image_destroy(rgb);
     erd_image_destroy(img);
+}
+END_TEST
+
+/* Entries of tmpdir other than "." and "..". */
+static int tmpdir_entries(void)
+{
+    DIR *d = opendir(tmpdir);
+    struct dirent *e;
+    int n = 0;
+    ck_assert_ptr_nonnull(d);
+    while ((e = readdir(d)) != NULL)
+        n += strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+    closedir(d);
+    return n;
+}
+
+/* erd_image_write_file and erd_encode_file replace a file only once it is
+ * complete: a failed write (here the file size limit, as `ulimit -f`)
+ * leaves the old file as it was and no temporary file; the old mode and a
+ * symbolic link survive; devices are written in place. */
+START_TEST(file_writers_never_leave_partial_files)
+{
+    char p[600];
+    erd_image *small = random_image(8, 8, 8, 1), *big = random_image(300, 300, 8, 2), *back = NULL;
+    erd_mesh *mesh = NULL;
+    erd_mesh_desc d;
+    struct rlimit old, lim;
+    struct stat st;
+    erd_error err;
+    char target[600];
+    int before;
+    snprintf(p, sizeof p, "%s", tmp_path("keep.pgm"));
+    ck_assert_status(erd_image_write_file(small, p, ERD_FORMAT_AUTO, NULL), ERD_OK);
+    ck_assert_int_eq(chmod(p, 0640), 0);
+    before = tmpdir_entries();
+    ck_assert_int_eq(getrlimit(RLIMIT_FSIZE, &old), 0);
+    lim = old;
+    lim.rlim_cur = 4096; /* the big image needs 90 kB */
+    signal(SIGXFSZ, SIG_IGN); /* so that write() fails with EFBIG */
+    ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &lim), 0);
+    ck_assert_status(erd_image_write_file(big, p, ERD_FORMAT_AUTO, &err), ERD_E_IO);
+    ck_assert_msg(strstr(err.message, "write error") != NULL, "%s", err.message);
+    erd_mesh_desc_init(&d);
+    d.width = 2000;
+    d.height = 2000;
+    ck_assert_status(erd_mesh_create(&d, NULL, &mesh, NULL), ERD_OK);
+    {
+        /* an .erd file of many points would exceed it too; a tiny one does not */
+        ck_assert_status(erd_encode_file(mesh, NULL, tmp_path("m.erd"), &err), ERD_OK);
+        ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &old), 0);
+        lim.rlim_cur = 10; /* below the 32 bytes of any .erd file */
+        ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &lim), 0);
+        ck_assert_status(erd_encode_file(mesh, NULL, tmp_path("m.erd"), &err), ERD_E_IO);
+    }
+    ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &old), 0);
+    signal(SIGXFSZ, SIG_DFL);
+    ck_assert_int_eq(tmpdir_entries(), before + 1); /* m.erd from the first call, no temporaries */
+    {
+        erd_mesh *m2 = NULL; /* the file of the successful call is intact */
+        ck_assert_status(erd_decode_file(tmp_path("m.erd"), NULL, NULL, &m2, NULL), ERD_OK);
+        erd_mesh_destroy(m2);
+    }
+    ck_assert_status(erd_image_read_file(p, NULL, &back, NULL), ERD_OK);
+    assert_same_image(small, back, "the old file");
+    erd_image_destroy(back);
+    /* the mode of the replaced file is kept */
+    ck_assert_status(erd_image_write_file(big, p, ERD_FORMAT_AUTO, NULL), ERD_OK);
+    ck_assert_int_eq(stat(p, &st), 0);
+    ck_assert_uint_eq(st.st_mode & 0777, 0640);
+    /* a symbolic link is followed and kept */
+    snprintf(target, sizeof target, "%s", tmp_path("link.pgm"));
+    ck_assert_int_eq(symlink("keep.pgm", target), 0);
+    ck_assert_status(erd_image_write_file(small, target, ERD_FORMAT_AUTO, NULL), ERD_OK);
+    ck_assert_int_eq(lstat(target, &st), 0);
+    ck_assert(S_ISLNK(st.st_mode));
+    ck_assert_status(erd_image_read_file(p, NULL, &back, NULL), ERD_OK);
+    assert_same_image(small, back, "through the link");
+    erd_image_destroy(back);
+    /* a device is written in place, never replaced; a directory is refused */
+    ck_assert_status(erd_image_write_file(small, "/dev/null", ERD_FORMAT_PGM, &err), ERD_OK);
+    ck_assert_int_eq(stat("/dev/null", &st), 0);
+    ck_assert(S_ISCHR(st.st_mode));
+    ck_assert_status(erd_image_write_file(small, tmpdir, ERD_FORMAT_PGM, &err), ERD_E_IO);
+    ck_assert_msg(strstr(err.message, "directory") != NULL, "%s", err.message);
+    remove(target);
+    remove(p);
+    remove(tmp_path("m.erd"));
+    erd_mesh_destroy(mesh);
+    erd_image_destroy(small);
+    erd_image_destroy(big);
 }
 END_TEST
 
@@ -723,6 +816,88 @@ START_TEST(png_low_depths_interlace_and_sbit)
     erd_image_destroy(img);
     erd_buffer_free(&b);
     erd_image_destroy(ref);
+}
+END_TEST
+
+typedef struct mem_reader {
+    const uint8_t *d;
+    size_t n, pos;
+} mem_reader;
+
+static void mem_read(png_structp p, png_bytep out, size_t n)
+{
+    mem_reader *m = png_get_io_ptr(p);
+    if (m->n - m->pos < n)
+        png_error(p, "truncated");
+    memcpy(out, m->d + m->pos, n);
+    m->pos += n;
+}
+
+/* The samples of a grey PNG as libpng stores them, unpacked but unscaled
+ * (what a viewer that ignores sBIT shows); w*h values into out. */
+static void raw_png_samples(const erd_buffer *b, uint32_t w, uint32_t h, uint32_t *out)
+{
+    png_structp p = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png_infop info = png_create_info_struct(p);
+    mem_reader m = {b->data, b->size, 0};
+    uint8_t row[2 * 4096];
+    uint32_t x, y;
+    int depth;
+    if (setjmp(png_jmpbuf(p)))
+        ck_abort_msg("libpng failed to read the PNG");
+    png_set_read_fn(p, &m, mem_read);
+    png_read_info(p, info);
+    depth = png_get_bit_depth(p, info);
+    if (depth < 8)
+        png_set_packing(p);
+    png_read_update_info(p, info);
+    ck_assert_uint_le(png_get_rowbytes(p, info), sizeof row);
+    for (y = 0; y < h; y++) {
+        png_read_row(p, row, NULL);
+        for (x = 0; x < w; x++)
+            out[(size_t)y * w + x] = depth == 16 ? (uint32_t)row[2 * x] << 8 | row[2 * x + 1] : row[x];
+    }
+    png_destroy_read_struct(&p, &info, NULL);
+}
+
+/* Issue 15: 10-, 12- and 16-bit... outputs stored raw values in 16-bit
+ * PNGs, which every viewer shows almost black. The writer scales to the
+ * full range of the PNG depth by the exact rule round(v (2^d - 1) /
+ * (2^bits - 1)), with sBIT; the reader gets every value back exactly, for
+ * every depth, also for a dark image whose scaled samples all fit the true
+ * depth (the case the reader must not take for unscaled data). */
+START_TEST(png_writer_scales_to_the_full_range)
+{
+    uint32_t bits, raw[64 * 8];
+    for (bits = 1; bits <= 16; bits++) {
+        uint32_t d = bits <= 1 ? 1 : bits <= 2 ? 2 : bits <= 4 ? 4 : bits <= 8 ? 8 : 16;
+        uint32_t M = (1u << bits) - 1u, top = (1u << d) - 1u, pass;
+        for (pass = 0; pass < 3; pass++) {
+            erd_image *img = random_image(64, 8, bits, 40 + bits), *back = NULL;
+            uint16_t *px = erd_image_data(img);
+            erd_buffer b;
+            size_t i;
+            if (pass == 1) /* dark: the scaled samples all fit `bits` bits */
+                for (i = 0; i < 64 * 8; i++)
+                    px[i] = (uint16_t)(px[i] >> (d - bits + 1));
+            if (pass == 2) /* every value once, where they fit */
+                for (i = 0; i < 64 * 8; i++)
+                    px[i] = (uint16_t)(i <= M ? i : M - (i % (M + 1)));
+            encode(img, ERD_FORMAT_PNG, &b);
+            raw_png_samples(&b, 64, 8, raw);
+            for (i = 0; i < 64 * 8; i++) {
+                uint32_t want = (uint32_t)((2u * (uint64_t)px[i] * top + M) / (2u * M));
+                ck_assert_msg(raw[i] == want, "%u bits: sample %zu (%u) stored as %u, expected %u",
+                              bits, i, px[i], raw[i], want);
+            }
+            ck_assert_uint_eq(erdp_png_scale(M, bits, d), top); /* the maximum to the maximum */
+            ck_assert_status(read_mem(b.data, b.size, 0, &back, NULL), ERD_OK);
+            assert_same_image(img, back, "scaled PNG");
+            erd_image_destroy(back);
+            erd_buffer_free(&b);
+            erd_image_destroy(img);
+        }
+    }
 }
 END_TEST
 
@@ -1198,6 +1373,90 @@ START_TEST(absurd_dimensions_are_refused_before_allocating)
 }
 END_TEST
 
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Issue 15: a 69-byte PNG whose header claims 16000 x 16000 at 16 bits took
+ * 2.7 s and 504 MB before it was refused. Its 12 bytes of IDAT cannot hold
+ * 512 MB of samples (deflate expands at most 1032 times): refused from the
+ * header, in well under 10 ms, with under 1 MiB allocated. The same for a
+ * TIFF strip and a PGM raster; a memory limit of the caller's is met
+ * before allocating too. */
+START_TEST(header_claims_beyond_the_data_are_refused_before_allocating)
+{
+    uint8_t f[160];
+    size_t n = 0;
+    tu_alloc_counter c;
+    erd_allocator a;
+    erd_read_options o;
+    erd_image *img = NULL;
+    erd_error err;
+    double t0, ms;
+    int i;
+    tu_alloc_counter_init(&c);
+    a = tu_allocator(&c);
+    erd_read_options_init(&o);
+    o.alloc = &a;
+#if ERD_HAVE_PNG
+    n = png_header_only(f, 16000, 16000, 16, 0);
+    put_be32(f + n, 12);
+    memcpy(f + n + 4, "IDAT", 4);
+    memcpy(f + n + 8, "\x78\x9c\xed\xc1\x01\x0d\x00\x00\x00\xc2\xa0\xf7", 12);
+    put_be32(f + n + 20, tu_crc32(f + n + 4, 16));
+    n += 24;
+    put_be32(f + n, 0);
+    memcpy(f + n + 4, "IEND", 4);
+    put_be32(f + n + 8, tu_crc32(f + n + 4, 4));
+    n += 12;
+    ck_assert_uint_eq(n, 69);
+    t0 = now_seconds();
+    for (i = 0; i < 10; i++)
+        ck_assert_status(erd_image_read_memory(f, n, &o, &img, &err), ERD_E_FORMAT);
+    ms = (now_seconds() - t0) * 100.0; /* per call */
+    ck_assert_msg(strstr(err.message, "truncated") != NULL, "%s", err.message);
+    ck_assert_msg(ms < 10.0, "%.3f ms", ms);
+    ck_assert_msg(c.peak_bytes < (1u << 20), "%zu bytes allocated", c.peak_bytes);
+    printf("16000x16000 16-bit PNG claim in 69 bytes: refused in %.3f ms, peak %zu bytes\n", ms,
+           c.peak_bytes);
+    {
+        FILE *fp = fopen(tmp_path("claim.png"), "wb");
+        ck_assert_ptr_nonnull(fp);
+        ck_assert_uint_eq(fwrite(f, 1, n, fp), n);
+        ck_assert_int_eq(fclose(fp), 0);
+        ck_assert_status(erd_image_read_file(tmp_path("claim.png"), &o, &img, &err), ERD_E_FORMAT);
+        remove(tmp_path("claim.png"));
+    }
+    /* A real size within the pixel limit but above the caller's memory limit. */
+    n = png_header_only(f, 3000, 3000, 8, 0);
+    o.max_bytes = 1000000;
+    ck_assert_status(erd_image_read_memory(f, n, &o, &img, &err), ERD_E_LIMIT);
+    ck_assert_msg(strstr(err.message, "max_bytes") != NULL, "%s", err.message);
+    o.max_bytes = ERD_READ_DEFAULT_MAX_BYTES;
+#endif
+#if ERD_HAVE_TIFF
+    n = tiff_header_only(f, 16000, 16000);
+    ck_assert_status(erd_image_read_memory(f, n, &o, &img, &err), ERD_E_FORMAT);
+#endif
+    ck_assert_status(erd_image_read_memory("P5 16000 16000 65535\n\1\2", 23, &o, &img, &err),
+                     ERD_E_FORMAT);
+    ck_assert_status(erd_image_read_memory("P2 16000 16000 255\n1 2 3", 24, &o, &img, &err),
+                     ERD_E_FORMAT);
+    o.max_bytes = 100;
+    ck_assert_status(erd_image_read_memory("P5 10 10 255\n", 13, &o, &img, &err), ERD_E_LIMIT);
+    o.max_bytes = 0;
+    ck_assert_status(erd_image_read_memory("P5 1 1 255\n\1", 12, &o, &img, &err),
+                     ERD_E_INVALID_ARG);
+    ck_assert_ptr_null(img);
+    ck_assert_int_eq(c.live, 0);
+    ck_assert_msg(c.peak_bytes < (1u << 20), "%zu bytes allocated", c.peak_bytes);
+    (void)n;
+}
+END_TEST
+
 START_TEST(bad_options_are_refused)
 {
     erd_read_options o;
@@ -1503,12 +1762,14 @@ int main(void)
     tcase_add_test(io, writers_append_to_the_buffer);
     tcase_add_test(io, writers_refuse_bad_images_and_keep_the_buffer);
     tcase_add_test(io, format_names_and_detection);
+    tcase_add_test(io, file_writers_never_leave_partial_files);
     tcase_add_test(io, committed_sample_matches_the_shared_camera);
 #if ERD_HAVE_PNG
     tcase_add_test(io, png_colour_is_refused_or_converted);
     tcase_add_test(io, png_palettes);
     tcase_add_test(io, png_low_depths_interlace_and_sbit);
     tcase_add_test(io, png_writer_uses_the_smallest_depth_and_sbit);
+    tcase_add_test(io, png_writer_scales_to_the_full_range);
 #endif
 #if ERD_HAVE_TIFF
     tcase_add_test(io, tiff_depths_strips_tiles_and_byte_orders);
@@ -1525,6 +1786,7 @@ int main(void)
     tcase_add_test(bad, libraries_print_nothing_on_bad_input);
     tcase_add_test(bad, wrong_magic_is_a_format_error);
     tcase_add_test(bad, absurd_dimensions_are_refused_before_allocating);
+    tcase_add_test(bad, header_claims_beyond_the_data_are_refused_before_allocating);
     tcase_add_test(bad, bad_options_are_refused);
     tcase_add_test(bad, allocation_failures_leak_nothing);
     tcase_add_test(bad, pgm_malformed_headers_and_samples);
