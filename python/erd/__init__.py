@@ -459,7 +459,10 @@ class Mesh:
         """The image the model represents, bit-exact (formats/raster.md): a
         (height, width) uint8 array up to 8 bits, uint16 above.
 
-        Only ``scale=1`` is available in this version of liberd."""
+        With ``scale`` != 1, the mesh rendered at round(scale * width) x
+        round(scale * height) samples (formats/resample.md, as
+        ``erd-decode --scale``): constrained edges stay sharp where an
+        upscaled image would blur them."""
         if isinstance(scale, (bool, np.bool_)) or not isinstance(scale, numbers.Real):
             raise TypeError(f"scale must be a number, not {type(scale).__name__}")
         if not (math.isfinite(scale) and scale > 0):
@@ -494,11 +497,12 @@ class Mesh:
 
 
 def _render_scaled(mesh: Mesh, scale) -> np.ndarray:
-    # The one place to switch once include/erd/mesh.h has a public
-    # render-at-size function (a scaled rasteriser is being added to liberd).
-    raise NotImplementedError(
-        f"Mesh.render(scale={scale!r}): liberd {__version__} has no scaled rasteriser "
-        "yet; only scale=1 (the bit-exact raster at the mesh's own size) is available")
+    # the sizes erd-decode --scale renders (tools/erd-decode.c)
+    w = math.floor(scale * mesh.width + 0.5)
+    h = math.floor(scale * mesh.height + 0.5)
+    if not (1 <= w <= 65535 and 1 <= h <= 65535):
+        raise ValueError(f"scale {scale} gives a {w} x {h} image, outside 1..65535")
+    return mesh._h.render_scaled(_new_image, w, h)
 
 
 def _check_step(value, allow_none: bool) -> int:

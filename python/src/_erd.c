@@ -613,6 +613,26 @@ static PyObject *mh_render(MeshHandle *self, PyObject *alloc)
     return arr;
 }
 
+/* render_scaled(alloc, width, height): the raster at another size
+ * (formats/resample.md), copied into alloc(height, width, bits). */
+static PyObject *mh_render_scaled(MeshHandle *self, PyObject *args)
+{
+    erd_image *img = NULL;
+    unsigned int w, h;
+    erd_status st;
+    PyObject *alloc, *arr;
+    if (!PyArg_ParseTuple(args, "OII", &alloc, &w, &h))
+        return NULL;
+    Py_BEGIN_ALLOW_THREADS
+    st = erd_mesh_render_scaled(self->mesh, w, h, &img);
+    Py_END_ALLOW_THREADS
+    if (st != ERD_OK)
+        return raise_status(st, "");
+    arr = image_to_array(img, alloc);
+    erd_image_destroy(img);
+    return arr;
+}
+
 /* encode(value_step) -> bytes of the .erd file */
 static PyObject *mh_encode(MeshHandle *self, PyObject *args)
 {
@@ -671,6 +691,7 @@ static PyMethodDef MeshHandle_methods[] = {
     {"corner_wedges", (PyCFunction)mh_corner_wedges, METH_O, NULL},
     {"wedges", (PyCFunction)mh_wedges, METH_VARARGS, NULL},
     {"render", (PyCFunction)mh_render, METH_O, NULL},
+    {"render_scaled", (PyCFunction)mh_render_scaled, METH_VARARGS, NULL},
     {"encode", (PyCFunction)mh_encode, METH_VARARGS, NULL},
     {"psnr", (PyCFunction)mh_psnr, METH_VARARGS, NULL},
     {NULL, NULL, 0, NULL}};

@@ -150,9 +150,17 @@ def test_tiny_and_1d(shape):
 
 def test_render_scale(small):
     m = erd.generate(small, density=0.05)
-    assert np.array_equal(m.render(1), m.render(1.0))
-    with pytest.raises(NotImplementedError, match="scale"):
-        m.render(2)
+    r1 = m.render(1)
+    assert np.array_equal(r1, m.render(1.0))
+    r2 = m.render(2)
+    assert r2.shape == (2 * small.shape[0], 2 * small.shape[1]) and r2.dtype == r1.dtype
+    # every sample interpolates the values of one face
+    v = m.wedges.value
+    assert r2.min() >= v.min() and r2.max() <= v.max()
+    half = m.render(0.5)
+    assert half.shape == ((small.shape[0] + 1) // 2, (small.shape[1] + 1) // 2)
+    with pytest.raises(ValueError, match="outside"):
+        m.render(70000)
     with pytest.raises(ValueError):
         m.render(0)
     with pytest.raises(ValueError):
