@@ -5,8 +5,9 @@
  * accumulated value f reaches t is chosen and emits output level 2t, and the
  * error f - 2t*b is spread to the unvisited neighbours with the weights 7/16
  * (ahead), 3/16 (behind-below), 5/16 (below) and 1/16 (ahead-below). Weights
- * of targets outside the image are dropped and the rest renormalised, so no
- * error leaks out ("no-leak" borders). Rows alternate direction (serpentine).
+ * of targets beside the image are dropped and the rest renormalised; what
+ * would go below the last row leaks (see spread). Rows alternate direction
+ * (serpentine).
  * Only two rows of error are kept.
  *
  * The count falls as t grows (not strictly: dithering is chaotic), so the
@@ -49,13 +50,22 @@ typedef struct ed_ctx {
 } ed_ctx;
 
 /* Send error e of the pixel at padded index xi to its unvisited neighbours,
- * renormalising the weights of the targets that exist. */
+ * renormalising the weights of the targets that exist in a row with a row
+ * below it. The last row keeps only its share ahead (7/16): the rest would
+ * go below the image and leaks, as does all of the last pixel's error.
+ * Renormalising there too sent the error every row above had passed down
+ * (the positive residue of the dither, about W/4 points' worth) along the
+ * last row, which turned it into a row of points: lena at 2 %, 113 of 5243
+ * on row 511 with the codec defaults, 115-131 of 200 at N = 200. */
 static void spread(double *cur, double *next, size_t xi, int dir, double e, int ahead,
                    int behind, int below)
 {
     int wsum = (ahead ? 7 : 0) + (below ? 5 + (behind ? 3 : 0) + (ahead ? 1 : 0) : 0);
-    if (wsum == 0)
-        return; /* the last pixel: nowhere to send the error */
+    if (!below) {
+        if (ahead)
+            cur[(ptrdiff_t)xi + dir] += e * (7.0 / 16.0);
+        return;
+    }
     e /= (double)wsum;
     if (ahead)
         cur[(ptrdiff_t)xi + dir] += 7.0 * e;
@@ -366,7 +376,7 @@ erd_status erdp_error_diffusion(const float *density, uint32_t w, uint32_t h,
     ctx.serpentine = p->serpentine != 0;
     ctx.feedback = p->taken_feedback != 0;
 
-    /* Threshold search. With no-leak borders the dither conserves mass, so
+    /* Threshold search. The dither conserves mass but for the last row, so
      * count(t) is close to sum(d)/(2t): step by that model until the target
      * is bracketed (lo: too many points, hi: too few), then interpolate in
      * 1/t inside the bracket, bisecting whenever the same end moved twice in

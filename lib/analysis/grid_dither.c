@@ -7,7 +7,8 @@
  * would move a point). The error e of a site is split with the weights
  * 7 (ahead), 3 (behind-below), 5 (below), 1 (ahead-below) over the targets
  * that exist, each share floor(e * w / wsum) except the last existing
- * target's, which takes the remainder: the dither conserves mass exactly.
+ * target's, which takes the remainder: the dither conserves mass exactly but
+ * on the last row, whose share below leaks.
  */
 #include <math.h>
 #include <string.h>
@@ -148,12 +149,20 @@ static int64_t site_density(const dither_work *wk, uint32_t x)
 
 /* The error e of a border site: only the targets that exist, in the order
  * ahead, behind-below, below, ahead-below; each but the last gets
- * floor(e * weight / S), the last the rest. */
+ * floor(e * weight / S), the last the rest. On the last row the site sends
+ * floor(e * 7 / 16) ahead and the rest leaks (formats/erd.md 5.3.2: the
+ * residue every row passed down would otherwise all turn into points along
+ * the last row). */
 static void spread_border(int64_t *cur, int64_t *next, ptrdiff_t xi, int dir, int64_t e,
                           int ahead, int behind, int below)
 {
     int64_t *dst[4], wt[4], wsum = 0, given = 0;
     int n = 0, k;
+    if (!below) {
+        if (ahead)
+            cur[xi + dir] += floor_div16(e * 7);
+        return;
+    }
     if (ahead) {
         dst[n] = &cur[xi + dir];
         wt[n++] = 7;

@@ -292,7 +292,14 @@ START_TEST(ed_point_density_follows_mmsodd)
     uint8_t *out = malloc(npix);
     double cnt[16 * 12], den[16 * 12], maxv = 0, sc = 0, sd = 0, scc = 0, sdd = 0, scd = 0, r;
     uint32_t x, y, nb = bw * bh, k;
-    ck_assert_status(erdp_mmsodd(img, NULL, &a, &m), ERD_OK);
+    erdp_mmsodd_params mp;
+    /* symmetric extension: zero extension's artificial edge along the
+     * border is a density no dither should follow into the last row (with
+     * the error of the last row leaking, r = 0.990; renormalised onto the
+     * row, 0.986) */
+    erdp_mmsodd_params_default(&mp);
+    mp.symmetric_ext = 1;
+    ck_assert_status(erdp_mmsodd(img, &mp, &a, &m), ERD_OK);
     ck_assert_status(erdp_error_diffusion(m, w, h, NULL, NULL, (uint32_t)(0.03 * npix), &a,
                                           out, NULL), ERD_OK);
     memset(cnt, 0, sizeof cnt);
@@ -314,7 +321,7 @@ START_TEST(ed_point_density_follows_mmsodd)
         scd += cnt[k] * den[k];
     }
     r = (scd - sc * sd / nb) / sqrt((scc - sc * sc / nb) * (sdd - sd * sd / nb));
-    ck_assert_msg(r > 0.98, "block correlation %g", r);
+    ck_assert_msg(r > 0.985, "block correlation %g", r);
     free(out);
     erdp_free(&a, m);
     erd_image_destroy(img);
