@@ -90,6 +90,13 @@ int cli_set_generate_option(erd_generate_options *o, const char *arg)
     OPT(ed_refine_oversample, o->ed_refine_oversample = v)
     OPT(value_step, o->value_step = (uint32_t)v)
     OPT(ed_grid_block, o->ed_grid_block = (uint32_t)v)
+    OPT(point_selection, o->point_selection = (int)v)
+    OPT(greedy_edge_dist, o->greedy_edge_dist = v)
+    OPT(greedy_sweeps, o->greedy_sweeps = (uint32_t)v)
+    OPT(greedy_oversample, o->greedy_oversample = v)
+    OPT(greedy_window, o->greedy_window = (uint32_t)v)
+    OPT(greedy_edge_bias, o->greedy_edge_bias = v)
+    OPT(greedy_reach, o->greedy_reach = (uint32_t)v)
 #undef OPT
     return -1;
 }

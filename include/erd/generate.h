@@ -128,6 +128,32 @@ typedef struct erd_generate_options {
      *  triangulations and fits per pass. In grid mode (ed_grid_block) every
      *  dropped point is a removal a file must store. */
     double ed_refine_oversample;
+
+    /* ---- point selection (since 0.2) ---- */
+    /** How the points are chosen: 0 (default) the method's own, greedy
+     *  insertion for ERD_METHOD_JOINT and error diffusion (the paper's
+     *  pipeline above: edge_budget, the ed_* options) for the others; 1:
+     *  error diffusion for every method; 2: greedy insertion for every method
+     *  but ERD_METHOD_ED. Greedy insertion starts from the corners and
+     *  repeatedly inserts the worst-approximated free pixel of the face with
+     *  the largest squared error under the mesh's own least-squares values
+     *  (updated locally after each insertion), or, when that pixel lies
+     *  within greedy_edge_dist of an edge polyline, a piece of the polyline
+     *  (so polyline vertices compete for the budget by error instead of
+     *  taking edge_budget's share). Ignores edge_budget, the mmsodd_*,
+     *  ed_* and edge_density_scale options. */
+    int point_selection;
+    /** Greedy insertion: distance in pixels, in [0, 16], from a worst pixel
+     *  to an edge-polyline segment within which the polyline is inserted
+     *  instead of the pixel; 0: no constrained edges. Default 1.5. */
+    double greedy_edge_dist;
+    /** Greedy insertion: Gauss-Seidel sweeps of the local value update after
+     *  each insertion, 0..8 (0: only the new vertex's values); default 1. */
+    uint32_t greedy_sweeps;
+    double greedy_oversample; /**< experimental */
+    uint32_t greedy_window; /**< experimental */
+    double greedy_edge_bias; /**< experimental */
+    uint32_t greedy_reach; /**< experimental */
 } erd_generate_options;
 
 /** Fill `o` with the defaults (and set o->size). NULL is a no-op. They give

@@ -13,6 +13,7 @@
 #include "analysis/polylines.h"
 #include "generate/decimate.h"
 #include "generate/generate_impl.h"
+#include "generate/greedy.h"
 #include "generate/refine.h"
 #include "generate/sample.h"
 #include "model/fit.h"
@@ -112,6 +113,11 @@
  * (with the refinement of the per-vertex defaults: K 1.5 +1.279, 2.4
  * +1.307). */
 #define RD_STEP_K 2.4
+/* Greedy insertion (greedy.h). */
+#define DEF_POINT_SELECTION 1
+#define DEF_GREEDY_EDGE_DIST 1.5
+#define DEF_GREEDY_SWEEPS 1u
+#define MAX_GREEDY_SWEEPS 8u
 #define MAX_REFINE_PASSES 8u
 #define MAX_REFINE_RADIUS 64u
 #define MAX_OVERSAMPLE 4.0
@@ -156,6 +162,12 @@ void erd_generate_options_init(erd_generate_options *o)
     o->ed_refine_radius = DEF_REFINE_RADIUS;
     o->ed_refine_oversample = DEF_REFINE_OVERSAMPLE;
     o->value_step = 1;
+    o->point_selection = DEF_POINT_SELECTION;
+    o->greedy_edge_dist = DEF_GREEDY_EDGE_DIST;
+    o->greedy_sweeps = DEF_GREEDY_SWEEPS;
+    o->greedy_oversample = 0.0;
+    o->greedy_edge_bias = 1.0;
+    o->greedy_reach = 1;
 }
 
 /* Compression defaults, chosen by the mean BD-PSNR (PSNR difference at equal
@@ -280,6 +292,15 @@ static erd_status resolve_options(const erd_generate_options *o, erd_generate_op
     if (!(use->ed_refine_oversample >= 0.0 && use->ed_refine_oversample <= MAX_OVERSAMPLE))
         return erdp_fail(err, ERD_E_INVALID_ARG, "ed_refine_oversample %g is not in [0, %g]",
                          use->ed_refine_oversample, MAX_OVERSAMPLE);
+    if (use->point_selection < 0 || use->point_selection > 2)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "point_selection %d is not 0, 1 or 2",
+                         use->point_selection);
+    if (!(use->greedy_edge_dist >= 0.0 && use->greedy_edge_dist <= 16.0))
+        return erdp_fail(err, ERD_E_INVALID_ARG, "greedy_edge_dist %g is not in [0, 16]",
+                         use->greedy_edge_dist);
+    if (use->greedy_sweeps > MAX_GREEDY_SWEEPS)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "greedy_sweeps %u is not in 0..%u",
+                         use->greedy_sweeps, MAX_GREEDY_SWEEPS);
     if (use->ed_grid_block != 0 && grid_log2(use->ed_grid_block) == 0)
         return erdp_fail(err, ERD_E_INVALID_ARG,
                          "ed_grid_block %u is not 0, 4, 8, 16, 32 or 64", use->ed_grid_block);
@@ -505,6 +526,95 @@ static erd_status oversampled_set(const erd_image *image, const erd_fit_options 
     return st;
 }
 
+/* The points of a mesh, the vertices on a constrained edge (and the
+ * corners) first, and its constrained edges as index pairs into them. */
+static erd_status mesh_points(const erd_mesh *m, const erd_allocator *a, int32_t **xy,
+                              uint32_t *nfixed, uint32_t **segs, uint32_t *nsegs)
+{
+    const erd_cdt *c = erd_mesh_cdt(m);
+    uint32_t nv = erd_cdt_vertex_count(c), ne = 0, v, k = 0, *map, *pairs;
+    uint8_t *on;
+    erd_status st = erd_cdt_constrained_edges(c, NULL, 0, &ne);
+    if (st != ERD_OK && st != ERD_E_BUFFER_TOO_SMALL)
+        return st;
+    map = erdp_malloc_array(a, nv, sizeof *map);
+    on = erdp_calloc(a, nv, 1);
+    pairs = erdp_malloc_array(a, 2 * (size_t)ne + 1, sizeof *pairs);
+    *xy = erdp_malloc_array(a, nv, 2 * sizeof **xy);
+    if (map == NULL || on == NULL || pairs == NULL || *xy == NULL) {
+        erdp_free(a, map);
+        erdp_free(a, on);
+        erdp_free(a, pairs);
+        erdp_free(a, *xy);
+        *xy = NULL;
+        return ERD_E_NOMEM;
+    }
+    (void)erd_cdt_constrained_edges(c, pairs, ne, &ne);
+    for (v = 0; v < 2 * ne; v++)
+        on[pairs[v]] = 1;
+    for (v = 0; v < 4 && v < nv; v++)
+        on[v] = 1;
+    for (v = 0; v < nv; v++)
+        if (on[v]) {
+            map[v] = k;
+            (void)erd_cdt_vertex(c, v, &(*xy)[2 * k], &(*xy)[2 * k + 1]);
+            k++;
+        }
+    *nfixed = k;
+    for (v = 0; v < nv; v++)
+        if (!on[v]) {
+            map[v] = k;
+            (void)erd_cdt_vertex(c, v, &(*xy)[2 * k], &(*xy)[2 * k + 1]);
+            k++;
+        }
+    for (v = 0; v < 2 * ne; v++)
+        pairs[v] = map[pairs[v]];
+    *segs = pairs;
+    *nsegs = ne;
+    erdp_free(a, map);
+    erdp_free(a, on);
+    return ERD_OK;
+}
+
+/* Greedy insertion (greedy.h) of n points, or of more and the surplus
+ * decimated as the refinement does (greedy_oversample). */
+static erd_status greedy_points(const erd_image *image, const erd_generate_options *use,
+                                uint32_t n, uint32_t npix, const erd_allocator *a,
+                                erd_mesh **mesh, uint32_t *nfixed, uint32_t *nsegs,
+                                erd_error *err)
+{
+    double e = floor(use->greedy_oversample * (double)n + 0.5);
+    uint32_t extra = e > (double)(npix - n) ? npix - n : (uint32_t)e, nf = 0, ns = 0;
+    uint32_t *segs = NULL;
+    int32_t *xy = NULL;
+    erd_fit_options fo;
+    erd_status st = erdp_greedy_mesh(image, use, n + extra, a, mesh, nfixed, nsegs, err);
+    if (st != ERD_OK || extra == 0)
+        return st;
+    st = mesh_points(*mesh, a, &xy, &nf, &segs, &ns);
+    if (st != ERD_OK)
+        return erdp_fail(err, st, "out of memory");
+    erd_mesh_destroy(*mesh);
+    *mesh = NULL;
+    if (nf > n) { /* the polylines took more than n: no decimation */
+        erdp_free(a, xy);
+        erdp_free(a, segs);
+        return erdp_greedy_mesh(image, use, n, a, mesh, nfixed, nsegs, err);
+    }
+    erd_fit_options_init(&fo);
+    fo.method = ERD_WEDGES_JOINT_LS;
+    fo.all_free = use->joint_all_free != 0;
+    st = oversampled_set(image, &fo, n + extra, nf, extra, ns, segs, a, &xy, err);
+    if (st == ERD_OK)
+        st = erd_mesh_create(erd_image_width(image), erd_image_height(image),
+                             erd_image_bits(image), n, xy, ns, segs, NULL, mesh, err);
+    *nfixed = nf;
+    *nsegs = ns;
+    erdp_free(a, xy);
+    erdp_free(a, segs);
+    return st;
+}
+
 /* Error-driven refinement of the error-diffusion points (ed_refine_passes in
  * generate.h). On return *mesh holds the best point set found; when
  * *joint_fitted is set it has joint least-squares values of squared error
@@ -643,6 +753,15 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         return st;
     erdp_allocator_resolve(NULL, &a);
 
+    if (use.method != ERD_METHOD_ED && w >= 2 && h >= 2 &&
+        (use.point_selection == 2 ||
+         (use.point_selection == 0 && use.method == ERD_METHOD_JOINT))) {
+        st = greedy_points(image, &use, n, npix, &a, &mesh, &nfixed, &nsegs, err);
+        if (st != ERD_OK)
+            goto done;
+        goto values;
+    }
+
     erdp_mmsodd_params_default(&mp);
     mp.binomial_taps = use.mmsodd_taps;
     mp.symmetric_ext = use.mmsodd_symmetric != 0;
@@ -715,6 +834,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         if (st != ERD_OK)
             goto done;
     }
+values:
     erd_fit_options_init(&fo);
     fo.method = wedge_method(use.method);
     fo.all_free = use.joint_all_free != 0;

@@ -80,13 +80,12 @@ static void edge_step_if(erdp_edge_walk *e, int32_t on)
 void erdp_face_iter_init(erdp_face_iter *it, const erd_mesh *m, uint32_t f)
 {
     const uint32_t *fv = m->face_v + 3 * (size_t)f;
-    int32_t x[3], y[3], xt, yt, xa, ya, xc, yc, ymid, ymax, h = (int32_t)m->height, pointed;
-    int32_t up, xu, yu, xl, yl;
-    int k, top;
-    it->w = (int32_t)m->width;
-    it->wm1 = it->w - 1;
-    it->one_d = m->one_d;
+    int32_t x[3], y[3];
+    int k;
     if (m->one_d) {
+        it->w = (int32_t)m->width;
+        it->wm1 = it->w - 1;
+        it->one_d = 1;
         erdp_face_coeffs(it, m, f);
         /* segment [ta, tb] along the line; it owns [ta, tb) except the last
          * one, which also owns its end; a lone vertex owns its pixel */
@@ -101,6 +100,18 @@ void erdp_face_iter_init(erdp_face_iter *it, const erd_mesh *m, uint32_t f)
         x[k] = m->vxy[2 * (size_t)fv[k]];
         y[k] = m->vxy[2 * (size_t)fv[k] + 1];
     }
+    erdp_tri_iter_init(it, m->width, m->height, x, y);
+}
+
+void erdp_tri_iter_init(erdp_face_iter *it, uint32_t width, uint32_t height, const int32_t x[3],
+                        const int32_t y[3])
+{
+    int32_t xt, yt, xa, ya, xc, yc, ymid, ymax, h = (int32_t)height, pointed;
+    int32_t up, xu, yu, xl, yl;
+    int top;
+    it->w = (int32_t)width;
+    it->wm1 = it->w - 1;
+    it->one_d = 0;
     coeffs_2d(it, x, y);
     /* masks rather than branches: the shapes vary from face to face, a
      * branch on them would be mispredicted often */

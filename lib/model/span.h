@@ -69,6 +69,12 @@ typedef struct erdp_face_iter {
 /* Prepare the iterator for face f of mesh m. */
 void erdp_face_iter_init(erdp_face_iter *it, const erd_mesh *m, uint32_t f);
 
+/* The same for a triangle of a width x height lattice (width, height >= 2)
+ * given by its corners (x[k], y[k]), orient > 0: what a generator that
+ * keeps its own triangulation needs. */
+void erdp_tri_iter_init(erdp_face_iter *it, uint32_t width, uint32_t height, const int32_t x[3],
+                        const int32_t y[3]);
+
 /* Next owned run of the face; 0 when there is none left. */
 static inline int erdp_face_iter_next(erdp_face_iter *restrict it, erdp_span *restrict s)
 {
