@@ -97,6 +97,7 @@ int cli_set_generate_option(erd_generate_options *o, const char *arg)
     OPT(greedy_window, o->greedy_window = (uint32_t)v)
     OPT(greedy_edge_bias, o->greedy_edge_bias = v)
     OPT(greedy_reach, o->greedy_reach = (uint32_t)v)
+    OPT(greedy_seed, o->greedy_seed = v)
 #undef OPT
     return -1;
 }

@@ -154,6 +154,7 @@ typedef struct erd_generate_options {
     uint32_t greedy_window; /**< experimental */
     double greedy_edge_bias; /**< experimental */
     uint32_t greedy_reach; /**< experimental */
+    double greedy_seed; /**< experimental */
 } erd_generate_options;
 
 /** Fill `o` with the defaults (and set o->size). NULL is a no-op. They give

@@ -53,9 +53,30 @@ erd_status erdp_extract_pslg(const erd_image *img, const erdp_edge_params *p,
     return erdp_extract_pslg_ex(img, p, max_points, a, out, NULL);
 }
 
+static erd_status extract(const erd_image *img, const erdp_edge_params *p, uint32_t max_points,
+                          const erd_allocator *a, erdp_pslg *out, erdp_edge_stats *stats,
+                          uint32_t max_points2, erdp_pslg *out2);
+
 erd_status erdp_extract_pslg_ex(const erd_image *img, const erdp_edge_params *p,
                                 uint32_t max_points, const erd_allocator *a,
                                 erdp_pslg *out, erdp_edge_stats *stats)
+{
+    return extract(img, p, max_points, a, out, stats, 0, NULL);
+}
+
+erd_status erdp_extract_pslg_pair(const erd_image *img, const erdp_edge_params *p,
+                                  uint32_t max_points, uint32_t max_points2,
+                                  const erd_allocator *a, erdp_pslg *out, erdp_pslg *out2)
+{
+    if (out2 == NULL)
+        return ERD_E_INVALID_ARG;
+    memset(out2, 0, sizeof *out2);
+    return extract(img, p, max_points, a, out, NULL, max_points2, out2);
+}
+
+static erd_status extract(const erd_image *img, const erdp_edge_params *p, uint32_t max_points,
+                          const erd_allocator *a, erdp_pslg *out, erdp_edge_stats *stats,
+                          uint32_t max_points2, erdp_pslg *out2)
 {
     erd_allocator ra;
     erdp_edge_stats local;
@@ -84,7 +105,7 @@ erd_status erdp_extract_pslg_ex(const erd_image *img, const erdp_edge_params *p,
     if (erdp_mul_overflow(w, h, &n) || n > UINT32_MAX / 2)
         return ERD_E_LIMIT;
     stats->eps_used = p->dp_eps;
-    if (w < 2 || h < 2 || max_points == 0)
+    if (w < 2 || h < 2 || (max_points == 0 && max_points2 == 0))
         return ERD_OK; /* nothing to constrain: empty PSLG */
 
     /* Thresholds: step heights in p->bits units, rescaled to the image's
@@ -117,8 +138,14 @@ erd_status erdp_extract_pslg_ex(const erd_image *img, const erdp_edge_params *p,
         stats->kept_chains = chains.n;
         st = erdp_chains_place(&chains, &g, p->side, &ra);
     }
-    if (st == ERD_OK) {
+    if (st == ERD_OK && max_points > 0)
         st = erdp_pslg_build(&chains, w, h, p, max_points, &ra, out, stats);
+    if (st == ERD_OK && out2 != NULL && max_points2 > 0) {
+        erdp_edge_stats s2;
+        memset(&s2, 0, sizeof s2);
+        st = erdp_pslg_build(&chains, w, h, p, max_points2, &ra, out2, &s2);
+        if (st != ERD_OK)
+            erdp_pslg_free(out, &ra);
     }
     erdp_chains_free(&chains, &ra);
     erdp_gradient_free(&g, &ra);

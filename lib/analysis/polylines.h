@@ -163,6 +163,13 @@ erd_status erdp_extract_pslg_ex(const erd_image *img, const erdp_edge_params *p,
                                 uint32_t max_points, const erd_allocator *a,
                                 erdp_pslg *out, erdp_edge_stats *stats);
 
+/* As erdp_extract_pslg into *out, and a second PSLG of the same chains
+ * with at most max_points2 points into *out2 (the edge stage runs once; a
+ * limit of 0 leaves its PSLG empty). On failure both are left empty. */
+erd_status erdp_extract_pslg_pair(const erd_image *img, const erdp_edge_params *p,
+                                  uint32_t max_points, uint32_t max_points2,
+                                  const erd_allocator *a, erdp_pslg *out, erdp_pslg *out2);
+
 /* Release the arrays of g (allocated with `a`, may be NULL) and empty it. */
 void erdp_pslg_free(erdp_pslg *g, const erd_allocator *a);
 

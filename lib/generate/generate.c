@@ -168,6 +168,7 @@ void erd_generate_options_init(erd_generate_options *o)
     o->greedy_oversample = 0.0;
     o->greedy_edge_bias = 1.0;
     o->greedy_reach = 1;
+    o->greedy_seed = 0.0;
 }
 
 /* Compression defaults, chosen by the mean BD-PSNR (PSNR difference at equal
@@ -588,7 +589,7 @@ static erd_status greedy_points(const erd_image *image, const erd_generate_optio
     uint32_t *segs = NULL;
     int32_t *xy = NULL;
     erd_fit_options fo;
-    erd_status st = erdp_greedy_mesh(image, use, n + extra, a, mesh, nfixed, nsegs, err);
+    erd_status st = erdp_greedy_mesh(image, use, n + extra, n, a, mesh, nfixed, nsegs, err);
     if (st != ERD_OK || extra == 0)
         return st;
     st = mesh_points(*mesh, a, &xy, &nf, &segs, &ns);
@@ -599,7 +600,7 @@ static erd_status greedy_points(const erd_image *image, const erd_generate_optio
     if (nf > n) { /* the polylines took more than n: no decimation */
         erdp_free(a, xy);
         erdp_free(a, segs);
-        return erdp_greedy_mesh(image, use, n, a, mesh, nfixed, nsegs, err);
+        return erdp_greedy_mesh(image, use, n, n, a, mesh, nfixed, nsegs, err);
     }
     erd_fit_options_init(&fo);
     fo.method = ERD_WEDGES_JOINT_LS;

@@ -24,6 +24,7 @@
  * faces by squared error (stale entries are skipped by a per-slot stamp).
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "generate/generate_impl.h"
@@ -65,12 +66,12 @@ typedef struct gr {
     uint32_t *star, *swid, starcap;
     erdp_vec chg, dirty, verts;
     /* candidate polylines */
-    const erdp_pslg *cand;
+    const erdp_pslg *cand, *seed;
     uint32_t *near;  /* per pixel: the nearest candidate segment within edge_dist */
     uint8_t *sdone;  /* per segment: inserted or given up */
     uint32_t *adj_first, *adj; /* point -> its segments (CSR) */
     double edge_dist, edge_bias;
-    uint32_t sweeps, window, reach;
+    uint32_t sweeps, window, reach, piece_limit;
     double *wbuf;
     size_t wcap;
     erdp_greedy_stats stats;
@@ -304,7 +305,7 @@ static erd_status tri_worst_window(gr *g, uint32_t t, int32_t r, size_t *out)
     double inv, dv, best = -1.0, best_edge = -1.0;
     int32_t x[3], y[3], x0, x1, y0, y1, bw, bh, xx, yy;
     size_t at = SIZE_MAX, at_edge = SIZE_MAX, need;
-    int k;
+    int k, pieces = g->edge_dist > 0.0 && erd_cdt_vertex_count(g->cdt) < g->piece_limit;
     for (k = 0; k < 3; k++)
         vertex_xy(g, g->tv[3 * (size_t)t + (size_t)k], &x[k], &y[k]);
     x0 = x[0] < x[1] ? (x[0] < x[2] ? x[0] : x[2]) : (x[1] < x[2] ? x[1] : x[2]);
@@ -360,7 +361,7 @@ static erd_status tri_worst_window(gr *g, uint32_t t, int32_t r, size_t *out)
                 best = v;
                 at = s.start + kk;
             }
-            if (g->edge_dist > 0.0 && v > best_edge && g->near[s.start + kk] != GR_NONE &&
+            if (pieces && v > best_edge && g->near[s.start + kk] != GR_NONE &&
                 !g->sdone[g->near[s.start + kk]]) {
                 best_edge = v;
                 at_edge = s.start + kk;
@@ -837,6 +838,63 @@ static erd_status build_candidates(gr *g)
     return ERD_OK;
 }
 
+/* Key of the segment between lattice points a and b, either order. */
+static uint64_t seg_key(const int32_t *a, const int32_t *b)
+{
+    uint64_t ka = ((uint64_t)(uint32_t)a[0] << 16) | (uint32_t)a[1];
+    uint64_t kb = ((uint64_t)(uint32_t)b[0] << 16) | (uint32_t)b[1];
+    return ka < kb ? (ka << 32) | kb : (kb << 32) | ka;
+}
+
+static int cmp_u64(const void *x, const void *y)
+{
+    uint64_t a = *(const uint64_t *)x, b = *(const uint64_t *)y;
+    return a < b ? -1 : a > b;
+}
+
+/* The seed polylines, all at once (points that the budget leaves room for
+ * only); the candidate segments among them are done. */
+static erd_status insert_seed(gr *g)
+{
+    const erdp_pslg *sd = g->seed;
+    uint32_t *ids, s, room = g->n - erd_cdt_vertex_count(g->cdt);
+    uint64_t *keys;
+    erd_status st;
+    if (sd->npoints > room)
+        return ERD_OK; /* cannot happen with a seed budget below n */
+    ids = erdp_malloc_array(g->a, sd->npoints, sizeof *ids);
+    keys = erdp_malloc_array(g->a, (size_t)sd->nsegs + 1, sizeof *keys);
+    if (ids == NULL || keys == NULL) {
+        erdp_free(g->a, ids);
+        erdp_free(g->a, keys);
+        return ERD_E_NOMEM;
+    }
+    st = erd_cdt_insert_points(g->cdt, sd->npoints, sd->xy, ids);
+    for (s = 0; st == ERD_OK && s < sd->npoints; s++)
+        g->occ[(size_t)sd->xy[2 * (size_t)s + 1] * g->w + (size_t)sd->xy[2 * (size_t)s]] = 1;
+    for (s = 0; st == ERD_OK && s < sd->nsegs; s++) {
+        st = erd_cdt_insert_constraint(g->cdt, ids[sd->segs[2 * (size_t)s]],
+                                       ids[sd->segs[2 * (size_t)s + 1]]);
+        if (st == ERD_E_CROSSING)
+            st = ERD_OK;
+        keys[s] = seg_key(sd->xy + 2 * (size_t)sd->segs[2 * (size_t)s],
+                          sd->xy + 2 * (size_t)sd->segs[2 * (size_t)s + 1]);
+    }
+    if (st == ERD_OK && g->edge_dist > 0.0) {
+        const erdp_pslg *c = g->cand;
+        qsort(keys, sd->nsegs, sizeof *keys, cmp_u64);
+        for (s = 0; s < c->nsegs; s++) {
+            uint64_t k = seg_key(c->xy + 2 * (size_t)c->segs[2 * (size_t)s],
+                                 c->xy + 2 * (size_t)c->segs[2 * (size_t)s + 1]);
+            if (bsearch(&k, keys, sd->nsegs, sizeof *keys, cmp_u64) != NULL)
+                g->sdone[s] = 1;
+        }
+    }
+    erdp_free(g->a, ids);
+    erdp_free(g->a, keys);
+    return st;
+}
+
 /* -------------------------------------------------------------- main */
 
 static void gr_free(gr *g)
@@ -892,6 +950,11 @@ static erd_status run(gr *g)
     } else {
         g->edge_dist = 0.0;
     }
+    if (g->seed != NULL && g->seed->npoints > 0) {
+        st = insert_seed(g);
+        if (st != ERD_OK)
+            return st;
+    }
     g->chg.len = 0;
     for (t = 0; t < erd_cdt_triangle_count(g->cdt); t++)
         if ((st = push_u32(g, &g->chg, t)) != ERD_OK)
@@ -922,7 +985,8 @@ static erd_status run(gr *g)
         }
         if (q == SIZE_MAX)
             continue; /* back in the heap when a change touches it */
-        if (g->edge_dist > 0.0 && g->near[q] != GR_NONE && !g->sdone[g->near[q]]) {
+        if (g->edge_dist > 0.0 && g->near[q] != GR_NONE && !g->sdone[g->near[q]] &&
+            erd_cdt_vertex_count(g->cdt) < g->piece_limit) {
             int done;
             st = insert_piece(g, g->near[q], &done);
             if (st != ERD_OK || done)
@@ -951,6 +1015,8 @@ erd_status erdp_greedy_select(const erd_image *image, const erdp_pslg *cand,
     g.maxv = erd_image_max_value(image);
     g.n = p->n;
     g.cand = cand;
+    g.seed = p->seed;
+    g.piece_limit = p->piece_limit == 0 ? p->n : p->piece_limit;
     g.edge_dist = p->edge_dist;
     g.sweeps = p->sweeps;
     g.window = p->window;
@@ -980,10 +1046,11 @@ erd_status erdp_greedy_select(const erd_image *image, const erdp_pslg *cand,
 /* ---------------------------------------------------- the generator's use */
 
 erd_status erdp_greedy_mesh(const erd_image *image, const erd_generate_options *use,
-                            uint32_t n, const erd_allocator *a, erd_mesh **out,
+                            uint32_t n, uint32_t piece_limit, const erd_allocator *a,
+                            erd_mesh **out,
                             uint32_t *npoly, uint32_t *nsegs, erd_error *err)
 {
-    erdp_pslg cand;
+    erdp_pslg cand, seed;
     erdp_greedy_params gp;
     erdp_greedy_stats gs;
     erdp_edge_params ep;
@@ -992,20 +1059,28 @@ erd_status erdp_greedy_mesh(const erd_image *image, const erd_generate_options *
     uint8_t *on = NULL;
     erd_status st;
     memset(&cand, 0, sizeof cand);
+    memset(&seed, 0, sizeof seed);
     gp.n = n;
+    gp.seed = &seed;
+    gp.piece_limit = piece_limit;
     gp.edge_dist = use->greedy_edge_dist;
     gp.sweeps = use->greedy_sweeps;
     gp.window = use->greedy_window;
     gp.edge_bias = use->greedy_edge_bias;
     gp.reach = use->greedy_reach;
-    if (gp.edge_dist > 0.0) {
+    if (gp.edge_dist > 0.0 || use->greedy_seed > 0.0) {
+        uint32_t nseed;
         erdp_generate_edge_params(use, bits, &ep);
-        st = erdp_extract_pslg(image, &ep, ERDP_PSLG_UNLIMITED, a, &cand);
+        ep.budget_fraction = use->greedy_seed;
+        nseed = erdp_pslg_budget(&ep, piece_limit != 0 && piece_limit < n ? piece_limit : n);
+        st = erdp_extract_pslg_pair(image, &ep, gp.edge_dist > 0.0 ? ERDP_PSLG_UNLIMITED : 0,
+                                    nseed, a, &cand, &seed);
         if (st != ERD_OK)
             return erdp_fail(err, st, "edge polylines failed");
     }
     st = erdp_greedy_select(image, &cand, &gp, a, &cdt, &gs);
     erdp_pslg_free(&cand, a);
+    erdp_pslg_free(&seed, a);
     if (st != ERD_OK)
         return erdp_fail(err, st, "greedy point selection failed");
     /* the vertices on a constrained edge */

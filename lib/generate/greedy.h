@@ -33,6 +33,10 @@ typedef struct erdp_greedy_params {
                         * face's worst */
     uint32_t reach;    /* a piece: the segments within this many hops of the
                         * chosen one along the polylines */
+    const erdp_pslg *seed; /* polylines inserted first (may be NULL), fewer
+                            * than n - 4 points */
+    uint32_t piece_limit;  /* no pieces once the mesh has this many vertices
+                            * (0: n) */
 } erdp_greedy_params;
 
 /* Diagnostics. */
@@ -62,7 +66,8 @@ erd_status erdp_greedy_select(const erd_image *image, const erdp_pslg *cand,
  * vertices on a constrained edge, *nsegs the candidate segments inserted.
  */
 erd_status erdp_greedy_mesh(const erd_image *image, const erd_generate_options *use,
-                            uint32_t n, const erd_allocator *a, erd_mesh **out,
+                            uint32_t n, uint32_t piece_limit, const erd_allocator *a,
+                            erd_mesh **out,
                             uint32_t *npoly, uint32_t *nsegs, erd_error *err);
 
 #endif

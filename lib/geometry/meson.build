@@ -1,2 +1,2 @@
 lib_sources += files('predicates.c', 'cdt.c', 'cdt_locate.c', 'cdt_insert.c', 'cdt_order.c',
-  'cdt_constraint.c', 'cdt_validate.c')
+  'cdt_constraint.c', 'cdt_validate.c', 'cdt_remove.c')

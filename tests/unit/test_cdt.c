@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "geometry/cdt_remove.h"
 #include "testutil.h"
 
 /* ------------------------------------------------------------ helpers */
@@ -907,6 +908,129 @@ START_TEST(constraints_in_any_order_lattice)
 }
 END_TEST
 
+
+/* ------------------------------------------------------------ removal */
+
+/* 1 when vertex v has a constrained edge. */
+static int has_constrained_edge(const erd_cdt *c, uint32_t v)
+{
+    uint32_t he[256], n, i;
+    ck_assert_status(erd_cdt_vertex_star(c, v, he, 256, &n), ERD_OK);
+    for (i = 0; i < n; i++) {
+        uint8_t cm;
+        uint32_t t = he[i] / 3, k = he[i] % 3;
+        ck_assert_status(erd_cdt_triangle(c, t, NULL, NULL, &cm), ERD_OK);
+        if ((cm >> k) & 1u || (cm >> ((k + 2) % 3)) & 1u)
+            return 1;
+    }
+    return 0;
+}
+
+/* Insert points and constraints, remove vertices one by one (validating
+ * after each) and compare with the triangulation built from what is left. */
+static void removal_matches_rebuild(uint32_t w, uint32_t h, uint32_t npts, uint32_t ncons,
+                                    uint64_t seed)
+{
+    erd_cdt *c = make(w, h), *r;
+    uint64_t s = seed;
+    uint32_t i, k, removed = 0, tries = 0, *cons = malloc(2 * (ncons + 1) * sizeof(uint32_t));
+    int32_t *cxy = malloc(4 * (ncons + 1) * sizeof(int32_t));
+    canon a, b;
+    for (i = 0; i < npts; i++)
+        ins(c, (int32_t)tu_rand_below(&s, w), (int32_t)tu_rand_below(&s, h));
+    for (i = 0, k = 0; i < ncons; i++) {
+        uint32_t v0 = tu_rand_below(&s, erd_cdt_vertex_count(c));
+        uint32_t v1 = tu_rand_below(&s, erd_cdt_vertex_count(c));
+        if (v0 == v1 || erd_cdt_insert_constraint(c, v0, v1) != ERD_OK)
+            continue;
+        erd_cdt_vertex(c, v0, &cxy[4 * k], &cxy[4 * k + 1]);
+        erd_cdt_vertex(c, v1, &cxy[4 * k + 2], &cxy[4 * k + 3]);
+        k++;
+    }
+    ncons = k;
+    VALID(c);
+    while (erd_cdt_vertex_count(c) > 4 && tries < 4 * npts) {
+        uint32_t v = 4 + tu_rand_below(&s, erd_cdt_vertex_count(c) - 4), moved;
+        uint32_t nv = erd_cdt_vertex_count(c), nt = erd_cdt_triangle_count(c);
+        int32_t lx, ly;
+        tries++;
+        erd_cdt_vertex(c, nv - 1, &lx, &ly);
+        if (has_constrained_edge(c, v)) {
+            ck_assert_status(erdp_cdt_remove_vertex(c, v, &moved), ERD_E_INVALID_ARG);
+            continue;
+        }
+        ck_assert_status(erdp_cdt_remove_vertex(c, v, &moved), ERD_OK);
+        removed++;
+        VALID(c);
+        ck_assert_uint_eq(erd_cdt_vertex_count(c), nv - 1);
+        ck_assert_uint_lt(erd_cdt_triangle_count(c), nt);
+        if (v != nv - 1) {
+            int32_t x, y;
+            ck_assert_uint_eq(moved, nv - 1);
+            erd_cdt_vertex(c, v, &x, &y);
+            ck_assert(x == lx && y == ly);
+        } else {
+            ck_assert_uint_eq(moved, ERD_NONE);
+        }
+    }
+    ck_assert_uint_gt(removed, npts / 4);
+    /* the same points and constraints, built anew */
+    r = make(w, h);
+    for (i = 4; i < erd_cdt_vertex_count(c); i++) {
+        int32_t x, y;
+        erd_cdt_vertex(c, i, &x, &y);
+        ins(r, x, y);
+    }
+    for (i = 0; i < ncons; i++) {
+        uint32_t v0 = erd_cdt_find_vertex(r, cxy[4 * i], cxy[4 * i + 1]);
+        uint32_t v1 = erd_cdt_find_vertex(r, cxy[4 * i + 2], cxy[4 * i + 3]);
+        ck_assert_status(erd_cdt_insert_constraint(r, v0, v1), ERD_OK);
+    }
+    canon_make(c, &a);
+    canon_make(r, &b);
+    canon_eq(&a, &b, "after removals");
+    canon_free(&a);
+    canon_free(&b);
+    /* a corner, a bad id */
+    {
+        uint32_t moved;
+        ck_assert_status(erdp_cdt_remove_vertex(c, 2, &moved), ERD_E_INVALID_ARG);
+        ck_assert_status(erdp_cdt_remove_vertex(c, erd_cdt_vertex_count(c), &moved),
+                         ERD_E_INVALID_ARG);
+    }
+    erd_cdt_destroy(c);
+    erd_cdt_destroy(r);
+    free(cons);
+    free(cxy);
+}
+
+START_TEST(removal_gives_the_canonical_cdt)
+{
+    int k;
+    /* a dense small lattice: border vertices, co-circular ties everywhere */
+    for (k = 0; k < 4; k++)
+        removal_matches_rebuild(12, 9, 80, 4, 3000u + (uint64_t)k);
+    for (k = 0; k < 3; k++)
+        removal_matches_rebuild(200, 150, 300, 20, 4000u + (uint64_t)k);
+    /* every vertex of a full lattice but the corners */
+    {
+        erd_cdt *c = make(7, 6);
+        int32_t x, y;
+        uint32_t moved;
+        for (y = 0; y < 6; y++)
+            for (x = 0; x < 7; x++)
+                ins(c, x, y);
+        while (erd_cdt_vertex_count(c) > 4) {
+            ck_assert_status(erdp_cdt_remove_vertex(c, 4 + (erd_cdt_vertex_count(c) - 4) / 2, &moved),
+                             ERD_OK);
+            VALID(c);
+        }
+        ck_assert_uint_eq(erd_cdt_triangle_count(c), 2);
+        erd_cdt_destroy(c);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("cdt");
@@ -935,6 +1059,7 @@ int main(void)
     tcase_add_test(tc, grid_with_constraints);
     tcase_add_test(tc, constraints_in_any_order_random);
     tcase_add_test(tc, constraints_in_any_order_lattice);
+    tcase_add_test(tc, removal_gives_the_canonical_cdt);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }
