@@ -91,13 +91,10 @@ int cli_set_generate_option(erd_generate_options *o, const char *arg)
     OPT(value_step, o->value_step = (uint32_t)v)
     OPT(ed_grid_block, o->ed_grid_block = (uint32_t)v)
     OPT(point_selection, o->point_selection = (int)v)
+    OPT(greedy_edge_share, o->greedy_edge_share = v)
+    OPT(greedy_oversample, o->greedy_oversample = v)
     OPT(greedy_edge_dist, o->greedy_edge_dist = v)
     OPT(greedy_sweeps, o->greedy_sweeps = (uint32_t)v)
-    OPT(greedy_oversample, o->greedy_oversample = v)
-    OPT(greedy_window, o->greedy_window = (uint32_t)v)
-    OPT(greedy_edge_bias, o->greedy_edge_bias = v)
-    OPT(greedy_reach, o->greedy_reach = (uint32_t)v)
-    OPT(greedy_seed, o->greedy_seed = v)
 #undef OPT
     return -1;
 }

@@ -143,18 +143,23 @@ typedef struct erd_generate_options {
      *  taking edge_budget's share). Ignores edge_budget, the mmsodd_*,
      *  ed_* and edge_density_scale options. */
     int point_selection;
-    /** Greedy insertion: distance in pixels, in [0, 16], from a worst pixel
-     *  to an edge-polyline segment within which the polyline is inserted
-     *  instead of the pixel; 0: no constrained edges. Default 1.5. */
+    /** Greedy insertion: the share of N, in [0, 1], that the strongest edge
+     *  polylines may take before the points (whole chains, strongest first,
+     *  as edge_budget does for error diffusion); default 0.5. */
+    double greedy_edge_share;
+    /** Greedy insertion: insert (1 + greedy_oversample) * N points, then
+     *  thin the surplus away one at a time, least significant first (the
+     *  decimation's significance on the mesh as it is after each removal);
+     *  in [0, 4], default 1 (0: no thinning). */
+    double greedy_oversample;
+    /** Greedy insertion: when the chosen pixel lies within this distance in
+     *  pixels, in [0, 16], of a segment of a further edge polyline, insert
+     *  that segment and its neighbours instead, so that polyline vertices
+     *  compete with points by error; 0 (default): off. */
     double greedy_edge_dist;
     /** Greedy insertion: Gauss-Seidel sweeps of the local value update after
-     *  each insertion, 0..8 (0: only the new vertex's values); default 1. */
+     *  each insertion or removal, 0..8 (0: only the new wedges); default 1. */
     uint32_t greedy_sweeps;
-    double greedy_oversample; /**< experimental */
-    uint32_t greedy_window; /**< experimental */
-    double greedy_edge_bias; /**< experimental */
-    uint32_t greedy_reach; /**< experimental */
-    double greedy_seed; /**< experimental */
 } erd_generate_options;
 
 /** Fill `o` with the defaults (and set o->size). NULL is a no-op. They give

@@ -115,9 +115,12 @@
 #define RD_STEP_K 2.4
 /* Greedy insertion (greedy.h). */
 #define DEF_POINT_SELECTION 1
-#define DEF_GREEDY_EDGE_DIST 1.5
+#define DEF_GREEDY_OVERSAMPLE 1.0
+#define DEF_GREEDY_EDGE_SHARE 0.5
+#define DEF_GREEDY_EDGE_DIST 0.0
 #define DEF_GREEDY_SWEEPS 1u
 #define MAX_GREEDY_SWEEPS 8u
+#define MAX_GREEDY_OVERSAMPLE 4.0
 #define MAX_REFINE_PASSES 8u
 #define MAX_REFINE_RADIUS 64u
 #define MAX_OVERSAMPLE 4.0
@@ -163,12 +166,10 @@ void erd_generate_options_init(erd_generate_options *o)
     o->ed_refine_oversample = DEF_REFINE_OVERSAMPLE;
     o->value_step = 1;
     o->point_selection = DEF_POINT_SELECTION;
+    o->greedy_oversample = DEF_GREEDY_OVERSAMPLE;
+    o->greedy_edge_share = DEF_GREEDY_EDGE_SHARE;
     o->greedy_edge_dist = DEF_GREEDY_EDGE_DIST;
     o->greedy_sweeps = DEF_GREEDY_SWEEPS;
-    o->greedy_oversample = 0.0;
-    o->greedy_edge_bias = 1.0;
-    o->greedy_reach = 1;
-    o->greedy_seed = 0.0;
 }
 
 /* Compression defaults, chosen by the mean BD-PSNR (PSNR difference at equal
@@ -296,6 +297,12 @@ static erd_status resolve_options(const erd_generate_options *o, erd_generate_op
     if (use->point_selection < 0 || use->point_selection > 2)
         return erdp_fail(err, ERD_E_INVALID_ARG, "point_selection %d is not 0, 1 or 2",
                          use->point_selection);
+    if (!(use->greedy_oversample >= 0.0 && use->greedy_oversample <= MAX_GREEDY_OVERSAMPLE))
+        return erdp_fail(err, ERD_E_INVALID_ARG, "greedy_oversample %g is not in [0, %g]",
+                         use->greedy_oversample, MAX_GREEDY_OVERSAMPLE);
+    if (!(use->greedy_edge_share >= 0.0 && use->greedy_edge_share <= 1.0))
+        return erdp_fail(err, ERD_E_INVALID_ARG, "greedy_edge_share %g is not in [0, 1]",
+                         use->greedy_edge_share);
     if (!(use->greedy_edge_dist >= 0.0 && use->greedy_edge_dist <= 16.0))
         return erdp_fail(err, ERD_E_INVALID_ARG, "greedy_edge_dist %g is not in [0, 16]",
                          use->greedy_edge_dist);
@@ -527,95 +534,6 @@ static erd_status oversampled_set(const erd_image *image, const erd_fit_options 
     return st;
 }
 
-/* The points of a mesh, the vertices on a constrained edge (and the
- * corners) first, and its constrained edges as index pairs into them. */
-static erd_status mesh_points(const erd_mesh *m, const erd_allocator *a, int32_t **xy,
-                              uint32_t *nfixed, uint32_t **segs, uint32_t *nsegs)
-{
-    const erd_cdt *c = erd_mesh_cdt(m);
-    uint32_t nv = erd_cdt_vertex_count(c), ne = 0, v, k = 0, *map, *pairs;
-    uint8_t *on;
-    erd_status st = erd_cdt_constrained_edges(c, NULL, 0, &ne);
-    if (st != ERD_OK && st != ERD_E_BUFFER_TOO_SMALL)
-        return st;
-    map = erdp_malloc_array(a, nv, sizeof *map);
-    on = erdp_calloc(a, nv, 1);
-    pairs = erdp_malloc_array(a, 2 * (size_t)ne + 1, sizeof *pairs);
-    *xy = erdp_malloc_array(a, nv, 2 * sizeof **xy);
-    if (map == NULL || on == NULL || pairs == NULL || *xy == NULL) {
-        erdp_free(a, map);
-        erdp_free(a, on);
-        erdp_free(a, pairs);
-        erdp_free(a, *xy);
-        *xy = NULL;
-        return ERD_E_NOMEM;
-    }
-    (void)erd_cdt_constrained_edges(c, pairs, ne, &ne);
-    for (v = 0; v < 2 * ne; v++)
-        on[pairs[v]] = 1;
-    for (v = 0; v < 4 && v < nv; v++)
-        on[v] = 1;
-    for (v = 0; v < nv; v++)
-        if (on[v]) {
-            map[v] = k;
-            (void)erd_cdt_vertex(c, v, &(*xy)[2 * k], &(*xy)[2 * k + 1]);
-            k++;
-        }
-    *nfixed = k;
-    for (v = 0; v < nv; v++)
-        if (!on[v]) {
-            map[v] = k;
-            (void)erd_cdt_vertex(c, v, &(*xy)[2 * k], &(*xy)[2 * k + 1]);
-            k++;
-        }
-    for (v = 0; v < 2 * ne; v++)
-        pairs[v] = map[pairs[v]];
-    *segs = pairs;
-    *nsegs = ne;
-    erdp_free(a, map);
-    erdp_free(a, on);
-    return ERD_OK;
-}
-
-/* Greedy insertion (greedy.h) of n points, or of more and the surplus
- * decimated as the refinement does (greedy_oversample). */
-static erd_status greedy_points(const erd_image *image, const erd_generate_options *use,
-                                uint32_t n, uint32_t npix, const erd_allocator *a,
-                                erd_mesh **mesh, uint32_t *nfixed, uint32_t *nsegs,
-                                erd_error *err)
-{
-    double e = floor(use->greedy_oversample * (double)n + 0.5);
-    uint32_t extra = e > (double)(npix - n) ? npix - n : (uint32_t)e, nf = 0, ns = 0;
-    uint32_t *segs = NULL;
-    int32_t *xy = NULL;
-    erd_fit_options fo;
-    erd_status st = erdp_greedy_mesh(image, use, n + extra, n, a, mesh, nfixed, nsegs, err);
-    if (st != ERD_OK || extra == 0)
-        return st;
-    st = mesh_points(*mesh, a, &xy, &nf, &segs, &ns);
-    if (st != ERD_OK)
-        return erdp_fail(err, st, "out of memory");
-    erd_mesh_destroy(*mesh);
-    *mesh = NULL;
-    if (nf > n) { /* the polylines took more than n: no decimation */
-        erdp_free(a, xy);
-        erdp_free(a, segs);
-        return erdp_greedy_mesh(image, use, n, n, a, mesh, nfixed, nsegs, err);
-    }
-    erd_fit_options_init(&fo);
-    fo.method = ERD_WEDGES_JOINT_LS;
-    fo.all_free = use->joint_all_free != 0;
-    st = oversampled_set(image, &fo, n + extra, nf, extra, ns, segs, a, &xy, err);
-    if (st == ERD_OK)
-        st = erd_mesh_create(erd_image_width(image), erd_image_height(image),
-                             erd_image_bits(image), n, xy, ns, segs, NULL, mesh, err);
-    *nfixed = nf;
-    *nsegs = ns;
-    erdp_free(a, xy);
-    erdp_free(a, segs);
-    return st;
-}
-
 /* Error-driven refinement of the error-diffusion points (ed_refine_passes in
  * generate.h). On return *mesh holds the best point set found; when
  * *joint_fitted is set it has joint least-squares values of squared error
@@ -757,7 +675,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     if (use.method != ERD_METHOD_ED && w >= 2 && h >= 2 &&
         (use.point_selection == 2 ||
          (use.point_selection == 0 && use.method == ERD_METHOD_JOINT))) {
-        st = greedy_points(image, &use, n, npix, &a, &mesh, &nfixed, &nsegs, err);
+        st = erdp_greedy_mesh(image, &use, n, &a, &mesh, &nfixed, &nsegs, err);
         if (st != ERD_OK)
             goto done;
         goto values;

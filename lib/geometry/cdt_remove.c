@@ -162,7 +162,8 @@ static void move_vertex(erd_cdt *c, uint32_t last, uint32_t v)
     }
 }
 
-erd_status erdp_cdt_remove_vertex(erd_cdt *c, uint32_t v, uint32_t *moved)
+erd_status erdp_cdt_remove_vertex(erd_cdt *c, uint32_t v, uint32_t *moved, uint32_t tmoves[4],
+                                  uint32_t *ntmoves)
 {
     uint32_t h, start, k = 0, m, j, guard, nnew, ndead, dead[2];
     uint32_t *hs, *pv, *ow, *nx, *pr, *tris, *slot;
@@ -170,8 +171,9 @@ erd_status erdp_cdt_remove_vertex(erd_cdt *c, uint32_t v, uint32_t *moved)
     int hull;
     size_t need;
     erd_status st;
-    if (c == NULL || moved == NULL)
+    if (c == NULL || moved == NULL || tmoves == NULL || ntmoves == NULL)
         return ERD_E_INVALID_ARG;
+    *ntmoves = 0;
     if (c->degenerate)
         return ERD_E_UNSUPPORTED;
     if (v < 4 || v >= c->nv)
@@ -270,8 +272,12 @@ erd_status erdp_cdt_remove_vertex(erd_cdt *c, uint32_t v, uint32_t *moved)
     }
     for (j = 0; j < ndead; j++) {
         uint32_t last = c->nt - 1;
-        if (dead[j] != last)
+        if (dead[j] != last) {
             move_triangle(c, last, dead[j]);
+            tmoves[2 * *ntmoves] = last;
+            tmoves[2 * *ntmoves + 1] = dead[j];
+            ++*ntmoves;
+        }
         c->nt--;
     }
     if (c->grid != NULL) {

@@ -16,14 +16,16 @@
  *
  * Ids stay dense: the vertex with the largest id takes id v (*moved receives
  * its old id, or ERD_NONE when v was the last), and the triangles in the
- * last slots fill the slots freed; every triangle may be renumbered. The
- * triangulation changes only in the star of v and, for the moved vertex and
- * triangles, in their numbering.
+ * last slots fill the slots freed: *ntmoves (0..2) pairs (old id, new id)
+ * in tmoves, in the order they were made (a later move may take a triangle
+ * an earlier one wrote). The triangulation changes only in the star of v
+ * and, for the moved vertex and triangles, in their numbering.
  *
  * ERD_OK; ERD_E_INVALID_ARG (NULL, bad id, a corner, a constrained edge at
  * v); ERD_E_UNSUPPORTED (1-D domain); ERD_E_NOMEM (nothing changed);
  * ERD_E_INTERNAL (corrupt triangulation).
  */
-erd_status erdp_cdt_remove_vertex(erd_cdt *cdt, uint32_t v, uint32_t *moved);
+erd_status erdp_cdt_remove_vertex(erd_cdt *cdt, uint32_t v, uint32_t *moved, uint32_t tmoves[4],
+                                  uint32_t *ntmoves);
 
 #endif

@@ -950,16 +950,16 @@ static void removal_matches_rebuild(uint32_t w, uint32_t h, uint32_t npts, uint3
     ncons = k;
     VALID(c);
     while (erd_cdt_vertex_count(c) > 4 && tries < 4 * npts) {
-        uint32_t v = 4 + tu_rand_below(&s, erd_cdt_vertex_count(c) - 4), moved;
+        uint32_t v = 4 + tu_rand_below(&s, erd_cdt_vertex_count(c) - 4), moved, tm[4], ntm;
         uint32_t nv = erd_cdt_vertex_count(c), nt = erd_cdt_triangle_count(c);
         int32_t lx, ly;
         tries++;
         erd_cdt_vertex(c, nv - 1, &lx, &ly);
         if (has_constrained_edge(c, v)) {
-            ck_assert_status(erdp_cdt_remove_vertex(c, v, &moved), ERD_E_INVALID_ARG);
+            ck_assert_status(erdp_cdt_remove_vertex(c, v, &moved, tm, &ntm), ERD_E_INVALID_ARG);
             continue;
         }
-        ck_assert_status(erdp_cdt_remove_vertex(c, v, &moved), ERD_OK);
+        ck_assert_status(erdp_cdt_remove_vertex(c, v, &moved, tm, &ntm), ERD_OK);
         removed++;
         VALID(c);
         ck_assert_uint_eq(erd_cdt_vertex_count(c), nv - 1);
@@ -993,9 +993,9 @@ static void removal_matches_rebuild(uint32_t w, uint32_t h, uint32_t npts, uint3
     canon_free(&b);
     /* a corner, a bad id */
     {
-        uint32_t moved;
-        ck_assert_status(erdp_cdt_remove_vertex(c, 2, &moved), ERD_E_INVALID_ARG);
-        ck_assert_status(erdp_cdt_remove_vertex(c, erd_cdt_vertex_count(c), &moved),
+        uint32_t moved, tm[4], ntm;
+        ck_assert_status(erdp_cdt_remove_vertex(c, 2, &moved, tm, &ntm), ERD_E_INVALID_ARG);
+        ck_assert_status(erdp_cdt_remove_vertex(c, erd_cdt_vertex_count(c), &moved, tm, &ntm),
                          ERD_E_INVALID_ARG);
     }
     erd_cdt_destroy(c);
@@ -1016,12 +1016,12 @@ START_TEST(removal_gives_the_canonical_cdt)
     {
         erd_cdt *c = make(7, 6);
         int32_t x, y;
-        uint32_t moved;
+        uint32_t moved, tm[4], ntm;
         for (y = 0; y < 6; y++)
             for (x = 0; x < 7; x++)
                 ins(c, x, y);
         while (erd_cdt_vertex_count(c) > 4) {
-            ck_assert_status(erdp_cdt_remove_vertex(c, 4 + (erd_cdt_vertex_count(c) - 4) / 2, &moved),
+            ck_assert_status(erdp_cdt_remove_vertex(c, 4 + (erd_cdt_vertex_count(c) - 4) / 2, &moved, tm, &ntm),
                              ERD_OK);
             VALID(c);
         }

@@ -1,0 +1,100 @@
+/*
+ * The incremental model that greedy insertion (greedy.c) and thinning
+ * (thin.c) share: a CDT followed through its public API, and per triangle
+ * the least-squares moments of its pixels and the value of each corner's
+ * wedge, kept up to date after every change at the cost of the changed
+ * triangles only.
+ *
+ * Per triangle slot (CDT triangle id) it keeps the corners and constrained
+ * mask as last seen (tv, tc: so the triangles an operation changed can be
+ * told from the others), the moments of the pixels the triangle owns
+ * (formats/raster.md ownership; the moments of lib/model/fit_moments.c:
+ * SE(z) = z'Mz - 2r'z + s) and one value per corner (cv). All corners of a
+ * wedge (a vertex's fan between two boundary edges, formats/raster.md 2)
+ * hold the same value.
+ *
+ * After a change the caller lists the changed triangles in `chg` and calls
+ * erdp_gstate_commit: their records and moments are renewed (one pass over
+ * their pixels), each corner of theirs takes the value its wedge has in an
+ * unchanged triangle, a wedge with none (a new vertex) starts at its pixel's
+ * value and is solved by least squares over its faces with the other
+ * corners fixed, and `sweeps` Gauss-Seidel sweeps then re-solve every wedge
+ * of every vertex of the changed triangles. The faces whose corners moved
+ * get their error again from their moments, in O(1).
+ */
+#ifndef ERDP_GENERATE_GSTATE_H
+#define ERDP_GENERATE_GSTATE_H
+
+#include "generate/iheap.h"
+#include "util/util.h"
+
+#define ERDP_GS_NONE UINT32_MAX
+
+typedef struct erdp_gstate {
+    const erd_allocator *a;
+    const uint16_t *img;
+    uint32_t w, h, maxv;
+    erd_cdt *cdt;
+    /* per vertex id, room for nmax */
+    uint32_t nmax;
+    int32_t *vx, *vy;
+    uint32_t *vmark;
+    uint8_t *vnew;
+    uint32_t epoch;
+    /* per triangle slot */
+    uint32_t tcap;
+    uint32_t *tv;    /* 3 per slot: corners as last seen, ERDP_GS_NONE: none */
+    uint8_t *tc;     /* constrained mask as last seen */
+    double *mo;      /* 10 per slot: M00 M01 M02 M11 M12 M22 r0 r1 r2 s */
+    double *cv;      /* 3 per slot: the value of each corner's wedge */
+    uint32_t *tmark; /* epoch marks */
+    /* per pixel: a vertex sits there */
+    uint8_t *occ;
+    /* faces by squared error, largest first (updated by commit when
+     * track_faces is set) */
+    erdp_iheap faces;
+    int track_faces;
+    /* scratch: one star, the changed triangles, the dirty ones, the
+     * vertices touched and their stars (sbuf: half-edge, wedge pairs from
+     * soff[i]) */
+    uint32_t *star, *swid, starcap;
+    erdp_vec chg, dirty, verts, sbuf, soff;
+} erdp_gstate;
+
+/* The state of the two-triangle CDT of `image`'s lattice (width and height
+ * >= 2), with room for nmax vertices. */
+erd_status erdp_gstate_init(erdp_gstate *g, const erd_image *image, uint32_t nmax,
+                            const erd_allocator *a);
+void erdp_gstate_free(erdp_gstate *g);
+
+/* Room for nt triangle slots (new slots have no record). */
+erd_status erdp_gstate_slots(erdp_gstate *g, uint32_t nt);
+
+/* g->vx, vy of a vertex id the CDT just gave out. */
+static inline void erdp_gstate_vertex(erdp_gstate *g, uint32_t v, int32_t x, int32_t y)
+{
+    g->vx[v] = x;
+    g->vy[v] = y;
+}
+
+/* The star of u into g->star (counter-clockwise half-edges 3t + i, from the
+ * hull edge leaving u on the border) and each entry's wedge into g->swid:
+ * *k entries, *nw wedges. The records of its triangles must be current. */
+erd_status erdp_gstate_star(erdp_gstate *g, uint32_t u, uint32_t *k, uint32_t *nw);
+
+/* Bring the state up to date after the triangles in g->chg changed (see
+ * the file comment); g->verts receives the vertices of those triangles. */
+erd_status erdp_gstate_commit(erdp_gstate *g, uint32_t sweeps);
+
+/* Squared error of triangle t with its corner values, from its moments. */
+double erdp_gstate_tri_se(const erdp_gstate *g, uint32_t t);
+
+/* Add t to g->chg unless it is there already (this epoch's tmark). */
+erd_status erdp_gstate_mark_changed(erdp_gstate *g, uint32_t t);
+
+/* Append the triangles among those of the stars of vertices[0..n) whose
+ * corners or flags differ from their records to g->chg (and t's marked);
+ * call g->epoch++ before the first. */
+erd_status erdp_gstate_find_changed(erdp_gstate *g, const uint32_t *vertices, uint32_t n);
+
+#endif
