@@ -12,6 +12,7 @@
 #include "analysis/mmsodd.h"
 #include "analysis/polylines.h"
 #include "generate/decimate.h"
+#include "generate/choose.h"
 #include "generate/generate_impl.h"
 #include "generate/greedy.h"
 #include "generate/refine.h"
@@ -114,7 +115,7 @@
  * +1.307). */
 #define RD_STEP_K 2.4
 /* Greedy insertion (greedy.h). */
-#define DEF_POINT_SELECTION 1
+#define DEF_POINT_SELECTION 0
 #define DEF_GREEDY_OVERSAMPLE 1.0
 #define DEF_GREEDY_EDGE_SHARE 0.5
 #define DEF_GREEDY_EDGE_DIST 0.0
@@ -211,6 +212,19 @@ void erd_generate_options_init(erd_generate_options *o)
  * the codec keeps 0 until removals cost less. */
 #define DEF_CODEC_REFINE_OVERSAMPLE 0.0
 
+/* Point selection for the codec: the better per byte of the grid's error
+ * diffusion and greedy insertion (choose.c), measured with
+ * tests/edges/tune.sh BUILD rd's images and rates as BD-PSNR against the
+ * codec defaults before greedy insertion (the grid alone): greedy alone,
+ * edge share 0.5 / 0.2 / 0.1: +0.30 / +0.35 / +0.32 dB (synthetic images
+ * +0.7 and +2.2, photos -0.56 to +0.30: its points cost an occupancy-map
+ * symbol, about 7 bits, against the grid's 1); the choice per file, share
+ * 0.2, greedy_oversample 1 / 2 / 3: +0.500 / +0.614 / +0.663 (3: barbara
+ * -0.08; 2 loses nowhere more than 0.01). */
+#define DEF_CODEC_POINT_SELECTION 3
+#define DEF_CODEC_GREEDY_EDGE_SHARE 0.2
+#define DEF_CODEC_GREEDY_OVERSAMPLE 2.0
+
 void erd_generate_options_init_codec(erd_generate_options *o)
 {
     if (o == NULL)
@@ -222,6 +236,9 @@ void erd_generate_options_init_codec(erd_generate_options *o)
     o->ed_refine_weight = DEF_CODEC_REFINE_WEIGHT;
     o->ed_refine_radius = DEF_CODEC_REFINE_RADIUS;
     o->ed_refine_oversample = DEF_CODEC_REFINE_OVERSAMPLE;
+    o->point_selection = DEF_CODEC_POINT_SELECTION;
+    o->greedy_edge_share = DEF_CODEC_GREEDY_EDGE_SHARE;
+    o->greedy_oversample = DEF_CODEC_GREEDY_OVERSAMPLE;
 }
 
 void erd_generate_report_init(erd_generate_report *r)
@@ -294,8 +311,8 @@ static erd_status resolve_options(const erd_generate_options *o, erd_generate_op
     if (!(use->ed_refine_oversample >= 0.0 && use->ed_refine_oversample <= MAX_OVERSAMPLE))
         return erdp_fail(err, ERD_E_INVALID_ARG, "ed_refine_oversample %g is not in [0, %g]",
                          use->ed_refine_oversample, MAX_OVERSAMPLE);
-    if (use->point_selection < 0 || use->point_selection > 2)
-        return erdp_fail(err, ERD_E_INVALID_ARG, "point_selection %d is not 0, 1 or 2",
+    if (use->point_selection < 0 || use->point_selection > 3)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "point_selection %d is not 0, 1, 2 or 3",
                          use->point_selection);
     if (!(use->greedy_oversample >= 0.0 && use->greedy_oversample <= MAX_GREEDY_OVERSAMPLE))
         return erdp_fail(err, ERD_E_INVALID_ARG, "greedy_oversample %g is not in [0, %g]",
@@ -672,6 +689,13 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         return st;
     erdp_allocator_resolve(NULL, &a);
 
+    if (use.point_selection == 3 && use.method != ERD_METHOD_ED && w >= 2 && h >= 2) {
+        erd_generate_report r;
+        st = erdp_generate_by_bytes(image, &use, n, out, &r, err);
+        if (st == ERD_OK && report != NULL)
+            (void)erdp_output_write(report, &r, sizeof r, sizeof r); /* size checked above */
+        return st;
+    }
     if (use.method != ERD_METHOD_ED && w >= 2 && h >= 2 &&
         (use.point_selection == 2 ||
          (use.point_selection == 0 && use.method == ERD_METHOD_JOINT))) {

@@ -24,6 +24,14 @@
 /* A polyline piece: the segments within this many hops of the chosen one. */
 #define PIECE_REACH 1u
 #define PIECE_MAX 64u
+/* The seed polylines may coarsen their Douglas-Peucker tolerance up to this
+ * (pixels) to fit their share before whole chains are dropped (the growth
+ * rule of erdp_edge_params, which error diffusion does not use): more
+ * chains, fewer vertices each. Tuning images (joint, 0.5-3 %, greedy
+ * defaults), dp_eps_max 1 / 2 / 3: mean 32.637 / 32.659 / 32.623 dB; at
+ * N = 200 and 500 on camera, boat, barbara, man, mandrill, mean 20.41 /
+ * 20.98 / 21.04 dB. */
+#define SEED_DP_MAX 2.0
 
 typedef struct ins {
     erdp_gstate *g;
@@ -605,6 +613,8 @@ erd_status erdp_greedy_mesh(const erd_image *image, const erd_generate_options *
     if (use->greedy_edge_dist > 0.0 || use->greedy_edge_share > 0.0) {
         erdp_generate_edge_params(use, bits, &ep);
         ep.budget_fraction = use->greedy_edge_share;
+        if (ep.dp_eps_max < SEED_DP_MAX)
+            ep.dp_eps_max = SEED_DP_MAX;
         st = erdp_extract_pslg_pair(image, &ep, erdp_pslg_budget(&ep, n),
                                     use->greedy_edge_dist > 0.0 ? ERDP_PSLG_UNLIMITED : 0, a,
                                     &seed, &cand);

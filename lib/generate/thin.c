@@ -74,21 +74,11 @@ static erd_status rank(erdp_gstate *g, erdp_iheap *h, uint32_t u)
 /* Remove free vertex v and bring the state and the ranking up to date. */
 static erd_status remove_vertex(erdp_gstate *g, erdp_iheap *h, uint32_t v, uint32_t sweeps)
 {
-    uint32_t k, nw, j, moved, tm[4], ntm, nlink = 0, link[65], nt;
+    uint32_t k, nw, j, moved, tm[4], ntm, nt, ntouched;
+    const uint32_t *touched;
     int32_t x = g->vx[v], y = g->vy[v];
     size_t c;
-    erd_status st = erdp_gstate_star(g, v, &k, &nw);
-    if (st != ERD_OK)
-        return st;
-    if (k > 64)
-        return ERD_E_INTERNAL; /* cannot be free of constraints with that many */
-    for (j = 0; j < k; j++) {
-        uint32_t he = g->star[j];
-        link[nlink++] = g->tv[he - he % 3u + (he % 3u + 1u) % 3u];
-    }
-    /* a fan's far end */
-    link[nlink++] = g->tv[g->star[k - 1] - g->star[k - 1] % 3u + (g->star[k - 1] % 3u + 2u) % 3u];
-    st = erdp_cdt_remove_vertex(g->cdt, v, &moved, tm, &ntm);
+    erd_status st = erdp_cdt_remove_vertex(g->cdt, v, &moved, tm, &ntm, &touched, &ntouched);
     if (st != ERD_OK)
         return st;
     erdp_iheap_remove(h, v);
@@ -106,6 +96,11 @@ static erd_status remove_vertex(erdp_gstate *g, erdp_iheap *h, uint32_t v, uint3
     nt = erd_cdt_triangle_count(g->cdt);
     for (j = nt; j < nt + 2 && j < g->tcap; j++)
         g->tv[3 * (size_t)j] = g->tv[3 * (size_t)j + 1] = g->tv[3 * (size_t)j + 2] = ERDP_GS_NONE;
+    /* the triangles the retriangulation wrote (copied before the next CDT
+     * call overwrites the list) */
+    for (j = 0; j < ntouched; j++)
+        if ((st = erdp_gstate_mark_changed(g, touched[j])) != ERD_OK)
+            return st;
     if (moved != ERD_NONE) {
         /* the last vertex is now v */
         erdp_gstate_vertex(g, v, g->vx[moved], g->vy[moved]);
@@ -119,18 +114,10 @@ static erd_status remove_vertex(erdp_gstate *g, erdp_iheap *h, uint32_t v, uint3
                 if (g->tv[3 * (size_t)t + i] == moved)
                     g->tv[3 * (size_t)t + i] = v;
         }
-        for (j = 0; j < nlink; j++)
-            if (link[j] == moved)
-                link[j] = v;
     }
-    /* the changed triangles lie in the link vertices' stars; a moved one
-     * is checked against its record like any other */
-    for (j = 0; j < ntm; j++)
-        if (tm[2 * j + 1] < nt && (st = erdp_gstate_mark_changed(g, tm[2 * j + 1])) != ERD_OK)
-            return st;
-    st = erdp_gstate_find_changed(g, link, nlink);
-    if (st == ERD_OK)
-        st = erdp_gstate_commit(g, sweeps);
+    /* a moved triangle the retriangulation did not write is unchanged
+     * unless it was one of the moved vertex's (renamed above) */
+    st = erdp_gstate_commit(g, sweeps);
     /* the vertices of the changed triangles, whose stars or values moved */
     for (c = 0; st == ERD_OK && c < g->verts.len; c++)
         st = rank(g, h, ((const uint32_t *)g->verts.data)[c]);

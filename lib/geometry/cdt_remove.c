@@ -102,8 +102,12 @@ static erd_status lawson(erd_cdt *c, size_t len)
             continue;
         erdp_cdt_flip(c, t, i); /* t = (p, a, d), u = (d, b, p) */
         st = erdp_cdt_u32_reserve(c, &c->s_stack, len + 4);
+        if (st == ERD_OK)
+            st = erdp_cdt_u32_reserve(c, &c->s_flip, c->s_flip.len + 2);
         if (st != ERD_OK)
             return st;
+        c->s_flip.a[c->s_flip.len++] = t;
+        c->s_flip.a[c->s_flip.len++] = u;
         c->s_stack.a[len++] = 3u * t;
         c->s_stack.a[len++] = 3u * t + 1u;
         c->s_stack.a[len++] = 3u * u;
@@ -163,7 +167,8 @@ static void move_vertex(erd_cdt *c, uint32_t last, uint32_t v)
 }
 
 erd_status erdp_cdt_remove_vertex(erd_cdt *c, uint32_t v, uint32_t *moved, uint32_t tmoves[4],
-                                  uint32_t *ntmoves)
+                                  uint32_t *ntmoves, const uint32_t **touched,
+                                  uint32_t *ntouched)
 {
     uint32_t h, start, k = 0, m, j, guard, nnew, ndead, dead[2];
     uint32_t *hs, *pv, *ow, *nx, *pr, *tris, *slot;
@@ -171,7 +176,8 @@ erd_status erdp_cdt_remove_vertex(erd_cdt *c, uint32_t v, uint32_t *moved, uint3
     int hull;
     size_t need;
     erd_status st;
-    if (c == NULL || moved == NULL || tmoves == NULL || ntmoves == NULL)
+    if (c == NULL || moved == NULL || tmoves == NULL || ntmoves == NULL ||
+        (touched == NULL) != (ntouched == NULL))
         return ERD_E_INVALID_ARG;
     *ntmoves = 0;
     if (c->degenerate)
@@ -210,7 +216,8 @@ erd_status erdp_cdt_remove_vertex(erd_cdt *c, uint32_t v, uint32_t *moved, uint3
     need = 4 * (size_t)m;
     if (erdp_cdt_u32_reserve(c, &c->s_left, need) != ERD_OK ||
         erdp_cdt_u32_reserve(c, &c->s_right, 3 * (size_t)m) != ERD_OK ||
-        erdp_cdt_u32_reserve(c, &c->s_stack, 3 * (size_t)m + 4) != ERD_OK)
+        erdp_cdt_u32_reserve(c, &c->s_stack, 3 * (size_t)m + 4) != ERD_OK ||
+        erdp_cdt_u32_reserve(c, &c->s_flip, (size_t)m) != ERD_OK)
         return ERD_E_NOMEM;
     hs = c->s_tris.a;
     pv = c->s_left.a;
@@ -252,10 +259,12 @@ erd_status erdp_cdt_remove_vertex(erd_cdt *c, uint32_t v, uint32_t *moved, uint3
         c->vedge[pv[a]] = 3u * t;
         c->vedge[pv[b]] = 3u * t + 1u;
         c->vedge[pv[d]] = 3u * t + 2u;
+        c->s_flip.a[j] = t;
         c->s_stack.a[3 * j] = 3u * t;
         c->s_stack.a[3 * j + 1] = 3u * t + 1u;
         c->s_stack.a[3 * j + 2] = 3u * t + 2u;
     }
+    c->s_flip.len = nnew;
     ndead = k - nnew;
     for (j = 0; j < ndead; j++)
         dead[j] = slot[nnew + j] / 3u;
@@ -272,13 +281,33 @@ erd_status erdp_cdt_remove_vertex(erd_cdt *c, uint32_t v, uint32_t *moved, uint3
     }
     for (j = 0; j < ndead; j++) {
         uint32_t last = c->nt - 1;
+        size_t q;
         if (dead[j] != last) {
             move_triangle(c, last, dead[j]);
             tmoves[2 * *ntmoves] = last;
             tmoves[2 * *ntmoves + 1] = dead[j];
             ++*ntmoves;
+            for (q = 0; q < c->s_flip.len; q++)
+                if (c->s_flip.a[q] == last)
+                    c->s_flip.a[q] = dead[j];
         }
         c->nt--;
+    }
+    /* the slots written, each once (a dead slot is never written) */
+    {
+        size_t q, r, nw = 0;
+        for (q = 0; q < c->s_flip.len; q++) {
+            int dup = 0;
+            for (r = 0; r < nw && !dup; r++)
+                dup = c->s_flip.a[r] == c->s_flip.a[q];
+            if (!dup)
+                c->s_flip.a[nw++] = c->s_flip.a[q];
+        }
+        c->s_flip.len = nw;
+        if (touched != NULL) {
+            *touched = c->s_flip.a;
+            *ntouched = (uint32_t)nw;
+        }
     }
     if (c->grid != NULL) {
         size_t cell = (size_t)(y >> c->gshift) * c->gw + (size_t)(x >> c->gshift);

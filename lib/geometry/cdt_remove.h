@@ -20,12 +20,18 @@
  * in tmoves, in the order they were made (a later move may take a triangle
  * an earlier one wrote). The triangulation changes only in the star of v
  * and, for the moved vertex and triangles, in their numbering.
+ * *touched (if not NULL) receives the ids, after the moves, of the
+ * triangles the retriangulation wrote, each once (*ntouched of them; valid
+ * until the next call on the handle): with the moved ones, every triangle
+ * whose corners or flags may differ from before (the moved vertex's star
+ * aside, where only its id changed).
  *
  * ERD_OK; ERD_E_INVALID_ARG (NULL, bad id, a corner, a constrained edge at
  * v); ERD_E_UNSUPPORTED (1-D domain); ERD_E_NOMEM (nothing changed);
  * ERD_E_INTERNAL (corrupt triangulation).
  */
 erd_status erdp_cdt_remove_vertex(erd_cdt *cdt, uint32_t v, uint32_t *moved, uint32_t tmoves[4],
-                                  uint32_t *ntmoves);
+                                  uint32_t *ntmoves, const uint32_t **touched,
+                                  uint32_t *ntouched);
 
 #endif

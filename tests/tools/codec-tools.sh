@@ -15,8 +15,9 @@ run() { name=$1; shift; if "$@" >"$tmp/out" 2>"$tmp/err"; then ok "$name"; else 
 
 # psnr_at_least NAME A B MIN: erd-compare's PSNR of B against A is >= MIN dB.
 psnr_at_least() {
-  p=$("$cmp" "$2" "$3" | sed -n 's/^psnr \([0-9.]*\) dB$/\1/p')
-  if [ -n "$p" ] && awk "BEGIN{exit !($p >= $4)}"; then ok "$1: psnr $p dB"; else bad "$1: psnr '$p' < $4"; fi
+  p=$("$cmp" "$2" "$3" | sed -n 's/^psnr \([0-9.]*\|inf\) dB$/\1/p')
+  # an exact model (inf) passes any bound
+  if [ "$p" = inf ] || { [ -n "$p" ] && awk "BEGIN{exit !($p >= $4)}"; }; then ok "$1: psnr $p dB"; else bad "$1: psnr '$p' < $4"; fi
 }
 
 # A synthetic cartoon: two flat regions split by a diagonal edge, 96 x 64.

@@ -956,10 +956,10 @@ static void removal_matches_rebuild(uint32_t w, uint32_t h, uint32_t npts, uint3
         tries++;
         erd_cdt_vertex(c, nv - 1, &lx, &ly);
         if (has_constrained_edge(c, v)) {
-            ck_assert_status(erdp_cdt_remove_vertex(c, v, &moved, tm, &ntm), ERD_E_INVALID_ARG);
+            ck_assert_status(erdp_cdt_remove_vertex(c, v, &moved, tm, &ntm, NULL, NULL), ERD_E_INVALID_ARG);
             continue;
         }
-        ck_assert_status(erdp_cdt_remove_vertex(c, v, &moved, tm, &ntm), ERD_OK);
+        ck_assert_status(erdp_cdt_remove_vertex(c, v, &moved, tm, &ntm, NULL, NULL), ERD_OK);
         removed++;
         VALID(c);
         ck_assert_uint_eq(erd_cdt_vertex_count(c), nv - 1);
@@ -994,8 +994,8 @@ static void removal_matches_rebuild(uint32_t w, uint32_t h, uint32_t npts, uint3
     /* a corner, a bad id */
     {
         uint32_t moved, tm[4], ntm;
-        ck_assert_status(erdp_cdt_remove_vertex(c, 2, &moved, tm, &ntm), ERD_E_INVALID_ARG);
-        ck_assert_status(erdp_cdt_remove_vertex(c, erd_cdt_vertex_count(c), &moved, tm, &ntm),
+        ck_assert_status(erdp_cdt_remove_vertex(c, 2, &moved, tm, &ntm, NULL, NULL), ERD_E_INVALID_ARG);
+        ck_assert_status(erdp_cdt_remove_vertex(c, erd_cdt_vertex_count(c), &moved, tm, &ntm, NULL, NULL),
                          ERD_E_INVALID_ARG);
     }
     erd_cdt_destroy(c);
@@ -1021,7 +1021,7 @@ START_TEST(removal_gives_the_canonical_cdt)
             for (x = 0; x < 7; x++)
                 ins(c, x, y);
         while (erd_cdt_vertex_count(c) > 4) {
-            ck_assert_status(erdp_cdt_remove_vertex(c, 4 + (erd_cdt_vertex_count(c) - 4) / 2, &moved, tm, &ntm),
+            ck_assert_status(erdp_cdt_remove_vertex(c, 4 + (erd_cdt_vertex_count(c) - 4) / 2, &moved, tm, &ntm, NULL, NULL),
                              ERD_OK);
             VALID(c);
         }

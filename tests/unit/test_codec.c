@@ -425,18 +425,22 @@ START_TEST(round_trip_of_generated_meshes_of_shared_images)
         erd_read_options_init(&ro);
         ro.flags = ERD_READ_TO_GREY;
         ck_assert_status(erd_image_read_file(path, &ro, &img, NULL), ERD_OK);
-        /* per-vertex defaults (points as a map), then the codec's (as a grid) */
-        for (pass = 0; pass < 2; pass++) {
+        /* per-vertex defaults (points as a map), the codec's with the grid's
+         * error diffusion (as a grid), the codec's (either) */
+        for (pass = 0; pass < 3; pass++) {
             if (pass == 0)
                 erd_generate_options_init(&go);
             else
                 erd_generate_options_init_codec(&go);
+            if (pass == 1)
+                go.point_selection = 1;
             go.density = 0.02;
             ck_assert_msg(erd_generate(img, &go, &m, &err) == ERD_OK, "%s: %s", path,
                           err.message);
             encode_ok(m, pass == 0 ? 1 : 0, &b);
             mode = inspect_ok(&b).points_mode;
-            ck_assert_msg(mode == (uint32_t)pass, "%s: points mode %u", e->d_name, mode);
+            if (pass < 2)
+                ck_assert_msg(mode == (uint32_t)pass, "%s: points mode %u", e->d_name, mode);
             dm = decode_ok(&b);
             diff = tu_mesh_diff(m, dm);
             ck_assert_msg(diff == NULL, "%s (pass %d): %s", e->d_name, pass, diff);

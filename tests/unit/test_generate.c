@@ -44,13 +44,16 @@ static erd_image *load(const char *path)
     return img;
 }
 
-static erd_mesh *generate(const erd_image *img, erd_generate_method m, double density, uint32_t points)
+/* erd_generate with the defaults but method, size and point selection. */
+static erd_mesh *generate_ps(const erd_image *img, erd_generate_method m, double density,
+                             uint32_t points, int point_selection)
 {
     erd_generate_options o;
     erd_mesh *mesh = NULL;
     erd_error err;
     erd_status st;
     erd_generate_options_init(&o);
+    o.point_selection = point_selection;
     o.method = m;
     o.density = density;
     o.points = points;
@@ -59,6 +62,11 @@ static erd_mesh *generate(const erd_image *img, erd_generate_method m, double de
     ck_assert_msg(st == ERD_OK, "generate (method %d, density %g, points %u): %s: %s", (int)m,
                   density, points, erd_status_name(st), err.message);
     return mesh;
+}
+
+static erd_mesh *generate(const erd_image *img, erd_generate_method m, double density, uint32_t points)
+{
+    return generate_ps(img, m, density, points, 0);
 }
 
 START_TEST(generate_hits_exact_size)
@@ -127,14 +135,15 @@ START_TEST(generate_is_deterministic)
 }
 END_TEST
 
-/* The methods share points and triangulation and differ in values only; and
- * the joint fit is never worse than the others on the same mesh. */
+/* With the same point selection (error diffusion, the paper's methods'
+ * own) the methods share points and triangulation and differ in values
+ * only; and the joint fit is never worse than the others on the same mesh. */
 START_TEST(methods_share_the_mesh_and_joint_is_best)
 {
     erd_image *img = synthetic(160, 120, 8);
-    erd_mesh *j = generate(img, ERD_METHOD_JOINT, 0.03, 0);
-    erd_mesh *p = generate(img, ERD_METHOD_PAPER, 0.03, 0);
-    erd_mesh *e = generate(img, ERD_METHOD_ERDED, 0.03, 0);
+    erd_mesh *j = generate_ps(img, ERD_METHOD_JOINT, 0.03, 0, 1);
+    erd_mesh *p = generate_ps(img, ERD_METHOD_PAPER, 0.03, 0, 1);
+    erd_mesh *e = generate_ps(img, ERD_METHOD_ERDED, 0.03, 0, 1);
     uint64_t sj, sp, se;
     ck_assert_uint_eq(erd_mesh_triangle_count(j), erd_mesh_triangle_count(p));
     ck_assert_uint_eq(erd_mesh_wedge_count(j), erd_mesh_wedge_count(e));
@@ -648,6 +657,7 @@ START_TEST(refinement_never_loses)
     uint32_t i;
     erd_generate_options_init(&o);
     ck_assert_uint_eq(o.ed_refine_passes, 1);
+    o.point_selection = 1; /* the refinement belongs to error diffusion */
     o.points = 400;
     o.ed_refine_passes = 0;
     erd_generate_report_init(&r);
@@ -803,6 +813,7 @@ static void check_grid_round_trip(erd_image *img, double oversample)
     uint32_t *ra, *rb;
     uint64_t se_a, se_b;
     erd_generate_options_init_codec(&o);
+    o.point_selection = 1; /* the grid's error diffusion */
     o.points = 700;
     o.ed_grid_block = 8;
     o.ed_refine_oversample = oversample;
