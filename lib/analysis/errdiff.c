@@ -39,6 +39,7 @@ void erdp_ed_params_default(erdp_ed_params *p)
     p->max_passes = 60;
     p->tolerance = 0;
     p->taken_feedback = 0;
+    p->border_n = 0;
 }
 
 typedef struct ed_ctx {
@@ -47,7 +48,37 @@ typedef struct ed_ctx {
     uint32_t w, h;
     int serpentine, feedback;
     double *row0, *row1; /* w+2 each, index x+1 */
+    int capped;          /* the border caps apply (cap_border) */
+    uint32_t lcount[4], lcap[4]; /* vertices on rows 0, H-1, columns 0, W-1; caps */
 } ed_ctx;
+
+/* Bit l set when pixel idx lies on border line l. */
+static unsigned lines_of(const ed_ctx *c, size_t idx)
+{
+    uint32_t x = (uint32_t)(idx % c->w), y = (uint32_t)(idx / c->w);
+    return (y == 0 ? 1u : 0u) | (y == c->h - 1 ? 2u : 0u) | (x == 0 ? 4u : 0u) |
+           (x == c->w - 1 ? 8u : 0u);
+}
+
+/* 1 when a point at pixel idx would put a border line over its cap. */
+static int on_full_line(const ed_ctx *c, size_t idx)
+{
+    unsigned b, l;
+    if (!c->capped)
+        return 0;
+    b = lines_of(c, idx);
+    for (l = 0; l < 4; l++)
+        if (((b >> l) & 1u) && c->lcount[l] >= c->lcap[l])
+            return 1;
+    return 0;
+}
+
+static void count_lines(ed_ctx *c, size_t idx)
+{
+    unsigned b = lines_of(c, idx), l;
+    for (l = 0; l < 4; l++)
+        c->lcount[l] += (b >> l) & 1u;
+}
 
 /* Send error e of the pixel at padded index xi to its unvisited neighbours,
  * renormalising the weights of the targets that exist in a row with a row
@@ -221,7 +252,7 @@ static int has_vertex_neighbour(const ed_ctx *c, const uint8_t *out, uint32_t id
 }
 
 /* Add `deficit` points (two phases, see the file comment). */
-static erd_status top_up(const ed_ctx *c, uint8_t *out, uint32_t deficit,
+static erd_status top_up(ed_ctx *c, uint8_t *out, uint32_t deficit,
                          const erd_allocator *a)
 {
     size_t npix = (size_t)c->w * c->h, i;
@@ -231,7 +262,8 @@ static erd_status top_up(const ed_ctx *c, uint8_t *out, uint32_t deficit,
     hp.v = erdp_malloc_array(a, npix, sizeof(uint32_t));
     if (hp.v == NULL)
         return ERD_E_NOMEM;
-    for (phase = 0; phase < 2 && deficit > 0; phase++) {
+    /* with the border caps, a last phase without them (tiny lattices) */
+    for (phase = 0; phase < (c->capped ? 3 : 2) && deficit > 0; phase++) {
         hp.n = 0;
         for (i = 0; i < npix; i++)
             if (!out[i] && !(c->taken != NULL && c->taken[i]))
@@ -239,9 +271,12 @@ static erd_status top_up(const ed_ctx *c, uint8_t *out, uint32_t deficit,
         heap_build(&hp);
         while (deficit > 0 && hp.n > 0) {
             uint32_t idx = heap_pop(&hp);
-            if (phase == 0 && has_vertex_neighbour(c, out, idx))
+            if ((phase == 0 && has_vertex_neighbour(c, out, idx)) ||
+                (phase < 2 && on_full_line(c, idx)))
                 continue;
             out[idx] = 1;
+            if (c->capped)
+                count_lines(c, idx);
             deficit--;
         }
     }
@@ -276,6 +311,64 @@ static erd_status trim(const ed_ctx *c, uint8_t *out, uint32_t surplus,
     }
     erdp_free(a, hp.v);
     return ERD_OK;
+}
+
+/* No border line (row 0 or H-1, column 0 or W-1) may hold more than
+ * max(8, 3 N / H) vertices (W for a column), N the vertices in all (taken
+ * pixels included): a line over its cap gives up its chosen points of
+ * smallest density, and the same number is added elsewhere by the top-up
+ * rule, off the lines at their cap. Error diffusion runs along the border
+ * with one-sided neighbourhoods, and the refinement's error density is
+ * largest there (border pixels lie on hull edges, interpolated from two
+ * vertices), which left up to 48 of 5243 vertices on lena's row 511. */
+static erd_status cap_border(ed_ctx *c, uint8_t *out, uint32_t target, uint32_t border_n,
+                             const erd_allocator *a)
+{
+    size_t npix = (size_t)c->w * c->h, i;
+    uint32_t ntaken = 0, line, moved = 0;
+    if (c->w < 3 || c->h < 3)
+        return ERD_OK;
+    for (i = 0; c->taken != NULL && i < npix; i++)
+        ntaken += c->taken[i] != 0;
+    memset(c->lcount, 0, sizeof c->lcount);
+    for (line = 0; line < 4; line++) {
+        double lim = 3.0 * (double)(border_n != 0 ? border_n : target + ntaken) /
+                     (double)(line < 2 ? c->h : c->w);
+        c->lcap[line] = (uint32_t)floor(lim > 8.0 ? lim : 8.0);
+    }
+    for (line = 0; line < 4; line++) {
+        int row = line < 2;
+        uint32_t len = row ? c->w : c->h, k;
+        for (k = 0; k < len; k++) {
+            size_t idx = row ? (size_t)(line == 0 ? 0 : c->h - 1) * c->w + k
+                             : (size_t)k * c->w + (line == 2 ? 0 : c->w - 1);
+            c->lcount[line] += out[idx] || (c->taken != NULL && c->taken[idx]);
+        }
+    }
+    for (line = 0; line < 4; line++) {
+        int row = line < 2;
+        uint32_t len = row ? c->w : c->h, k;
+        while (c->lcount[line] > c->lcap[line]) {
+            /* the chosen point of smallest density on the line (the last on ties) */
+            size_t at = SIZE_MAX;
+            unsigned b, l;
+            for (k = 0; k < len; k++) {
+                size_t idx = row ? (size_t)(line == 0 ? 0 : c->h - 1) * c->w + k
+                                 : (size_t)k * c->w + (line == 2 ? 0 : c->w - 1);
+                if (out[idx] && (at == SIZE_MAX || c->d[idx] <= c->d[at]))
+                    at = idx;
+            }
+            if (at == SIZE_MAX)
+                break; /* only taken pixels left there */
+            out[at] = 0;
+            b = lines_of(c, at);
+            for (l = 0; l < 4; l++)
+                c->lcount[l] -= (b >> l) & 1u;
+            moved++;
+        }
+    }
+    c->capped = 1;
+    return moved > 0 ? top_up(c, out, moved, a) : ERD_OK;
 }
 
 erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,
@@ -351,6 +444,7 @@ erd_status erdp_error_diffusion(const float *density, uint32_t w, uint32_t h,
     if (target == 0)
         return ERD_OK;
 
+    memset(&ctx, 0, sizeof ctx);
     d = erdp_malloc_array(a, npix, sizeof(float));
     best = erdp_malloc(a, npix);
     ctx.row0 = erdp_malloc_array(a, (size_t)w + 2, sizeof(double));
@@ -433,6 +527,8 @@ erd_status erdp_error_diffusion(const float *density, uint32_t w, uint32_t h,
         st = trim(&ctx, out, best_count - target, a);
     else if (best_count < target)
         st = top_up(&ctx, out, target - best_count, a);
+    if (st == ERD_OK)
+        st = cap_border(&ctx, out, target, p->border_n, a);
     if (passes != NULL)
         *passes = npass;
 done:

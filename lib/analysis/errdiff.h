@@ -18,6 +18,9 @@ typedef struct erdp_ed_params {
                               * any other and skipped if chosen; 1: they are forced on,
                               * so their output level feeds the error (fewer new
                               * points right beside existing vertices) */
+    uint32_t border_n;       /* the border lines hold at most max(8, 3 N / H)
+                              * vertices (W for a column) with N this, or
+                              * target plus taken pixels when 0 (default) */
 } erdp_ed_params;
 
 void erdp_ed_params_default(erdp_ed_params *p);

@@ -12,6 +12,7 @@
 #include "analysis/mmsodd.h"
 #include "analysis/polylines.h"
 #include "generate/decimate.h"
+#include "generate/border.h"
 #include "generate/choose.h"
 #include "generate/generate_impl.h"
 #include "generate/greedy.h"
@@ -35,6 +36,13 @@
  * algorithms.md 15.2; gamma 0.8 or 9 taps helped erded and paper by 0.2 dB
  * but cost joint a little and would move the ED reference. */
 #define DEF_DENSITY 0.02
+/* Symmetric extension: zero extension sees an edge along the image border
+ * (the image against zeros), and error diffusion put 100-170 points on each
+ * border line of lena at 2 % (no refinement). Tuning images, mean dB of
+ * erded / paper / joint (error diffusion) 28.600 / 30.439 / 32.136 with
+ * zero extension, 28.527 / 30.473 / 32.188 symmetric; plain ED on lena 2 %
+ * 26.54 -> 25.14 dB (the border points helped its interpolating values). */
+#define DEF_MMSODD_SYMMETRIC 1
 #define DEF_EDGE_SIGMA 1.5
 #define DEF_EDGE_HIGH 0.05
 #define DEF_EDGE_LOW_RATIO 0.4
@@ -156,7 +164,7 @@ void erd_generate_options_init(erd_generate_options *o)
     o->dp_tolerance = DEF_DP_TOLERANCE;
     o->edge_budget = DEF_EDGE_BUDGET;
     o->mmsodd_taps = 5;
-    o->mmsodd_symmetric = 0;
+    o->mmsodd_symmetric = DEF_MMSODD_SYMMETRIC;
     o->ed_gamma = 1.0;
     o->edge_density_scale = DEF_EDGE_DENSITY_SCALE;
     o->ed_taken_feedback = DEF_TAKEN_FEEDBACK;
@@ -724,6 +732,8 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         maxp = erdp_pslg_budget(&ep, n);
         if (maxp > 0) {
             st = erdp_extract_pslg(image, &ep, maxp, &a, &g);
+            if (st == ERD_OK)
+                st = erdp_pslg_trim_border(&g, w, h, n, &a);
             if (st != ERD_OK) {
                 erdp_fail(err, st, "edge polylines failed");
                 goto done;
@@ -747,6 +757,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     erdp_ed_params_default(&sp.ed);
     sp.ed.gamma = use.ed_gamma;
     sp.ed.taken_feedback = use.ed_taken_feedback != 0;
+    sp.ed.border_n = n; /* the refinement dithers more than n: the cap is n's */
     sp.edge_density_scale = use.edge_density_scale;
     if (nfixed > n) { /* only if the edge stage broke its budget */
         st = erdp_fail(err, ERD_E_INTERNAL, "%u polyline points exceed the budget of %u",

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "generate/border.h"
 #include "generate/generate_impl.h"
 #include "generate/greedy.h"
 #include "generate/thin.h"
@@ -32,6 +33,12 @@
  * N = 200 and 500 on camera, boat, barbara, man, mandrill, mean 20.41 /
  * 20.98 / 21.04 dB. */
 #define SEED_DP_MAX 2.0
+/* A border line (row 0 or H-1, column 0 or W-1) takes no inserted point
+ * once it holds its cap of vertices (border.h): pixels on a border line lie
+ * on hull edges, interpolated from the two vertices of their edge alone, so
+ * their error is the largest of their faces and greedy insertion put up to
+ * 5 times the mean density of points there (camera 2 %: 49 of 5243 on row
+ * 511; with the cap the tuning images lose 0.02-0.03 dB). */
 
 typedef struct ins {
     erdp_gstate *g;
@@ -46,8 +53,29 @@ typedef struct ins {
     uint32_t *rn, *roff, rcap;
     double *pre;
     size_t pcap;
+    uint32_t line[4], cap[4]; /* vertices on rows 0, H-1, columns 0, W-1; their caps */
     erdp_greedy_stats stats;
 } ins;
+
+/* 1 when (x, y) lies on a border line that holds its cap of vertices. */
+static int border_full(const ins *s, int32_t x, int32_t y)
+{
+    const erdp_gstate *g = s->g;
+    return (y == 0 && s->line[0] >= s->cap[0]) ||
+           ((uint32_t)y == g->h - 1 && s->line[1] >= s->cap[1]) ||
+           (x == 0 && s->line[2] >= s->cap[2]) ||
+           ((uint32_t)x == g->w - 1 && s->line[3] >= s->cap[3]);
+}
+
+/* Count a new vertex at (x, y) on its border lines. */
+static void border_count(ins *s, int32_t x, int32_t y)
+{
+    const erdp_gstate *g = s->g;
+    s->line[0] += y == 0;
+    s->line[1] += (uint32_t)y == g->h - 1;
+    s->line[2] += x == 0;
+    s->line[3] += (uint32_t)x == g->w - 1;
+}
 
 static erd_status push_u32(erdp_gstate *g, erdp_vec *v, uint32_t x)
 {
@@ -160,6 +188,8 @@ static erd_status best_pixel(ins *s, uint32_t t, int pieces, size_t *at, size_t 
                 sc += run_sum(s, r - 1, px - 1, px + 1);
             if (down)
                 sc += run_sum(s, r + 1, px - 1, px + 1);
+            if (border_full(s, px, s->ry[r]))
+                continue;
             if (sc > best) {
                 best = sc;
                 *at = pi;
@@ -191,6 +221,7 @@ static erd_status insert_pixel(ins *s, size_t i, uint32_t hint)
     if (st != ERD_OK)
         return st;
     erdp_gstate_vertex(g, v, x, y);
+    border_count(s, x, y);
     st = erdp_gstate_slots(g, erd_cdt_triangle_count(g->cdt));
     if (st == ERD_OK)
         st = erdp_gstate_star(g, v, &k, &nw); /* before commit: the records may be stale */
@@ -205,13 +236,16 @@ static erd_status insert_pixel(ins *s, size_t i, uint32_t hint)
 
 /* The vertex at point cp of `pts` (2 coordinates each), inserted if need be
  * (no commit). */
-static erd_status point_vertex(erdp_gstate *g, const int32_t *pts, uint32_t cp, uint32_t *v)
+static erd_status point_vertex(ins *s, const int32_t *pts, uint32_t cp, uint32_t *v)
 {
+    erdp_gstate *g = s->g;
     int32_t x = pts[2 * (size_t)cp], y = pts[2 * (size_t)cp + 1];
     erd_status st = erd_cdt_insert_point(g->cdt, x, y, ERD_NONE, v);
     g->occ[(size_t)y * g->w + (size_t)x] = 1;
-    if (st == ERD_OK)
+    if (st == ERD_OK) {
         erdp_gstate_vertex(g, *v, x, y);
+        border_count(s, x, y);
+    }
     return st == ERD_DUPLICATE ? ERD_OK : st;
 }
 
@@ -305,9 +339,9 @@ static erd_status insert_piece(ins *s, uint32_t seg, int *done)
     for (i = 0; i < np; i++) {
         uint32_t v0, v1;
         s->sdone[piece[i]] = 1;
-        st = point_vertex(g, xy, segs[2 * (size_t)piece[i]], &v0);
+        st = point_vertex(s, xy, segs[2 * (size_t)piece[i]], &v0);
         if (st == ERD_OK)
-            st = point_vertex(g, xy, segs[2 * (size_t)piece[i] + 1], &v1);
+            st = point_vertex(s, xy, segs[2 * (size_t)piece[i] + 1], &v1);
         if (st != ERD_OK)
             return st;
         st = erd_cdt_insert_constraint(g->cdt, v0, v1);
@@ -508,6 +542,16 @@ static erd_status run(ins *s)
     for (t = 0; t < erd_cdt_triangle_count(g->cdt); t++)
         if ((st = push_u32(g, &g->chg, t)) != ERD_OK)
             return st;
+    {
+        /* the caps of the border lines (see BORDER_CAP) */
+        double nf = (double)(p->n_final != 0 ? p->n_final : p->n);
+        double rows = 3.0 * nf / (double)g->h, cols = 3.0 * nf / (double)g->w;
+        uint32_t v;
+        s->cap[0] = s->cap[1] = (uint32_t)floor(rows > 8.0 ? rows : 8.0);
+        s->cap[2] = s->cap[3] = (uint32_t)floor(cols > 8.0 ? cols : 8.0);
+        for (v = 0; v < erd_cdt_vertex_count(g->cdt); v++)
+            border_count(s, g->vx[v], g->vy[v]);
+    }
     g->track_faces = 1;
     st = erdp_gstate_commit(g, INITIAL_SWEEPS);
     while (st == ERD_OK && erd_cdt_vertex_count(g->cdt) < p->n) {
@@ -581,6 +625,7 @@ static erd_status select_points(const erd_image *image, const erd_generate_optio
     gp.edge_dist = use->greedy_edge_dist;
     gp.sweeps = use->greedy_sweeps;
     gp.seed = seed;
+    gp.n_final = n;
     memset(&gs, 0, sizeof gs);
     if (st == ERD_OK)
         st = erdp_greedy_insert(&g, cand, &gp, &gs);
@@ -618,8 +663,14 @@ erd_status erdp_greedy_mesh(const erd_image *image, const erd_generate_options *
         st = erdp_extract_pslg_pair(image, &ep, erdp_pslg_budget(&ep, n),
                                     use->greedy_edge_dist > 0.0 ? ERDP_PSLG_UNLIMITED : 0, a,
                                     &seed, &cand);
-        if (st != ERD_OK)
+        if (st == ERD_OK)
+            st = erdp_pslg_trim_border(&seed, erd_image_width(image), erd_image_height(image), n,
+                                       a);
+        if (st != ERD_OK) {
+            erdp_pslg_free(&cand, a);
+            erdp_pslg_free(&seed, a);
             return erdp_fail(err, st, "edge polylines failed");
+        }
     }
     st = select_points(image, use, &cand, &seed, n, n_ins, a, &cdt, nsegs);
     if (st == ERD_E_LIMIT && n_ins > n) /* fewer free points than the surplus */

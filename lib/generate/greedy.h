@@ -25,6 +25,7 @@ typedef struct erdp_greedy_params {
     uint32_t piece_limit;  /* no polyline pieces from this many vertices on */
     double edge_dist;      /* pieces within this distance, pixels; 0: none */
     uint32_t sweeps;       /* Gauss-Seidel sweeps after each insertion */
+    uint32_t n_final;      /* the size after thinning (the border caps) */
     const erdp_pslg *seed; /* polylines inserted first (NULL: none); at most
                             * n - 4 points */
 } erdp_greedy_params;

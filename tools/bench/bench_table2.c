@@ -48,14 +48,19 @@ static const table_case cases[] = {
 static const char *const tuning_images[] = {"camera", "boat", "barbara", "man", "mandrill"};
 static const double tuning_densities[] = {0.5, 1, 2, 3};
 
+/* joint-ed: joint least squares on the error-diffusion points of the
+ * paper's pipeline (point_selection 1), the default of joint before greedy
+ * insertion, side by side with joint's own (point_selection 0). */
 static const struct {
     const char *name;
     erd_generate_method method;
+    int point_selection; /* 0: the method's own (or --set point_selection) */
 } methods[] = {
-    {"erded", ERD_METHOD_ERDED},
-    {"paper", ERD_METHOD_PAPER},
-    {"joint", ERD_METHOD_JOINT},
-    {"ed", ERD_METHOD_ED},
+    {"erded", ERD_METHOD_ERDED, 0},
+    {"paper", ERD_METHOD_PAPER, 0},
+    {"joint-ed", ERD_METHOD_JOINT, 1},
+    {"joint", ERD_METHOD_JOINT, 0},
+    {"ed", ERD_METHOD_ED, 0},
 };
 
 #define NCASES (sizeof cases / sizeof cases[0])
@@ -76,7 +81,7 @@ static void usage(FILE *f)
             "Re-measures Table II of Mostafavian & Adams on the images in DIR\n"
             "(default %s).\n"
             "  --image NAME  only this image (lena, peppers, bull, cthead12, wheel256)\n"
-            "  --method M    only this method (erded, paper, joint, ed)\n"
+            "  --method M    only this method (erded, paper, joint-ed, joint, ed)\n"
             "  --repeat R    time R runs and report the fastest (default 1)\n"
             "  --set K=V     override a generator option (erd_generate_options field\n"
             "                name, e.g. edge_high=0.06); repeatable\n"
@@ -90,7 +95,8 @@ static void usage(FILE *f)
             "  image        file stem (stand-ins say so in `note`)\n"
             "  density_pct  sampling density, percent of the pixels\n"
             "  n            mesh vertices\n"
-            "  method       erded | paper | joint | ed\n"
+            "  method       erded | paper | joint-ed | joint | ed (joint-ed: joint's\n"
+            "               values on the error-diffusion points, point_selection 1)\n"
             "  psnr         dB (peak 2^bits - 1)\n"
             "  paper_psnr   Table II: ERDED column for erded, Proposed for paper and\n"
             "               joint; empty for stand-ins and ed\n"
@@ -277,6 +283,8 @@ int bench_table2(int argc, char **argv)
             erd_generate_report_init(&rep);
             o.density = tc->density_pct / 100.0;
             o.method = methods[m].method;
+            if (methods[m].point_selection != 0)
+                o.point_selection = methods[m].point_selection;
             for (r = 0; r < repeat && st == ERD_OK; r++) {
                 double t0, t1;
                 clock_t c0, c1;
@@ -299,7 +307,8 @@ int bench_table2(int argc, char **argv)
                 erd_mesh_destroy(mesh);
                 continue;
             }
-            paper = tc->paper != NULL || methods[m].method == ERD_METHOD_ED
+            paper = tc->paper != NULL || methods[m].method == ERD_METHOD_ED ||
+                            methods[m].point_selection != 0
                         ? NAN
                         : methods[m].method == ERD_METHOD_ERDED ? tc->erded : tc->proposed;
             summary_add(&sum, m, tc, psnr, paper);
