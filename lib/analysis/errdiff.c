@@ -377,6 +377,7 @@ erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,
 {
     ed_ctx ctx;
     size_t npix, i, free_px = 0;
+    erd_status st = ERD_OK;
     if (density == NULL || out == NULL || a == NULL || erdp_mul_overflow(w, h, &npix))
         return ERD_E_INVALID_ARG;
     for (i = 0; i < npix; i++)
@@ -389,10 +390,10 @@ erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,
     ctx.w = w;
     ctx.h = h;
     if (have > target)
-        return trim(&ctx, out, have - target, a);
-    if (have < target)
-        return top_up(&ctx, out, target - have, a);
-    return ERD_OK;
+        st = trim(&ctx, out, have - target, a);
+    else if (have < target)
+        st = top_up(&ctx, out, target - have, a);
+    return st == ERD_OK ? cap_border(&ctx, out, target, 0, a) : st;
 }
 
 static erd_status check(const float *density, uint32_t w, uint32_t h,

@@ -46,7 +46,8 @@ erd_status erdp_error_diffusion(const float *density, uint32_t w, uint32_t h,
  * The exact-N rule alone, for a choice made by another dither (grid_dither.h):
  * `out` (w*h bytes, 1 = chosen) holds `have` chosen sites, none of them
  * taken; remove the surplus or add the deficit by the rules of
- * erdp_error_diffusion, ranking sites by `density`. ERD_E_INVALID_ARG when
+ * erdp_error_diffusion, ranking sites by `density`, and keep its border
+ * caps (N: target plus the taken sites). ERD_E_INVALID_ARG when
  * fewer than `target` sites are free, ERD_E_NOMEM.
  */
 erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,

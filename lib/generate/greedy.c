@@ -115,6 +115,19 @@ static erd_status runs_reserve(ins *s, uint32_t nr, size_t np)
     return ERD_OK;
 }
 
+/* 1 when the pixel k steps along a run whose barycentric numerators start
+ * at e lies on a constrained edge of its face (`cons`, bit i: edge i, from
+ * corner i to i + 1, which the numerator of corner i + 2 vanishes on): its
+ * owner is fixed by the edge, and a point there removes none of its error. */
+static int on_constraint(unsigned cons, const int64_t e[3], const int64_t de[3], uint32_t k)
+{
+    int i;
+    for (i = 0; i < 3; i++)
+        if (((cons >> i) & 1u) && e[(i + 2) % 3] + de[(i + 2) % 3] * (int64_t)k == 0)
+            return 1;
+    return 0;
+}
+
 /* Sum of run r's squared errors over columns [x0, x1]. */
 static double run_sum(const ins *s, uint32_t r, int32_t x0, int32_t x1)
 {
@@ -140,6 +153,7 @@ static erd_status best_pixel(ins *s, uint32_t t, int pieces, size_t *at, size_t 
     double inv, dv, best = -1.0, best_edge = -1.0;
     int32_t x[3], y[3];
     uint32_t nr = 0, r, k;
+    unsigned cons = g->tc[t];
     size_t np = 0;
     int i;
     erd_status st;
@@ -167,7 +181,8 @@ static erd_status best_pixel(ins *s, uint32_t t, int pieces, size_t *at, size_t 
         pre[0] = 0.0;
         for (k = 0; k < sp.count; k++, v += dv) {
             double d = (double)g->img[sp.start + k] - v;
-            acc += d * d;
+            if (!on_constraint(cons, e, it.de, k))
+                acc += d * d;
             pre[k + 1] = acc;
         }
         np += (size_t)sp.count + 1;
@@ -177,6 +192,10 @@ static erd_status best_pixel(ins *s, uint32_t t, int pieces, size_t *at, size_t 
         size_t row = (size_t)s->ry[r] * g->w;
         int up = r > 0 && s->ry[r - 1] == s->ry[r] - 1;
         int down = r + 1 < nr && s->ry[r + 1] == s->ry[r] + 1;
+        int64_t e[3];
+        sp.x = s->rx[r];
+        sp.y = s->ry[r];
+        erdp_span_e(&it, &sp, e);
         for (k = 0; k < s->rn[r]; k++) {
             int32_t px = s->rx[r] + (int32_t)k;
             size_t pi = row + (size_t)px;
@@ -200,10 +219,50 @@ static erd_status best_pixel(ins *s, uint32_t t, int pieces, size_t *at, size_t 
             }
         }
     }
-    /* a piece wins only where the error is worst */
+    /* a piece wins only where the error is worst; no error a point could
+     * remove, no point */
     if (*at_edge != SIZE_MAX && best_edge < best)
         *at_edge = SIZE_MAX;
+    if (!(best > 0.0))
+        *at = SIZE_MAX;
     return ERD_OK;
+}
+
+/* The free pixel of face t farthest inside it (the largest smallest
+ * barycentric coordinate; the first on ties), off its constrained edges, or
+ * SIZE_MAX: where the points go that N asks for beyond the error's need. */
+static size_t inner_pixel(const ins *s, uint32_t t)
+{
+    const erdp_gstate *g = s->g;
+    erdp_face_iter it;
+    erdp_span sp;
+    int32_t x[3], y[3];
+    int64_t best = -1;
+    size_t at = SIZE_MAX;
+    unsigned cons = g->tc[t];
+    int i;
+    for (i = 0; i < 3; i++) {
+        x[i] = g->vx[g->tv[3 * (size_t)t + (size_t)i]];
+        y[i] = g->vy[g->tv[3 * (size_t)t + (size_t)i]];
+    }
+    erdp_tri_iter_init(&it, g->w, g->h, x, y);
+    while (erdp_face_iter_next(&it, &sp)) {
+        int64_t e[3];
+        uint32_t k;
+        erdp_span_e(&it, &sp, e);
+        for (k = 0; k < sp.count; k++) {
+            int64_t m = e[0] + it.de[0] * k, m1 = e[1] + it.de[1] * k, m2 = e[2] + it.de[2] * k;
+            if (m1 < m)
+                m = m1;
+            if (m2 < m)
+                m = m2;
+            if (m > best && !g->occ[sp.start + k] && !on_constraint(cons, e, it.de, k)) {
+                best = m;
+                at = sp.start + k;
+            }
+        }
+    }
+    return at;
 }
 
 /* --------------------------------------------------------- insertion */
@@ -557,9 +616,17 @@ static erd_status run(ins *s)
     while (st == ERD_OK && erd_cdt_vertex_count(g->cdt) < p->n) {
         size_t q, qe;
         int pieces = use_pieces && erd_cdt_vertex_count(g->cdt) < p->piece_limit;
+        if (g->faces.n == 0 && g->track_faces == 1) {
+            /* no error a point could remove is left: the points N asks for
+             * beyond that go inside the largest faces */
+            uint32_t nt = erd_cdt_triangle_count(g->cdt);
+            g->track_faces = 2;
+            for (t = 0; t < nt; t++)
+                erdp_iheap_set(&g->faces, t, erdp_gstate_tri_pixels(g, t));
+        }
         if (g->faces.n == 0) {
-            /* every face's pixels are vertices (only when n is near W*H):
-             * the free pixels in raster order */
+            /* every face's free pixels lie on constrained edges (only when n
+             * is near W*H): the free pixels in raster order */
             while (scan < npix && g->occ[scan])
                 scan++;
             if (scan == npix)
@@ -568,9 +635,12 @@ static erd_status run(ins *s)
             continue;
         }
         t = erdp_iheap_top(&g->faces);
-        st = best_pixel(s, t, pieces, &q, &qe);
-        if (st != ERD_OK)
+        if (g->track_faces == 2) {
+            q = inner_pixel(s, t);
+            qe = SIZE_MAX;
+        } else if ((st = best_pixel(s, t, pieces, &q, &qe)) != ERD_OK) {
             break;
+        }
         if (q == SIZE_MAX) {
             erdp_iheap_remove(&g->faces, t); /* back when a change touches it */
             continue;

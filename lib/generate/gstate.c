@@ -192,6 +192,12 @@ double erdp_gstate_tri_se(const erdp_gstate *g, uint32_t t)
     return q > 0.0 ? q : 0.0;
 }
 
+double erdp_gstate_tri_pixels(const erdp_gstate *g, uint32_t t)
+{
+    const double *m = g->mo + 10 * (size_t)t; /* sum of (l0 + l1 + l2)^2 = 1 per pixel */
+    return m[0] + m[3] + m[5] + 2.0 * (m[1] + m[2] + m[4]);
+}
+
 /* The star of u and its wedges into star[] / swid[] (room for cap; *k
  * entries, *nw wedges); ERD_E_BUFFER_TOO_SMALL with *k set when cap is too
  * small. */
@@ -454,7 +460,38 @@ erd_status erdp_gstate_commit(erdp_gstate *g, uint32_t sweeps)
     if (g->track_faces)
         for (c = 0; c < g->dirty.len; c++) {
             uint32_t t = ((const uint32_t *)g->dirty.data)[c];
-            erdp_iheap_set(&g->faces, t, erdp_gstate_tri_se(g, t));
+            erdp_iheap_set(&g->faces, t,
+                           g->track_faces == 2 ? erdp_gstate_tri_pixels(g, t)
+                                               : erdp_gstate_tri_se(g, t));
         }
     return ERD_OK;
+}
+
+erd_status erdp_gstate_sweep_all(erdp_gstate *g, uint32_t sweeps)
+{
+    uint32_t s, v, k, nw;
+    erd_status st = ERD_OK;
+    g->epoch++;
+    g->dirty.len = 0;
+    for (s = 0; s < sweeps && st == ERD_OK; s++)
+        for (v = 0; v < erd_cdt_vertex_count(g->cdt) && st == ERD_OK; v++) {
+            st = erdp_gstate_star(g, v, &k, &nw);
+            if (st == ERD_OK)
+                st = solve_star(g, g->star, g->swid, k, nw);
+        }
+    return st;
+}
+
+uint32_t erdp_gstate_stale(const erdp_gstate *g)
+{
+    uint32_t t, nt = erd_cdt_triangle_count(g->cdt), bad = 0;
+    for (t = 0; t < nt; t++) {
+        uint32_t v[3];
+        uint8_t cm;
+        const uint32_t *r = g->tv + 3 * (size_t)t;
+        if (erd_cdt_triangle(g->cdt, t, v, NULL, &cm) != ERD_OK || v[0] != r[0] ||
+            v[1] != r[1] || v[2] != r[2] || cm != g->tc[t])
+            bad++;
+    }
+    return bad;
 }

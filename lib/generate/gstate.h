@@ -50,8 +50,8 @@ typedef struct erdp_gstate {
     uint32_t *tmark; /* epoch marks */
     /* per pixel: a vertex sits there */
     uint8_t *occ;
-    /* faces by squared error, largest first (updated by commit when
-     * track_faces is set) */
+    /* faces by squared error (track_faces 1) or pixel count (2), largest
+     * first, updated by commit (0: not) */
     erdp_iheap faces;
     int track_faces;
     /* scratch: one star, the changed triangles, the dirty ones, the
@@ -89,6 +89,9 @@ erd_status erdp_gstate_commit(erdp_gstate *g, uint32_t sweeps);
 /* Squared error of triangle t with its corner values, from its moments. */
 double erdp_gstate_tri_se(const erdp_gstate *g, uint32_t t);
 
+/* The number of pixels triangle t owns, from its moments. */
+double erdp_gstate_tri_pixels(const erdp_gstate *g, uint32_t t);
+
 /* Add t to g->chg unless it is there already (this epoch's tmark). */
 erd_status erdp_gstate_mark_changed(erdp_gstate *g, uint32_t t);
 
@@ -96,5 +99,12 @@ erd_status erdp_gstate_mark_changed(erdp_gstate *g, uint32_t t);
  * corners or flags differ from their records to g->chg (and t's marked);
  * call g->epoch++ before the first. */
 erd_status erdp_gstate_find_changed(erdp_gstate *g, const uint32_t *vertices, uint32_t n);
+
+/* Gauss-Seidel sweeps over every wedge of every vertex (tests: enough of
+ * them reach the joint least-squares values). */
+erd_status erdp_gstate_sweep_all(erdp_gstate *g, uint32_t sweeps);
+
+/* Triangles whose record differs from the CDT (tests: always 0). */
+uint32_t erdp_gstate_stale(const erdp_gstate *g);
 
 #endif

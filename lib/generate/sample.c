@@ -59,8 +59,8 @@ static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint
         return st;
     for (i = 0; i < npix; i++)
         chosen[i] = (uint8_t)((chosen[i] >> 1) & 1u);
-    if (count == target)
-        return ERD_OK;
+    /* the exact count, and the border caps (errdiff.h), even when the
+     * dither hit the count */
     site = erdp_malloc_array(a, npix, sizeof *site);
     if (site == NULL)
         return ERD_E_NOMEM;

@@ -15,6 +15,7 @@ unit_tests = [
   'edges',
   'generate',
   'segdist',
+  'points',
 ]
 unit_extra = {}
 unit_extra += {'codec': ['meshgen.c', 'sha256.c']}
