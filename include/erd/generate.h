@@ -2,17 +2,32 @@
  * liberd — mesh generation: from a grey image to a finished ERD mesh of a
  * target number of points.
  *
- * Pipeline (algorithms.md 5-11): the four corners and the vertices and
- * segments of the edge polylines (modified Canny -> chains -> Douglas-Peucker
- * -> a valid planar straight-line graph, at most `edge_budget` * N vertices)
- * -> error diffusion on the MMSODD density for the remaining N - N0 points
- * (pixels that are already vertices are skipped; the count is exact) -> the
- * canonical constrained Delaunay triangulation of all of them -> one
- * error-driven refinement of the error-diffusion points (ed_refine_passes:
- * a denser dither where the first mesh fits badly, oversampled and decimated
- * back to N, kept only if its fit is better) -> wedge values
- * by the chosen method on that final mesh. The methods share every step but
- * the last, except ERD_METHOD_ED, which has no constraints at all.
+ * Two ways to choose the points (point_selection):
+ *
+ * Greedy insertion (the default of ERD_METHOD_JOINT): the four corners and
+ * the strongest edge polylines (modified Canny -> chains -> Douglas-Peucker
+ * -> a valid planar straight-line graph, at most greedy_edge_share * N
+ * vertices, whole chains, strongest first) -> greedy insertion driven by
+ * the squared error of the mesh's own least-squares values, updated locally
+ * after every insertion, to (1 + greedy_oversample) * N vertices -> thinning
+ * back to N, the least significant free vertex first -> wedge values by the
+ * chosen method on the result (joint least squares).
+ *
+ * Error diffusion (the paper's pipeline, the default of the other methods;
+ * algorithms.md 5-11): the corners and the polylines (at most edge_budget
+ * * N vertices) -> error diffusion on the MMSODD density for the remaining
+ * N - N0 points (pixels that are already vertices are skipped; the count is
+ * exact) -> the canonical constrained Delaunay triangulation of all of them
+ * -> one error-driven refinement of the error-diffusion points
+ * (ed_refine_passes: a denser dither where the first mesh fits badly,
+ * oversampled and decimated back to N, kept only if its fit is better) ->
+ * wedge values by the chosen method on that final mesh. With this
+ * selection the methods share every step but the last, except
+ * ERD_METHOD_ED, which has no constraints at all.
+ *
+ * Either way no border row (column) holds more than max(8, 3 N / H) (W)
+ * vertices. erd_generate_options_init_codec() chooses per image the one of
+ * the two that is better per byte once encoded (point_selection 3).
  *
  * Deterministic: the same image and options give the same mesh, byte for
  * byte, for a given build.
@@ -132,16 +147,19 @@ typedef struct erd_generate_options {
     /* ---- point selection (since 0.2) ---- */
     /** How the points are chosen: 0 (default) the method's own, greedy
      *  insertion for ERD_METHOD_JOINT and error diffusion (the paper's
-     *  pipeline above: edge_budget, the ed_* options) for the others; 1:
-     *  error diffusion for every method; 2: greedy insertion for every method
-     *  but ERD_METHOD_ED. Greedy insertion starts from the corners and
-     *  repeatedly inserts the worst-approximated free pixel of the face with
-     *  the largest squared error under the mesh's own least-squares values
-     *  (updated locally after each insertion), or, when that pixel lies
-     *  within greedy_edge_dist of an edge polyline, a piece of the polyline
-     *  (so polyline vertices compete for the budget by error instead of
-     *  taking edge_budget's share). Ignores edge_budget, the mmsodd_*,
-     *  ed_* and edge_density_scale options. */
+     *  pipeline: edge_budget, the mmsodd_* and ed_* options) for the others;
+     *  1: error diffusion for every method; 2: greedy insertion for every
+     *  method but ERD_METHOD_ED; 3 (erd_generate_options_init_codec): both,
+     *  each encoded, keeping the one better per byte (when neither is both
+     *  smaller and better, error diffusion runs again at N scaled by the two
+     *  files' size ratio, and its PSNR at the greedy file's size decides),
+     *  about three times the work. Greedy insertion puts the strongest
+     *  polylines in first, then repeatedly inserts into the face of largest
+     *  squared error, under the mesh's own least-squares values (updated
+     *  locally), its free pixel whose 3x3 window holds the most error
+     *  (pixels on a constrained edge, whose owner no point changes, not
+     *  counted), and thins the surplus; it ignores edge_budget, the
+     *  mmsodd_*, ed_* and edge_density_scale options. */
     int point_selection;
     /** Greedy insertion: the share of N, in [0, 1], that the strongest edge
      *  polylines may take before the points (whole chains, strongest first,
@@ -150,12 +168,14 @@ typedef struct erd_generate_options {
     /** Greedy insertion: insert (1 + greedy_oversample) * N points, then
      *  thin the surplus away one at a time, least significant first (the
      *  decimation's significance on the mesh as it is after each removal);
-     *  in [0, 4], default 1 (0: no thinning). */
+     *  in [0, 4], default 1.5 (0: no thinning). */
     double greedy_oversample;
     /** Greedy insertion: when the chosen pixel lies within this distance in
-     *  pixels, in [0, 16], of a segment of a further edge polyline, insert
-     *  that segment and its neighbours instead, so that polyline vertices
-     *  compete with points by error; 0 (default): off. */
+     *  pixels, in [0, 16], of a segment of a further edge polyline (the
+     *  PSLG without a budget), insert that segment and its neighbours
+     *  instead, so that polyline vertices compete with points by error; 0
+     *  (default): off (measured worse than the share of whole strongest
+     *  chains: -0.2 to -0.7 dB at 0.5 %, even at 2-3 %; see greedy.c). */
     double greedy_edge_dist;
     /** Greedy insertion: Gauss-Seidel sweeps of the local value update after
      *  each insertion or removal, 0..8 (0: only the new wedges); default 1. */
@@ -168,7 +188,9 @@ ERD_API void erd_generate_options_init(erd_generate_options *o);
 
 /** Fill `o` with the defaults for compression: the best mesh for a number of
  *  bytes once encoded (what erd-encode uses). As erd_generate_options_init()
- *  but value_step 0 (values on the rate-distortion grid), ed_grid_block 16
+ *  but point_selection 3 (greedy insertion with greedy_edge_share 0.2 and
+ *  greedy_oversample 2, or error diffusion, whichever is better per byte),
+ *  value_step 0 (values on the rate-distortion grid), ed_grid_block 16
  *  (error-diffusion points a file stores as a density grid, about 1 bit each
  *  instead of 7) and edge_budget 0.15 (polyline vertices cost about 10 bits
  *  each, so few of them pay), with a stronger, sharper refinement
@@ -182,7 +204,7 @@ typedef struct erd_generate_report {
     uint32_t points;        /**< N, the vertices of the mesh */
     uint32_t initial_points; /**< N0: corners plus polyline vertices */
     uint32_t segments;      /**< polyline segments given to the CDT */
-    uint32_t ed_points;     /**< points placed by error diffusion (N - N0) */
+    uint32_t ed_points;     /**< points placed by error diffusion or greedy insertion (N - N0) */
     uint32_t ed_passes;     /**< dithering passes of the threshold search (all passes) */
     uint32_t refine_passes; /**< refinement passes kept (see ed_refine_passes) */
     uint32_t value_step;    /**< the value grid step used (see value_step) */

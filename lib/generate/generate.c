@@ -122,9 +122,26 @@
  * (with the refinement of the per-vertex defaults: K 1.5 +1.279, 2.4
  * +1.307). */
 #define RD_STEP_K 2.4
-/* Greedy insertion (greedy.h). */
+/* Greedy insertion (greedy.h, thin.h), chosen on the tuning images (joint,
+ * 0.5-3 %, tests/edges/tune.sh BUILD mesh's images; mean dB over all 8 /
+ * the 5 photos): error diffusion as before 32.136 / 25.540; greedy alone,
+ * the largest-error pixel 30.20 dB on lena 2 % against 31.21, the 3x3
+ * window 31.13; with thinning, greedy_oversample 0.5 / 1: 32.461 / 32.648
+ * (edge share 0.5); greedy_edge_share 0.4 / 0.5 / 0.6 at oversample 0.5:
+ * 32.430 / 32.461 / 32.466 (photos 25.831 / 25.881 / 25.889; at N = 200
+ * and 500 the share pays more: 0.3 / 0.5 / 0.7 on peppers 18.46 / 18.92 /
+ * 18.97 dB at 200); one local sweep against none, lena 2 %: 31.69 against
+ * 31.44 when thinning. With the final rules (border caps, constrained-edge
+ * pixels not counted), oversample 1 / 1.5 / 2: 32.612 / 32.684 / 32.711
+ * (Table II joint mean 33.58 / 33.63 / -), lena 2 % in 0.97 / 1.24 / 1.54
+ * times the error-diffusion pipeline's time (best of 21 and 9, interleaved);
+ * 1.5 keeps within 1.5 times. Two local sweeps instead of one: 32.626, 1.28
+ * times. The polyline
+ * pieces (greedy_edge_dist 1.5, bias to the worst pixel) lost to the share
+ * of whole chains: boat / camera / man 0.5 % 23.99 / 26.43 / 25.02 against
+ * 24.51 / 27.27 / 25.57 dB, 2 %: 27.89 / 29.10 against 28.37 / 29.60. */
 #define DEF_POINT_SELECTION 0
-#define DEF_GREEDY_OVERSAMPLE 1.0
+#define DEF_GREEDY_OVERSAMPLE 1.5
 #define DEF_GREEDY_EDGE_SHARE 0.5
 #define DEF_GREEDY_EDGE_DIST 0.0
 #define DEF_GREEDY_SWEEPS 1u

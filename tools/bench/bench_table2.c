@@ -88,9 +88,10 @@ static void usage(FILE *f)
             "  --tuning      run the tuning images instead (camera, boat, barbara, man,\n"
             "                mandrill at 0.5, 1, 2, 3 %%; no paper figures)\n"
             "  --tune-image S  tuning mode on DIR/S.png instead (repeatable, up to 8)\n"
-            "  --summary     after the table, print issue 5's targets as measured to\n"
-            "                stderr: erded and paper within 0.5 dB of the paper, joint\n"
-            "                at least 1 dB above Proposed, ed on lena at 2 %%\n"
+            "  --summary     after the table, print to stderr issue 5's targets as\n"
+            "                measured (erded and paper within 0.5 dB of the paper,\n"
+            "                joint at least 1 dB above Proposed, ed on lena at 2 %%)\n"
+            "                and each method's mean over the Table II cases run\n"
             "Columns (TSV, one header row):\n"
             "  image        file stem (stand-ins say so in `note`)\n"
             "  density_pct  sampling density, percent of the pixels\n"
@@ -117,11 +118,17 @@ typedef struct summary {
     double joint_min;                          /* smallest joint delta */
     const table_case *joint_min_case;
     double ed_lena2;                           /* NAN when not run */
+    double psnr_sum[NMETHODS];                 /* over the Table II images */
+    unsigned psnr_cnt[NMETHODS];
 } summary;
 
 static void summary_add(summary *s, size_t m, const table_case *tc, double psnr, double paper)
 {
     double d = psnr - paper;
+    if (tc->paper == NULL) {
+        s->psnr_sum[m] += psnr;
+        s->psnr_cnt[m]++;
+    }
     if (methods[m].method == ERD_METHOD_ED && tc->paper == NULL &&
         strcmp(tc->image, "lena") == 0 && tc->density_pct == 2.0)
         s->ed_lena2 = psnr;
@@ -151,7 +158,9 @@ static void summary_print(const summary *s)
     }
     for (m = 0; m < NMETHODS; m++)
         if (s->cases[m] > 0 && methods[m].method != ERD_METHOD_JOINT)
-            fprintf(stderr, "# %s within 0.5 dB of the paper: %u of %u (target: 10 of 12)\n",
+            fprintf(stderr,
+                    "# %s within 0.5 dB of the paper: %u of %u (issue 5's target, 10 of 12, "
+                    "withdrawn by issue 14)\n",
                     methods[m].name, s->close[m], s->cases[m]);
     for (m = 0; m < NMETHODS; m++)
         if (s->cases[m] > 0 && methods[m].method == ERD_METHOD_JOINT)
@@ -161,7 +170,14 @@ static void summary_print(const summary *s)
                     s->joint_ahead, s->cases[m], s->joint_below, s->joint_min,
                     s->joint_min_case->image, s->joint_min_case->density_pct);
     if (!isnan(s->ed_lena2))
-        fprintf(stderr, "# ed on lena at 2 %%: %.2f dB (target: 26.45 +- 0.3)\n", s->ed_lena2);
+        fprintf(stderr,
+                "# ed on lena at 2 %%: %.2f dB (issue 5's 26.45 +- 0.3 was with the zero-extension "
+                "MMSODD)\n",
+                s->ed_lena2);
+    for (m = 0; m < NMETHODS; m++)
+        if (s->psnr_cnt[m] > 0)
+            fprintf(stderr, "# %s: mean %.3f dB over %u Table II cases\n", methods[m].name,
+                    s->psnr_sum[m] / s->psnr_cnt[m], s->psnr_cnt[m]);
 }
 
 static int listed(const char *name, char **list, int n)
