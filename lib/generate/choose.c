@@ -6,9 +6,12 @@
  *
  * Both have N vertices, so they are points of two rate-distortion curves at
  * different rates. When one is both smaller and better it wins; otherwise
- * error diffusion is run a second time with N scaled by the ratio of the
- * two files' sizes, and its PSNR at the greedy file's size, interpolated in
- * log bytes between its two files, decides. A fixed slope (2 dB per
+ * error diffusion is run again at other sizes until its file matches the
+ * greedy file's size, and its PSNR there decides (greedy_wins). One rerun
+ * at N scaled by the ratio of the sizes extrapolated badly where error
+ * diffusion's bytes grow slowly with N (bull 1 %: 10 % more bytes for 61 %
+ * more points, extrapolated to 47 dB at the greedy file's size). A fixed
+ * slope (2 dB per
  * doubling, the mean of the tuning images' curves) chose wrongly for camera
  * and barbara (BD-PSNR +0.05 / +0.01 dB against +0.28 / +0.16 with a slope
  * of 1) and a smaller one for man and boat (-0.47 / -0.36).
@@ -50,16 +53,20 @@ static erd_status one(const erd_image *image, const erd_generate_options *use, i
     return st;
 }
 
-/* 1 when greedy (bg, pg) beats error diffusion (be, pe) per byte. */
+/* 1 when greedy (bg, pg) beats error diffusion (be, pe) per byte: error
+ * diffusion is run again at sizes chosen by the secant in log N against
+ * log bytes until its file is within CHOOSE_MATCH of the greedy file's size
+ * (at most CHOOSE_TRIES runs), and its PSNR there, interpolated in log bytes
+ * between the two runs nearest that size, decides. */
+#define CHOOSE_TRIES 3
+#define CHOOSE_MATCH 0.03
 static erd_status greedy_wins(const erd_image *image, const erd_generate_options *use,
                               uint32_t n, size_t be, double pe, size_t bg, double pg, int *wins,
                               erd_error *err)
 {
-    uint32_t npix = erd_image_width(image) * erd_image_height(image), n2;
-    erd_mesh *m2 = NULL;
-    erd_generate_report r2;
-    size_t b2 = 0;
-    double p2 = 0.0, scaled, at;
+    uint32_t npix = erd_image_width(image) * erd_image_height(image), n0 = n, n1, k;
+    double lb0 = log((double)be), p0 = pe, target = log((double)bg), lb1 = 0.0, p1 = 0.0;
+    double slope = 1.0; /* d log N / d log bytes; bytes grow about as N */
     erd_status st;
     if (isinf(pg) || isinf(pe) || pg == pe || bg == be) {
         *wins = isinf(pg) ? !isinf(pe) || bg < be : pg > pe && bg <= be;
@@ -69,18 +76,40 @@ static erd_status greedy_wins(const erd_image *image, const erd_generate_options
         *wins = pg > pe;
         return ERD_OK;
     }
-    scaled = floor((double)n * (double)bg / (double)be + 0.5);
-    n2 = scaled < 4.0 ? 4u : scaled > (double)npix ? npix : (uint32_t)scaled;
-    st = n2 == n ? ERD_OK : one(image, use, 1, n2, &m2, &r2, &b2, &p2, err);
-    erd_mesh_destroy(m2);
-    if (st != ERD_OK)
-        return st;
-    if (n2 == n || b2 == be || isinf(p2)) {
-        *wins = 0;
+    for (k = 0; k < CHOOSE_TRIES; k++) {
+        erd_mesh *m2 = NULL;
+        erd_generate_report r2;
+        size_t b2 = 0;
+        double p2 = 0.0, scaled = floor((double)n0 * exp(slope * (target - lb0)) + 0.5);
+        n1 = scaled < 4.0 ? 4u : scaled > (double)npix ? npix : (uint32_t)scaled;
+        if (n1 == n0)
+            break;
+        st = one(image, use, 1, n1, &m2, &r2, &b2, &p2, err);
+        erd_mesh_destroy(m2);
+        if (st != ERD_OK)
+            return st;
+        if (isinf(p2)) {
+            *wins = 0;
+            return ERD_OK;
+        }
+        lb1 = log((double)b2);
+        p1 = p2;
+        if (fabs(lb1 - target) <= CHOOSE_MATCH || (lb1 - target) * (lb0 - target) < 0.0)
+            break; /* close enough, or the two runs bracket the size */
+        if (lb1 != lb0) {
+            double s2 = log((double)n1 / (double)n0) / (lb1 - lb0);
+            slope = s2 > 0.2 && s2 < 5.0 ? s2 : slope;
+        }
+        n0 = n1;
+        lb0 = lb1;
+        p0 = p1;
+    }
+    if (k == CHOOSE_TRIES || lb1 == lb0) {
+        *wins = 0; /* no estimate: keep the cheap points */
         return ERD_OK;
     }
-    at = pe + (p2 - pe) * log((double)bg / (double)be) / log((double)b2 / (double)be);
-    *wins = pg > at;
+    /* interpolate between the last two runs (extrapolate at most a match) */
+    *wins = pg > p0 + (p1 - p0) * (target - lb0) / (lb1 - lb0);
     return ERD_OK;
 }
 

@@ -7,9 +7,11 @@
 #       erd-bench table2 on camera, boat, barbara, man, mandrill, synth1-3 at
 #       0.5, 1, 2, 3 %; prints the mean PSNR of photos, synthetic images and
 #       all, and per method (erded, paper, joint).
-#   tune.sh BUILD rd [erd-encode options]...
+#   [REF_ENCODE=PATH] tune.sh BUILD rd [erd-encode options]...
 #       erd-encode at 0.7, 1, 1.5, 2, 3, 4 % on camera, boat, man, barbara,
-#       synth1-2, against the same runs with a fixed reference, the per-vertex
+#       synth1-2, against the same runs with a reference: the erd-encode at
+#       PATH with its own defaults when REF_ENCODE is set (another build, e.g.
+#       the codec before a change), else a fixed one, the per-vertex
 #       defaults as they were when the codec was tuned
 #       (step 1, edge_budget 0.85, no grid, refinement weight 0.5 and radius
 #       6, no oversampling, Douglas-Peucker tolerance 1.0): the
@@ -44,12 +46,15 @@ rd)
   # erd_generate_options_init_codec()
   ref_opts="--step 1 --set edge_budget=0.85 --set ed_grid_block=0 --set ed_refine_weight=0.5"
   ref_opts="$ref_opts --set ed_refine_radius=6 --set ed_refine_oversample=0 --set dp_tolerance=1.0"
+  ref_opts="$ref_opts --set point_selection=1 --set mmsodd_symmetric=0"
   for img in camera boat man barbara synth1 synth2; do
     for d in 0.7 1 1.5 2 3 4; do
       for variant in ref new; do
+        enc="$build/tools/erd-encode"
         if [ $variant = ref ]; then opts=$ref_opts; else opts=$new_opts; fi
+        if [ $variant = ref ] && [ -n "${REF_ENCODE:-}" ]; then enc=$REF_ENCODE opts=; fi
         # shellcheck disable=SC2086
-        "$build/tools/erd-encode" "$tmp/$img.png" -o "$tmp/x.erd" -d $d -v $opts 2>&1 |
+        "$enc" "$tmp/$img.png" -o "$tmp/x.erd" -d $d -v $opts 2>&1 |
           awk -v i=$img -v v=$variant '/^bytes/ { b = $2 } /^psnr/ { p = $2 } END { print v, i, b, p }'
       done
     done
