@@ -188,8 +188,8 @@ ERD_API void erd_generate_options_init(erd_generate_options *o);
 
 /** Fill `o` with the defaults for compression: the best mesh for a number of
  *  bytes once encoded (what erd-encode uses). As erd_generate_options_init()
- *  but point_selection 3 (greedy insertion with greedy_edge_share 0.2 and
- *  greedy_oversample 2, or error diffusion, whichever is better per byte),
+ *  but point_selection 3 (greedy insertion or error diffusion, whichever is
+ *  better per byte),
  *  value_step 0 (values on the rate-distortion grid), ed_grid_block 16
  *  (error-diffusion points a file stores as a density grid, about 1 bit each
  *  instead of 7) and edge_budget 0.15 (polyline vertices cost about 10 bits

@@ -240,15 +240,18 @@ void erd_generate_options_init(erd_generate_options *o)
 /* Point selection for the codec: the better per byte of the grid's error
  * diffusion and greedy insertion (choose.c), measured with
  * tests/edges/tune.sh BUILD rd's images and rates as BD-PSNR against the
- * codec defaults before greedy insertion (the grid alone): greedy alone,
- * edge share 0.5 / 0.2 / 0.1: +0.30 / +0.35 / +0.32 dB (synthetic images
- * +0.7 and +2.2, photos -0.56 to +0.30: its points cost an occupancy-map
- * symbol, about 7 bits, against the grid's 1); the choice per file, share
- * 0.2, greedy_oversample 1 / 2 / 3: +0.500 / +0.614 / +0.663 (3: barbara
- * -0.08; 2 loses nowhere more than 0.01). */
+ * codec defaults before greedy insertion (REF_ENCODE: the grid alone):
+ * greedy alone, edge share 0.5 / 0.2 / 0.1: +0.30 / +0.35 / +0.32 dB
+ * (synthetic images +0.7 and +2.2, photos -0.56 to +0.30: its points cost an
+ * occupancy-map symbol, about 7 bits, against the grid's 1); the choice per
+ * file, greedy_edge_share / greedy_oversample 0.2 / 1: +0.500, 0.2 / 2:
+ * +0.620, 0.35 / 2: +0.581, 0.5 / 2: +0.572, 0.5 / 1.5 (the per-vertex
+ * settings): +0.556. The last is kept: at N = 200 and 500 (erd-encode
+ * --step 1) the larger share gains 0.5-1.3 dB for 12-15 % more bytes (lena,
+ * peppers, camera: 20.77 / 18.95 / 22.43 dB at 200 with 0.2 / 2, 22.01 /
+ * 19.57 / 23.17 with 0.5 / 1.5), more than the rate-distortion curves pay
+ * for the bytes. */
 #define DEF_CODEC_POINT_SELECTION 3
-#define DEF_CODEC_GREEDY_EDGE_SHARE 0.2
-#define DEF_CODEC_GREEDY_OVERSAMPLE 2.0
 
 void erd_generate_options_init_codec(erd_generate_options *o)
 {
@@ -262,8 +265,6 @@ void erd_generate_options_init_codec(erd_generate_options *o)
     o->ed_refine_radius = DEF_CODEC_REFINE_RADIUS;
     o->ed_refine_oversample = DEF_CODEC_REFINE_OVERSAMPLE;
     o->point_selection = DEF_CODEC_POINT_SELECTION;
-    o->greedy_edge_share = DEF_CODEC_GREEDY_EDGE_SHARE;
-    o->greedy_oversample = DEF_CODEC_GREEDY_OVERSAMPLE;
 }
 
 void erd_generate_report_init(erd_generate_report *r)
