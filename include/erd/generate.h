@@ -183,6 +183,9 @@ typedef struct erd_generate_report {
     uint32_t ed_passes;     /**< dithering passes of the threshold search (all passes) */
     uint32_t refine_passes; /**< refinement passes kept (see ed_refine_passes) */
     uint32_t value_step;    /**< the value grid step used (see value_step) */
+    uint32_t point_selection; /**< the selection that made the points: 1 error
+                                   diffusion, 2 greedy insertion (the option
+                                   point_selection's 0 and 3 resolve to one) */
 } erd_generate_report;
 
 /** Zero `r` and set its size. NULL is a no-op. */

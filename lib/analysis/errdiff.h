@@ -18,6 +18,9 @@ typedef struct erdp_ed_params {
                               * any other and skipped if chosen; 1: they are forced on,
                               * so their output level feeds the error (fewer new
                               * points right beside existing vertices) */
+    uint32_t border_n;       /* the border lines hold at most max(8, 3 N / H)
+                              * vertices (W for a column) with N this, or
+                              * target plus taken pixels when 0 (default) */
 } erdp_ed_params;
 
 void erdp_ed_params_default(erdp_ed_params *p);
@@ -43,7 +46,8 @@ erd_status erdp_error_diffusion(const float *density, uint32_t w, uint32_t h,
  * The exact-N rule alone, for a choice made by another dither (grid_dither.h):
  * `out` (w*h bytes, 1 = chosen) holds `have` chosen sites, none of them
  * taken; remove the surplus or add the deficit by the rules of
- * erdp_error_diffusion, ranking sites by `density`. ERD_E_INVALID_ARG when
+ * erdp_error_diffusion, ranking sites by `density`, and keep its border
+ * caps (N: target plus the taken sites). ERD_E_INVALID_ARG when
  * fewer than `target` sites are free, ERD_E_NOMEM.
  */
 erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,

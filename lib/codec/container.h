@@ -8,6 +8,17 @@
 #define ERDP_HEADER_BYTES 28u
 #define ERDP_VERSION_MAJOR 1u
 #define ERDP_VERSION_MINOR 0u
+/* Header flags (formats/erd.md 2): a decoder refuses a file with a flag it
+ * does not know. GRID_LEAK (format 1.1): the payload may use the leaking
+ * grid dither (a grid size code of 5..9, 5.3.2); such files are version
+ * 1.1, the others stay 1.0, byte for byte. */
+#define ERDP_FLAG_GRID_LEAK 0x0001u
+#define ERDP_KNOWN_FLAGS ERDP_FLAG_GRID_LEAK
+#define ERDP_VERSION_MINOR_LEAK 1u
+/* The grid size code: k - 2 for the dither of 1.0, k - 2 + 5 for the
+ * leaking one (k = log2 of the cell side, 2..6). */
+#define ERDP_GRID_SIZE_LEAK 5u
+#define ERDP_GRID_SIZE_MAX 9u
 
 static const uint8_t erdp_signature[8] = {0x8A, 'E', 'R', 'D', 0x0D, 0x0A, 0x1A, 0x0A};
 

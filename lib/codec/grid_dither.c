@@ -7,7 +7,8 @@
  * would move a point). The error e of a site is split with the weights
  * 7 (ahead), 3 (behind-below), 5 (below), 1 (ahead-below) over the targets
  * that exist, each share floor(e * w / wsum) except the last existing
- * target's, which takes the remainder: the dither conserves mass exactly.
+ * target's, which takes the remainder: the dither conserves mass exactly
+ * (but for the last row's share below in the leaking variant of 1.1).
  */
 #include <string.h>
 
@@ -87,12 +88,20 @@ void erdp_grid_work_row(const erdp_grid *g, uint32_t y, erdp_grid_work *wk)
 
 /* The error e of a border site: only the targets that exist, in the order
  * ahead, behind-below, below, ahead-below; each but the last gets
- * floor(e * weight / S), the last the rest. */
+ * floor(e * weight / S), the last the rest. With `leak`, a site of the last
+ * row sends floor(e * 7 / 16) ahead and the rest leaks: renormalised onto
+ * the row, the residue every row above passed down turns into a row of
+ * points along the bottom edge. */
 static void spread_border(int64_t *cur, int64_t *next, ptrdiff_t xi, int dir, int64_t e,
-                          int ahead, int behind, int below)
+                          int ahead, int behind, int below, int leak)
 {
     int64_t *dst[4], wt[4], wsum = 0, given = 0;
     int n = 0, k;
+    if (!below && leak) {
+        if (ahead)
+            cur[xi + dir] += floor_div16(e * 7);
+        return;
+    }
     if (ahead) {
         dst[n] = &cur[xi + dir];
         wt[n++] = 7;
@@ -173,7 +182,7 @@ uint32_t erdp_grid_dither_pass(const erdp_grid *g, erdp_grid_work *wk, uint32_t 
                                     &count);
                 }
             } else {
-                spread_border(cur, next, xi, dir, e, i + 1 < w, i > 0, below);
+                spread_border(cur, next, xi, dir, e, i + 1 < w, i > 0, below, g->leak != 0);
             }
         }
         {

@@ -59,9 +59,9 @@ static erd_status parse_header(const uint8_t *p, size_t size, const erd_decode_l
                          (unsigned)stored, (unsigned)computed);
     if (p[8] != ERDP_VERSION_MAJOR)
         return erdp_fail(err, ERD_E_UNSUPPORTED, "major version %u", (unsigned)p[8]);
-    if (p[10] != 0 || p[11] != 0)
+    if (((unsigned)(p[10] << 8 | p[11]) & ~ERDP_KNOWN_FLAGS) != 0)
         return erdp_fail(err, ERD_E_UNSUPPORTED, "unknown flags 0x%04x",
-                         (unsigned)(p[10] << 8 | p[11]));
+                         (unsigned)(p[10] << 8 | p[11]) & ~ERDP_KNOWN_FLAGS);
     w = erdp_get32(p + 12);
     h = erdp_get32(p + 16);
     if (w < 1 || w > ERD_MAX_DIMENSION || h < 1 || h > ERD_MAX_DIMENSION)
@@ -81,7 +81,7 @@ static erd_status parse_header(const uint8_t *p, size_t size, const erd_decode_l
     if (info != NULL) {
         info->version_major = p[8];
         info->version_minor = p[9];
-        info->flags = 0;
+        info->flags = (uint32_t)(p[10] << 8 | p[11]);
         info->width = w;
         info->height = h;
         info->channels = 1;

@@ -8,8 +8,10 @@
 
 #include "erd.h"
 
-/* Append the payload of `mesh` to `out`, values on the grid of value_step. */
+/* Append the payload of `mesh` to `out`, values on the grid of value_step.
+ * *flags (optional) receives the header flags the payload needs
+ * (ERDP_FLAG_*, codec/container.h). */
 erd_status erdp_payload_write(const erd_mesh *mesh, uint32_t value_step, erd_buffer *out,
-                              erd_error *err);
+                              uint32_t *flags, erd_error *err);
 
 #endif

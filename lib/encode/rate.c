@@ -84,6 +84,7 @@ typedef struct trial {
     uint64_t bytes;
     double psnr;
     uint32_t step;
+    uint32_t selection; /* the point selection that made it (report) */
     erd_mesh *mesh;
     erd_buffer file;
 } trial;
@@ -134,6 +135,7 @@ static erd_status run_trial(search *s, uint32_t n, trial *t)
     }
     t->bytes = t->file.size;
     t->step = rep.value_step;
+    t->selection = rep.point_selection;
     return ERD_OK;
 }
 
@@ -221,9 +223,24 @@ static int settle_grid(search *s, uint32_t n)
            erd_generate_options_set_number(&s->go, "ed_grid_block", (double)b, NULL) == ERD_OK;
 }
 
+/* point_selection 3 chooses per mesh between error diffusion and greedy
+ * insertion, whose files differ by up to 40 % at equal N: left to choose
+ * at every trial it makes the size jump with N. The first trial's choice
+ * (made per byte near the target's rate) holds for the rest; the first
+ * trial is then still comparable (it is that selection's mesh). */
+static void settle_selection(search *s, const trial *first)
+{
+    double ps = 0;
+    if (erd_generate_options_get(&s->go, "point_selection", &ps, NULL) == ERD_OK &&
+        ps == (double)ERDP_POINTS_BYTES && first->selection != 0)
+        (void)erd_generate_options_set_number(&s->go, "point_selection",
+                                              (double)first->selection, NULL);
+}
+
 static int settle_after_first(search *s, const trial *first, uint32_t n)
 {
     int changed = 0;
+    settle_selection(s, first);
     if (s->auto_step) {
         s->go.value_step = step_near(s, first->step, first->n, n);
         changed |= s->go.value_step != first->step;

@@ -1,7 +1,11 @@
 /*
  * erd_generate(): target size, and the pipeline of generate.h.
  *
- * Every method builds the same point set and triangulation (ED aside) and
+ * Two point selections (point_selection, generate.h): greedy insertion and
+ * thinning (greedy.c), the default of the joint method, and the paper's
+ * error-diffusion pipeline (below), the default of the others; the codec
+ * preset keeps the better per byte of both (choose.c). With error diffusion
+ * every method builds the same point set and triangulation (ED aside) and
  * differs only in the wedge values, so comparisons between methods measure
  * the wedge values alone (the paper's Fig. 7 makes the same point). The
  * options and their defaults are options.c; the measurements behind the
@@ -14,8 +18,11 @@
 #include "analysis/mmsodd.h"
 #include "analysis/polylines.h"
 #include "fit/fit.h"
+#include "generate/border.h"
+#include "generate/choose.h"
 #include "generate/decimate.h"
 #include "generate/generate_impl.h"
+#include "generate/greedy.h"
 #include "generate/refine.h"
 #include "generate/sample.h"
 #include "model/mesh_impl.h"
@@ -403,8 +410,11 @@ static erd_status fixed_points(gen_ctx *g, int32_t **fixed, uint32_t **segs)
         uint32_t maxp;
         erdp_generate_edge_params(c, g->bits, &ep);
         maxp = erdp_pslg_budget(&ep, g->n);
-        if (maxp > 0 && (st = erdp_extract_pslg(g->image, &ep, maxp, g->a, &pslg)) != ERD_OK)
+        if (maxp > 0 && ((st = erdp_extract_pslg(g->image, &ep, maxp, g->a, &pslg)) != ERD_OK ||
+                         (st = erdp_pslg_trim_border(&pslg, g->w, g->h, g->n, g->a)) != ERD_OK)) {
+            erdp_pslg_free(&pslg, g->a);
             return erdp_fail(g->err, st, "edge polylines failed");
+        }
         nfixed += pslg.npoints;
         nsegs = pslg.nsegs;
     }
@@ -444,6 +454,57 @@ static erd_status first_set(const gen_ctx *g, candidate *cand, uint32_t *passes)
     cand->grid = ps.grid;
     ps.grid.level = NULL;
     erdp_point_set_free(&ps, g->a);
+    return st;
+}
+
+/* The report of a finished mesh, written no further than the caller's
+ * struct holds (it may be older; its size was checked). */
+static void write_report(erd_generate_report *report, const gen_ctx *g, uint32_t nfixed,
+                         uint32_t nsegs, uint32_t passes, uint32_t kept, uint32_t step,
+                         uint32_t selection)
+{
+    erd_generate_report r;
+    if (report == NULL)
+        return;
+    erd_generate_report_init(&r);
+    r.points = g->n;
+    r.initial_points = nfixed;
+    r.segments = nsegs;
+    r.ed_points = g->n - nfixed;
+    r.ed_passes = passes;
+    r.refine_passes = kept;
+    r.value_step = step;
+    r.point_selection = selection;
+    (void)erdp_output_write(report, &r, sizeof r, sizeof r);
+}
+
+/* point_selection 3: choose.c, on the caller's options. */
+static erd_status by_bytes(const erd_image *image, const erd_generate_options *o, uint32_t n,
+                           erd_mesh **out, erd_generate_report *report, erd_error *err)
+{
+    erd_generate_report r;
+    erd_status st = erdp_generate_by_bytes(image, o, n, out, &r, err);
+    if (st == ERD_OK && report != NULL)
+        (void)erdp_output_write(report, &r, sizeof r, sizeof r);
+    return st;
+}
+
+/* Greedy insertion and thinning (greedy.h), then the wedge values. */
+static erd_status greedy(gen_ctx *g, erd_mesh **out, erd_generate_report *report)
+{
+    candidate cand;
+    uint32_t npoly = 0, nsegs = 0, step = 1;
+    erd_status st;
+    memset(&cand, 0, sizeof cand);
+    st = erdp_greedy_mesh(g->image, g->cfg, g->n, g->a, &cand.mesh, &npoly, &nsegs, g->err);
+    if (st == ERD_OK)
+        st = final_values(g, &cand, &step);
+    if (st == ERD_OK) {
+        write_report(report, g, npoly, nsegs, 0, 0, step, ERDP_POINTS_GREEDY);
+        *out = cand.mesh;
+        cand.mesh = NULL;
+    }
+    candidate_free(&cand, g->a);
     return st;
 }
 
@@ -491,6 +552,13 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     st = target_size(&cfg, (uint32_t)np, ncorner, &g.n, err);
     if (st != ERD_OK)
         return st;
+    if (cfg.method != ERD_METHOD_ED && g.w >= 2 && g.h >= 2) {
+        if (cfg.point_selection == ERDP_POINTS_BYTES)
+            return by_bytes(image, o, g.n, out, report, err);
+        if (cfg.point_selection == ERDP_POINTS_GREEDY ||
+            (cfg.point_selection == ERDP_POINTS_AUTO && cfg.method == ERD_METHOD_JOINT))
+            return greedy(&g, out, report);
+    }
 
     erdp_mmsodd_params_default(&mp);
     mp.binomial_taps = cfg.mmsodd_taps;
@@ -507,6 +575,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     erdp_ed_params_default(&g.sp.ed);
     g.sp.ed.gamma = cfg.ed_gamma;
     g.sp.ed.taken_feedback = cfg.ed_taken_feedback != 0;
+    g.sp.ed.border_n = g.n; /* the refinement dithers more than n: the cap is n's */
     g.sp.edge_density_scale = cfg.edge_density_scale;
     for (g.sp.grid_log2 = 0; cfg.ed_grid_block > (1u << g.sp.grid_log2); g.sp.grid_log2++)
         ;
@@ -519,19 +588,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         st = erdp_fail(err, ERD_E_NOMEM, "out of memory");
     if (st != ERD_OK)
         goto done;
-    if (report != NULL) {
-        /* Write no more than the caller's struct holds (it may be older). */
-        erd_generate_report r;
-        erd_generate_report_init(&r);
-        r.points = g.n;
-        r.initial_points = g.fixed.n;
-        r.segments = g.fixed.nsegs;
-        r.ed_points = g.n - g.fixed.n;
-        r.ed_passes = passes;
-        r.refine_passes = kept;
-        r.value_step = step;
-        (void)erdp_output_write(report, &r, sizeof r, sizeof r); /* size checked above */
-    }
+    write_report(report, &g, g.fixed.n, g.fixed.nsegs, passes, kept, step, ERDP_POINTS_ED);
     *out = cand.mesh;
     cand.mesh = NULL;
 done:

@@ -1,3 +1,5 @@
-# Mesh generation: point selection and the erd_generate pipeline.
+# Mesh generation: options, point selection (error diffusion; greedy
+# insertion and thinning; the per-byte choice between them) and the
+# erd_generate pipeline.
 encoder_sources += files('options.c', 'sample.c', 'grid_search.c', 'refine.c', 'decimate.c',
-  'generate.c')
+  'border.c', 'iheap.c', 'gstate.c', 'greedy.c', 'thin.c', 'choose.c', 'generate.c')

@@ -51,9 +51,10 @@ static const knob knobs[] = {
      CFG(edge_budget), "largest share of the N points that polyline vertices may take"},
     {"mmsodd_taps", ERD_OPTION_INTEGER, 1.0, (double)ERDP_MMSODD_MAX_TAPS, 0, RULE_ODD, 5.0,
      5.0, CFG(mmsodd_taps), "length of the binomial smoothing before the MMSODD density"},
-    {"mmsodd_symmetric", ERD_OPTION_BOOLEAN, 0.0, 1.0, 0, RULE_RANGE, 0.0, 0.0,
+    {"mmsodd_symmetric", ERD_OPTION_BOOLEAN, 0.0, 1.0, 0, RULE_RANGE, 1.0, 1.0,
      CFG(mmsodd_symmetric),
-     "1: the MMSODD filters extend the image symmetrically; 0: with zeros"},
+     "1: the MMSODD filters extend the image symmetrically; 0: with zeros (which sees an "
+     "edge along the image border)"},
     {"ed_gamma", ERD_OPTION_REAL, 0.0, 10.0, OPEN_MIN, RULE_RANGE, 1.0, 1.0, CFG(ed_gamma),
      "exponent applied to the density before error diffusion"},
     {"edge_density_scale", ERD_OPTION_REAL, 0.0, 1.0, 0, RULE_RANGE, 1.0, 1.0,
@@ -81,6 +82,23 @@ static const knob knobs[] = {
      CFG(ed_refine_oversample),
      "extra points the refinement dithers, as a multiple of the error-diffusion points, "
      "then decimates back to N"},
+    {"point_selection", ERD_OPTION_INTEGER, 0.0, 3.0, 0, RULE_RANGE, 0.0, 3.0,
+     CFG(point_selection),
+     "0: greedy insertion for the joint method, error diffusion for the others; 1: error "
+     "diffusion; 2: greedy insertion; 3: both, each encoded, keeping the better per byte"},
+    {"greedy_edge_share", ERD_OPTION_REAL, 0.0, 1.0, 0, RULE_RANGE, 0.5, 0.5,
+     CFG(greedy_edge_share),
+     "greedy insertion: largest share of N the strongest edge polylines take first"},
+    {"greedy_oversample", ERD_OPTION_REAL, 0.0, 4.0, 0, RULE_RANGE, 1.5, 1.5,
+     CFG(greedy_oversample),
+     "greedy insertion: insert (1 + this) N points, then thin the surplus away"},
+    {"greedy_edge_dist", ERD_OPTION_REAL, 0.0, 16.0, 0, RULE_RANGE, 0.0, 0.0,
+     CFG(greedy_edge_dist),
+     "greedy insertion: within this distance of a further polyline segment, insert the "
+     "segment instead of the point (0: off)"},
+    {"greedy_sweeps", ERD_OPTION_INTEGER, 0.0, 8.0, 0, RULE_RANGE, 1.0, 1.0,
+     CFG(greedy_sweeps),
+     "greedy insertion: sweeps of the local value update after each insertion or removal"},
 };
 
 #define NKNOBS (sizeof knobs / sizeof knobs[0])

@@ -48,6 +48,7 @@ static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint
     erd_status st = erdp_grid_alloc(grid, w, h, log2b, a);
     if (st != ERD_OK)
         return st;
+    grid->leak = 1; /* the last row does not collect the leftover (format 1.1) */
     st = erdp_grid_set_levels(grid, density, w, h, gamma, a);
     if (st != ERD_OK)
         return st;
@@ -59,8 +60,8 @@ static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint
         return st;
     for (i = 0; i < npix; i++)
         chosen[i] = (uint8_t)((chosen[i] >> 1) & 1u);
-    if (count == target)
-        return ERD_OK;
+    /* the exact count, and the border caps (errdiff.h), even when the
+     * dither hit the count */
     site = erdp_malloc_array(a, npix, sizeof *site);
     if (site == NULL)
         return ERD_E_NOMEM;

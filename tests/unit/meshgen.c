@@ -71,6 +71,7 @@ static erd_status grid_points(const tu_mesh_recipe *r, uint64_t *rng, pts *p, er
         free(map);
         return st != ERD_OK ? st : ERD_E_NOMEM;
     }
+    g->leak = (uint32_t)(r->grid_leak != 0);
     cells = g->gw * g->gh;
     for (k = 0; k < cells; k++) { /* diagonal ramps with noise, and some empty cells */
         uint32_t cx = k % g->gw, cy = k / g->gw;

@@ -17,6 +17,7 @@ typedef struct tu_mesh_recipe {
      * them, with every fifth dropped and two random points added, and the
      * mesh remembers the grid, so erd_encode can store it. */
     uint32_t grid_log2;
+    int grid_leak;    /* with grid_log2: the leaking dither of format 1.1 */
 } tu_mesh_recipe;
 
 erd_status tu_random_mesh(const tu_mesh_recipe *r, erd_mesh **out);

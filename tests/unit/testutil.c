@@ -218,3 +218,11 @@ void tu_encode(const erd_mesh *m, uint32_t step, erd_buffer *b)
     st = erd_encode(m, &o, b, &e);
     ck_assert_msg(st == ERD_OK, "encode: %s: %s", erd_status_name(st), e.message);
 }
+
+void tu_set_option(erd_generate_options *o, const char *name, double v)
+{
+    erd_error err;
+    err.message[0] = '\0';
+    ck_assert_msg(erd_generate_options_set_number(o, name, v, &err) == ERD_OK, "%s = %g: %s",
+                  name, v, err.message);
+}
