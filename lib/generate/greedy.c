@@ -363,6 +363,14 @@ static uint32_t piece_collect(const ins *s, uint32_t seg, uint32_t *piece)
     return np;
 }
 
+/* 1 when point cp of `pts` is not a vertex yet and lies on a border line
+ * that holds its cap. */
+static int new_on_full_border(const ins *s, const int32_t *pts, uint32_t cp)
+{
+    int32_t x = pts[2 * (size_t)cp], y = pts[2 * (size_t)cp + 1];
+    return !s->g->occ[(size_t)y * s->g->w + (size_t)x] && border_full(s, x, y);
+}
+
 /* Insert candidate segment seg with its neighbours along the polyline if the
  * vertex budget allows (else the segment alone, else nothing); *done says
  * whether anything changed. */
@@ -396,8 +404,10 @@ static erd_status insert_piece(ins *s, uint32_t seg, int *done)
     if (nv + need > s->p->n)
         return ERD_OK;
     for (i = 0; i < np; i++) {
-        uint32_t v0, v1;
+        uint32_t v0, v1, c0 = segs[2 * (size_t)piece[i]], c1 = segs[2 * (size_t)piece[i] + 1];
         s->sdone[piece[i]] = 1;
+        if (new_on_full_border(s, xy, c0) || new_on_full_border(s, xy, c1))
+            continue; /* the border caps hold for polyline vertices too */
         st = point_vertex(s, xy, segs[2 * (size_t)piece[i]], &v0);
         if (st == ERD_OK)
             st = point_vertex(s, xy, segs[2 * (size_t)piece[i] + 1], &v1);

@@ -92,7 +92,7 @@ static const knob knobs[] = {
     {"greedy_oversample", ERD_OPTION_REAL, 0.0, 4.0, 0, RULE_RANGE, 1.5, 1.5,
      CFG(greedy_oversample),
      "greedy insertion: insert (1 + this) N points, then thin the surplus away"},
-    {"greedy_edge_dist", ERD_OPTION_REAL, 0.0, 16.0, 0, RULE_RANGE, 0.0, 0.0,
+    {"greedy_edge_dist", ERD_OPTION_REAL, 0.0, 16.0, 0, RULE_RANGE, 1.0, 0.0,
      CFG(greedy_edge_dist),
      "greedy insertion: within this distance of a further polyline segment, insert the "
      "segment instead of the point (0: off)"},

@@ -106,6 +106,9 @@ static void usage(FILE *f)
             "               by other load on a shared machine\n"
             "  n0           corners plus polyline vertices\n"
             "  segments     constrained segments given to the triangulation\n"
+            "  border       the most vertices on one border row or column, over its\n"
+            "               cap max(8, 3 N / H) (rows) or max(8, 3 N / W) (columns):\n"
+            "               at most 1 unless the image has an edge along that line\n"
             "  note         \"stand-in for <paper image>\" or empty\n",
             ERD_SHARED_IMAGES_DEFAULT);
 }
@@ -119,6 +122,8 @@ typedef struct summary {
     double ed_lena2;                           /* NAN when not run */
     double psnr_sum[NMETHODS];                 /* over the Table II images */
     unsigned psnr_cnt[NMETHODS];
+    double border_max;                         /* largest border column */
+    unsigned rows;
 } summary;
 
 static void summary_add(summary *s, size_t m, const table_case *tc, double psnr, double paper)
@@ -177,6 +182,33 @@ static void summary_print(const summary *s)
         if (s->psnr_cnt[m] > 0)
             fprintf(stderr, "# %s: mean %.3f dB over %u Table II cases\n", methods[m].name,
                     s->psnr_sum[m] / s->psnr_cnt[m], s->psnr_cnt[m]);
+    fprintf(stderr, "# border: the fullest border line holds %.2f of its cap (over %u meshes)\n",
+            s->border_max, s->rows);
+}
+
+/* The most vertices on one border line of `mesh` relative to that line's
+ * cap, max(8, 3 N / H) for rows and max(8, 3 N / W) for columns. */
+static double border_load(const erd_mesh *mesh)
+{
+    uint32_t w = erd_mesh_width(mesh), h = erd_mesh_height(mesh);
+    uint32_t n = erd_mesh_vertex_count(mesh), c[4] = {0, 0, 0, 0}, v;
+    double worst = 0.0;
+    int l;
+    for (v = 0; v < n; v++) {
+        int32_t x, y;
+        if (erd_mesh_vertex(mesh, v, &x, &y) != ERD_OK)
+            continue;
+        c[0] += y == 0;
+        c[1] += (uint32_t)y == h - 1;
+        c[2] += x == 0;
+        c[3] += (uint32_t)x == w - 1;
+    }
+    for (l = 0; l < 4; l++) {
+        double cap = 3.0 * n / (double)(l < 2 ? h : w);
+        double load = (double)c[l] / (cap < 8.0 ? 8.0 : cap);
+        worst = load > worst ? load : worst;
+    }
+    return worst;
 }
 
 static int listed(const char *name, char **list, int n)
@@ -268,7 +300,7 @@ int bench_table2(int argc, char **argv)
         }
     }
     printf("image\tdensity_pct\tn\tmethod\tpsnr\tpaper_psnr\tdelta_db\tseconds\tcpu_seconds\tn0"
-           "\tsegments"
+           "\tsegments\tborder"
            "\tnote\n");
     for (c = 0; c < ncases; c++) {
         const table_case *tc = &list[c];
@@ -345,7 +377,13 @@ int bench_table2(int argc, char **argv)
                 printf("\t\t");
             else
                 printf("%.2f\t%+.2f\t", paper, psnr - paper);
-            printf("%.4f\t%.4f\t%u\t%u\t", best, best_cpu, rep.initial_points, rep.segments);
+            {
+                double load = border_load(mesh);
+                sum.border_max = load > sum.border_max ? load : sum.border_max;
+                sum.rows++;
+                printf("%.4f\t%.4f\t%u\t%u\t%.2f\t", best, best_cpu, rep.initial_points,
+                       rep.segments, load);
+            }
             if (tc->paper != NULL && tc->paper[0] != '\0')
                 printf("stand-in for %s", tc->paper);
             printf("\n");
