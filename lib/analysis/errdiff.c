@@ -373,7 +373,7 @@ static erd_status cap_border(ed_ctx *c, uint8_t *out, uint32_t target, uint32_t 
 
 erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,
                                const uint8_t *taken, uint8_t *out, uint32_t have,
-                               uint32_t target, const erd_allocator *a)
+                               uint32_t target, uint32_t border_n, const erd_allocator *a)
 {
     ed_ctx ctx;
     size_t npix, i, free_px = 0;
@@ -393,7 +393,7 @@ erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,
         st = trim(&ctx, out, have - target, a);
     else if (have < target)
         st = top_up(&ctx, out, target - have, a);
-    return st == ERD_OK ? cap_border(&ctx, out, target, 0, a) : st;
+    return st == ERD_OK ? cap_border(&ctx, out, target, border_n, a) : st;
 }
 
 static erd_status check(const float *density, uint32_t w, uint32_t h,

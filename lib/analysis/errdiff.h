@@ -47,11 +47,12 @@ erd_status erdp_error_diffusion(const float *density, uint32_t w, uint32_t h,
  * `out` (w*h bytes, 1 = chosen) holds `have` chosen sites, none of them
  * taken; remove the surplus or add the deficit by the rules of
  * erdp_error_diffusion, ranking sites by `density`, and keep its border
- * caps (N: target plus the taken sites). ERD_E_INVALID_ARG when
+ * caps for a mesh of border_n vertices (0: target plus the taken sites).
+ * Sites that are taken are never added. ERD_E_INVALID_ARG when
  * fewer than `target` sites are free, ERD_E_NOMEM.
  */
 erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,
                                const uint8_t *taken, uint8_t *out, uint32_t have,
-                               uint32_t target, const erd_allocator *a);
+                               uint32_t target, uint32_t border_n, const erd_allocator *a);
 
 #endif

@@ -35,16 +35,36 @@ static void mark_segment(uint8_t *near, uint32_t w, uint32_t h, const int32_t *a
     }
 }
 
+/* Mark the lattice sites that lie exactly on segment a-b. */
+static void mark_lattice(uint8_t *mask, uint32_t w, const int32_t *a, const int32_t *b)
+{
+    int64_t dx = (int64_t)b[0] - a[0], dy = (int64_t)b[1] - a[1];
+    int64_t g = dx < 0 ? -dx : dx, r = dy < 0 ? -dy : dy, k;
+    while (r != 0) { /* g = gcd(|dx|, |dy|) */
+        int64_t t = g % r;
+        g = r;
+        r = t;
+    }
+    if (g == 0)
+        g = 1;
+    for (k = 0; k <= g; k++)
+        mask[(size_t)(a[1] + k * (dy / g)) * w + (size_t)(a[0] + k * (dx / g))] = 1;
+}
+
 /* The grid dither of `density` for `target` new points into chosen[]
- * (1 = chosen), exact count included; `taken` marks the fixed sites. */
+ * (1 = chosen), exact count and the border caps of a mesh of border_n
+ * vertices included; `taken` marks the fixed sites, the segments are the
+ * fixed set's. */
 static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint8_t *taken,
-                              uint32_t target, uint32_t log2b, double gamma,
+                              const int32_t *fixed, const uint32_t *segs, uint32_t nsegs,
+                              uint32_t target, uint32_t border_n, uint32_t log2b, double gamma,
                               const erd_allocator *a, uint8_t *chosen, uint32_t *passes,
                               erdp_grid *grid)
 {
     size_t npix = (size_t)w * h, i;
     float *site = NULL;
-    uint32_t count = 0;
+    uint8_t *avoid = NULL;
+    uint32_t count = 0, k;
     erd_status st = erdp_grid_alloc(grid, w, h, log2b, a);
     if (st != ERD_OK)
         return st;
@@ -62,13 +82,25 @@ static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint
         chosen[i] = (uint8_t)((chosen[i] >> 1) & 1u);
     /* the exact count, and the border caps (errdiff.h), even when the
      * dither hit the count */
+    /* Corrections never add a site that lies on a constrained segment: the
+     * segment's split makes it a polyline vertex, which the decoder's dither
+     * takes as occupied (always on) where ours had it off, and every site
+     * after it would then differ (formats/erd.md 5.3.2). */
     site = erdp_malloc_array(a, npix, sizeof *site);
-    if (site == NULL)
+    avoid = erdp_malloc(a, npix);
+    if (site == NULL || avoid == NULL) {
+        erdp_free(a, site);
+        erdp_free(a, avoid);
         return ERD_E_NOMEM;
+    }
+    memcpy(avoid, taken, npix);
+    for (k = 0; k < nsegs; k++)
+        mark_lattice(avoid, w, fixed + 2 * segs[2 * k], fixed + 2 * segs[2 * k + 1]);
     st = erdp_grid_site_density(grid, w, h, a, site);
     if (st == ERD_OK)
-        st = erdp_ed_exact_count(site, w, h, taken, chosen, count, target, a);
+        st = erdp_ed_exact_count(site, w, h, avoid, chosen, count, target, border_n, a);
     erdp_free(a, site);
+    erdp_free(a, avoid);
     return st;
 }
 
@@ -148,7 +180,8 @@ erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
             dens[i] = near[i] ? (float)(density[i] * p->edge_density_scale) : density[i];
     }
     if (p->grid_log2 != 0)
-        st = grid_choose(dens != NULL ? dens : density, w, h, taken, total - ndist,
+        st = grid_choose(dens != NULL ? dens : density, w, h, taken, fixed, segs, nsegs,
+                         total - ndist, p->ed.border_n != 0 ? p->ed.border_n : total,
                          p->grid_log2, p->ed.gamma, a, chosen, &passes, &grid);
     else
         st = erdp_error_diffusion(dens != NULL ? dens : density, w, h, &p->ed, taken,
