@@ -4,15 +4,27 @@
  *
  * Pipeline (docs/algorithms.md): the four corners and the vertices and
  * segments of the edge polylines (modified Canny -> chains -> Douglas-Peucker
- * -> a valid planar straight-line graph, at most `edge_budget` * N vertices)
- * -> error diffusion on the MMSODD density for the remaining N - N0 points
- * (pixels that are already vertices are skipped; the count is exact) -> the
- * canonical constrained Delaunay triangulation of all of them -> one
- * error-driven refinement of the error-diffusion points (ed_refine_passes:
- * a denser dither where the first mesh fits badly, oversampled and decimated
- * back to N, kept only if its fit is better) -> wedge values
- * by the chosen method on that final mesh. The methods share every step but
- * the last, except ERD_METHOD_ED, which has no constraints at all.
+ * -> a valid planar straight-line graph within a vertex budget), then the
+ * other points by one of two selections (the tuning option point_selection):
+ *
+ * - greedy insertion, the default of ERD_METHOD_JOINT: the strongest
+ *   polylines first (greedy_edge_share of N), then points where the mesh's
+ *   own least-squares approximation errs most, or pieces of further
+ *   polylines beside them (greedy_edge_dist), with values and errors
+ *   updated locally; (1 + greedy_oversample) N points, thinned back to N,
+ *   the least significant first;
+ * - error diffusion, the paper's pipeline and the default of the other
+ *   methods: error diffusion on the MMSODD density for the remaining N - N0
+ *   points (the count is exact), then one error-driven refinement
+ *   (ed_refine_passes: a denser dither where the first mesh fits badly,
+ *   oversampled and decimated back to N, kept only if its fit is better).
+ *
+ * The codec preset's point_selection 3 makes both, encodes them and keeps
+ * the better per byte. No border row or column gets more than
+ * max(8, 3 N / H) (W) vertices. Then the canonical constrained Delaunay
+ * triangulation and the wedge values by the chosen method on that final
+ * mesh. On the error-diffusion points the methods share every step but the
+ * last, except ERD_METHOD_ED, which has no constraints at all.
  *
  * Deterministic: the same image and options give the same mesh, byte for
  * byte, for a given build.
