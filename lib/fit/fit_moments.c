@@ -17,6 +17,33 @@ void erdp_moments_free(erdp_moments *mo, const erd_allocator *a)
     memset(mo, 0, sizeof *mo);
 }
 
+void erdp_span_moments_add(const erdp_face_iter *it, const erdp_span *s, const uint16_t *img,
+                           double inv, const double de[3], double M[9], double R[3], double *S)
+{
+    const uint16_t *p = img + s->start;
+    uint64_t s0 = 0, s1 = 0, s2 = 0, k;
+    double n = (double)s->count, S1 = n * (n - 1.0) * 0.5,
+           S2 = (n - 1.0) * n * (2.0 * n - 1.0) / 6.0, l[3];
+    int64_t e[3];
+    int i, j;
+    for (k = 0; k < s->count; k++) {
+        uint64_t v = p[k];
+        s0 += v;
+        s1 += k * v;
+        s2 += v * v;
+    }
+    erdp_span_e(it, s, e);
+    for (i = 0; i < 3; i++)
+        l[i] = (double)e[i] * inv;
+    for (i = 0; i < 3; i++) {
+        for (j = i; j < 3; j++)
+            M[3 * i + j] +=
+                n * l[i] * l[j] + (l[i] * de[j] + l[j] * de[i]) * S1 + de[i] * de[j] * S2;
+        R[i] += l[i] * (double)s0 + de[i] * (double)s1;
+    }
+    *S += (double)s2;
+}
+
 erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
                                 const erd_allocator *a, erdp_moments *out)
 {
@@ -43,27 +70,7 @@ erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
         for (i = 0; i < 3; i++)
             de[i] = (double)wk.it.de[i] * inv;
         while (erdp_face_walk_next(&wk, &s)) {
-            const uint16_t *p = img + s.start;
-            uint64_t s0 = 0, s1 = 0, s2 = 0, k;
-            double n = (double)s.count, S1 = n * (n - 1.0) * 0.5,
-                   S2 = (n - 1.0) * n * (2.0 * n - 1.0) / 6.0, l[3];
-            int64_t e[3];
-            for (k = 0; k < s.count; k++) {
-                uint64_t v = p[k];
-                s0 += v;
-                s1 += k * v;
-                s2 += v * v;
-            }
-            erdp_span_e(&wk.it, &s, e);
-            for (i = 0; i < 3; i++)
-                l[i] = (double)e[i] * inv;
-            for (i = 0; i < 3; i++) {
-                for (j = i; j < 3; j++)
-                    M[3 * i + j] += n * l[i] * l[j] + (l[i] * de[j] + l[j] * de[i]) * S1 +
-                                    de[i] * de[j] * S2;
-                R[i] += l[i] * (double)s0 + de[i] * (double)s1;
-            }
-            S += (double)s2;
+            erdp_span_moments_add(&wk.it, &s, img, inv, de, M, R, &S);
             cnt += s.count;
         }
         for (i = 0; i < 3; i++)

@@ -7,6 +7,7 @@
 #define ERDP_FIT_MOMENTS_H
 
 #include "model/mesh_impl.h"
+#include "model/span.h"
 
 typedef struct erdp_moments {
     uint32_t nfaces;
@@ -15,6 +16,13 @@ typedef struct erdp_moments {
     double *s;   /* 1 per face */
     uint32_t *n; /* 1 per face */
 } erdp_moments;
+
+/* Add the moments of run s of a face (its iterator it, inv = 1 / it->d,
+ * de[i] = it->de[i] * inv) into the upper triangle of M, R and S. Each run
+ * is summed in closed form over its pixels k = 0 .. n-1, along which the
+ * barycentric coordinates are l + k de. */
+void erdp_span_moments_add(const erdp_face_iter *it, const erdp_span *s, const uint16_t *img,
+                           double inv, const double de[3], double M[9], double R[3], double *S);
 
 erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
                                 const erd_allocator *a, erdp_moments *out);

@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "fit/fit_moments.h"
 #include "generate/gstate.h"
 #include "model/span.h"
 
@@ -126,15 +127,14 @@ static double phi(const erdp_gstate *g, uint32_t v)
     return (double)g->img[(size_t)g->vy[v] * g->w + (size_t)g->vx[v]];
 }
 
-/* The moments of the pixels triangle t owns (its record must be current);
- * per run in closed form as in fit_moments.c. */
+/* The moments of the pixels triangle t owns (its record must be current). */
 static void tri_moments(erdp_gstate *g, uint32_t t)
 {
     erdp_face_iter it;
     erdp_span s;
     double M[9] = {0}, R[3] = {0}, S = 0.0, inv, de[3], *out = g->mo + 10 * (size_t)t;
     int32_t x[3], y[3];
-    int i, j;
+    int i;
     for (i = 0; i < 3; i++) {
         x[i] = g->vx[g->tv[3 * (size_t)t + (size_t)i]];
         y[i] = g->vy[g->tv[3 * (size_t)t + (size_t)i]];
@@ -143,29 +143,8 @@ static void tri_moments(erdp_gstate *g, uint32_t t)
     inv = 1.0 / (double)it.d;
     for (i = 0; i < 3; i++)
         de[i] = (double)it.de[i] * inv;
-    while (erdp_face_iter_next(&it, &s)) {
-        const uint16_t *p = g->img + s.start;
-        uint64_t s0 = 0, s1 = 0, s2 = 0, k;
-        double n = (double)s.count, S1 = n * (n - 1.0) * 0.5,
-               S2 = (n - 1.0) * n * (2.0 * n - 1.0) / 6.0, l[3];
-        int64_t e[3];
-        for (k = 0; k < s.count; k++) {
-            uint64_t v = p[k];
-            s0 += v;
-            s1 += k * v;
-            s2 += v * v;
-        }
-        erdp_span_e(&it, &s, e);
-        for (i = 0; i < 3; i++)
-            l[i] = (double)e[i] * inv;
-        for (i = 0; i < 3; i++) {
-            for (j = i; j < 3; j++)
-                M[3 * i + j] += n * l[i] * l[j] + (l[i] * de[j] + l[j] * de[i]) * S1 +
-                                de[i] * de[j] * S2;
-            R[i] += l[i] * (double)s0 + de[i] * (double)s1;
-        }
-        S += (double)s2;
-    }
+    while (erdp_face_iter_next(&it, &s))
+        erdp_span_moments_add(&it, &s, g->img, inv, de, M, R, &S);
     out[0] = M[0];
     out[1] = M[1];
     out[2] = M[2];
