@@ -10,10 +10,15 @@ so_version = '0'
 m_dep = cc.find_library('m', required: false)
 png_dep = dependency('libpng', required: get_option('png'))
 tiff_dep = dependency('libtiff-4', required: get_option('tiff'))
+# POSIX threads for the `threads` option of the generator; without them
+# every task runs in the caller's thread, with the same results.
+threads_dep = dependency('threads', required: get_option('threads'))
+have_threads = threads_dep.found() and cc.has_header('pthread.h')
 
 conf = configuration_data()
 conf.set10('ERD_HAVE_PNG', png_dep.found())
 conf.set10('ERD_HAVE_TIFF', tiff_dep.found())
+conf.set10('ERD_HAVE_THREADS', have_threads)
 configure_file(output: 'erd_config.h', configuration: conf)
 
 # Floating point is used only in encoder-side analysis; keep it reproducible.
@@ -28,7 +33,7 @@ map_file = files('lib/liberd.map')
 map_arg = '-Wl,--version-script=' + meson.current_source_dir() / 'lib/liberd.map'
 lib_link_args = cc.has_link_argument(map_arg) ? [map_arg] : []
 
-lib_deps = [m_dep, png_dep, tiff_dep]
+lib_deps = [m_dep, png_dep, tiff_dep] + (have_threads ? [threads_dep] : [])
 
 # Embedded as a subproject (the Python package, python/, builds liberd so):
 # the static library alone, position-independent, for linking into another
@@ -82,7 +87,7 @@ meson.override_dependency('liberd', liberd_dep)
 # Unit tests may reach internal (erdp_) functions: link the static library.
 liberd_internal_dep = declare_dependency(link_with: liberd.get_static_lib(),
   include_directories: [public_inc, private_inc],
-  dependencies: [m_dep, png_dep, tiff_dep])
+  dependencies: lib_deps)
 
 install_headers('include/erd.h')
 # file(1) magic for .erd files: file -m $datadir/liberd/erd.magic F.erd

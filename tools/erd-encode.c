@@ -23,6 +23,7 @@ enum {
     O_LIST,
     O_GREY,
     O_VERBOSE,
+    O_THREADS,
     O_MAXPX,
     O_MAXB
 };
@@ -61,6 +62,9 @@ static const cli_opt options[] = {
      "ed_refine_passes=0; repeatable (see --list-options)"},
     {"list-options", 0, NULL, O_LIST, "list the tuning options with their defaults and ranges"},
     {"grey", 0, NULL, O_GREY, "convert colour input to grey (BT.709 luma) instead of refusing it"},
+    {"threads", 'j', "N", O_THREADS,
+     "threads for the parts of the generator that run in parallel (0,\n"
+     "the default: every core; the file is the same for every count)"},
     {"verbose", 'v', NULL, O_VERBOSE,
      "print points, wedges, bytes, bits per vertex, bpp, PSNR and time on\n"
      "stderr"},
@@ -182,6 +186,14 @@ static int on_option(void *ud, int id, const char *opt, const char *val, const c
     case O_VERBOSE:
         a->verbose = 1;
         return 0;
+    case O_THREADS: {
+        unsigned long t;
+        if (cli_parse_uint(val, 0, 64, &t) != 0)
+            return cli_usage_error(opt, val, "needs 0 (every core) or 1..64");
+        return erd_generate_options_set_number(&a->go, "threads", (double)t, NULL) == ERD_OK
+                   ? 0
+                   : cli_usage_error(opt, val, "not accepted by the generator");
+    }
     case O_MAXPX:
         return cli_parse_limit(&a->lim, 0, opt, val);
     case O_MAXB:
@@ -298,6 +310,8 @@ int main(int argc, char **argv)
     memset(&a, 0, sizeof a);
     a.density = -1;
     erd_generate_options_init_codec(&a.go); /* quality per byte */
+    /* tools use every core; --threads or --set threads=N override */
+    (void)erd_generate_options_set_number(&a.go, "threads", 0.0, NULL);
     a.inputs = malloc(sizeof *a.inputs * (size_t)(argc > 0 ? argc : 1));
     if (a.inputs == NULL) {
         cli_error(NULL, "out of memory");

@@ -20,6 +20,8 @@
 #include <string.h>
 
 #include "generate/choose.h"
+#include "generate/options.h"
+#include "util/threads.h"
 
 
 /* Generate with point_selection `ps` and `n` points (0: as `use` says);
@@ -114,18 +116,52 @@ static erd_status greedy_wins(const erd_image *image, const erd_generate_options
     return ERD_OK;
 }
 
-erd_status erdp_generate_by_bytes(const erd_image *image, const erd_generate_options *use,
-                                  uint32_t n, erd_mesh **out, erd_generate_report *report,
-                                  erd_error *err)
+/* The two selections' meshes, made as tasks 0 (error diffusion) and 1
+ * (greedy insertion), each with its own results and error report. */
+typedef struct both_task {
+    const erd_image *image;
+    const erd_generate_options *use;
+    erd_mesh *mesh[2];
+    erd_generate_report rep[2];
+    size_t bytes[2];
+    double psnr[2];
+    erd_status st[2];
+    erd_error err[2];
+} both_task;
+
+static void both_run(void *ctx, uint32_t i)
 {
-    erd_mesh *me = NULL, *mg = NULL;
+    both_task *b = ctx;
+    b->st[i] = one(b->image, b->use, i == 0 ? ERDP_POINTS_ED : ERDP_POINTS_GREEDY, 0,
+                   &b->mesh[i], &b->rep[i], &b->bytes[i], &b->psnr[i], &b->err[i]);
+}
+
+erd_status erdp_generate_by_bytes(const erd_image *image, const erd_generate_options *use,
+                                  uint32_t n, uint32_t threads, erd_mesh **out,
+                                  erd_generate_report *report, erd_error *err)
+{
+    erd_mesh *me, *mg;
     erd_generate_report re, rg;
-    size_t be = 0, bg = 0;
-    double pe = 0.0, pg = 0.0;
-    int wins = 0;
-    erd_status st = one(image, use, 1, 0, &me, &re, &be, &pe, err);
-    if (st == ERD_OK)
-        st = one(image, use, 2, 0, &mg, &rg, &bg, &pg, err);
+    size_t be, bg;
+    double pe, pg;
+    int wins = 0, i;
+    both_task b;
+    erd_status st = ERD_OK;
+    memset(&b, 0, sizeof b);
+    b.image = image;
+    b.use = use;
+    erdp_parallel_for(threads, 2, both_run, &b);
+    for (i = 0; i < 2 && st == ERD_OK; i++)
+        if ((st = b.st[i]) != ERD_OK && err != NULL)
+            *err = b.err[i]; /* the first failure in task order, whatever the threads */
+    me = b.mesh[0];
+    mg = b.mesh[1];
+    re = b.rep[0];
+    rg = b.rep[1];
+    be = b.bytes[0];
+    bg = b.bytes[1];
+    pe = b.psnr[0];
+    pg = b.psnr[1];
     if (st == ERD_OK)
         st = greedy_wins(image, use, n, be, pe, bg, pg, &wins, err);
     if (st != ERD_OK) {

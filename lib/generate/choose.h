@@ -10,9 +10,10 @@
 /* erd_generate_with_report with `use` (validated; n the target size it
  * gives), point_selection 1 and 2, and if need be 1 again at another size;
  * *out and *report (a full erd_generate_report) receive the mesh that is
- * better per byte once encoded. */
+ * better per byte once encoded. The first two meshes are made on up to
+ * `threads` threads (the result is the same for every count). */
 erd_status erdp_generate_by_bytes(const erd_image *image, const erd_generate_options *use,
-                                  uint32_t n, erd_mesh **out, erd_generate_report *report,
-                                  erd_error *err);
+                                  uint32_t n, uint32_t threads, erd_mesh **out,
+                                  erd_generate_report *report, erd_error *err);
 
 #endif

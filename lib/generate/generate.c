@@ -480,10 +480,11 @@ static void write_report(erd_generate_report *report, const gen_ctx *g, uint32_t
 
 /* point_selection 3: choose.c, on the caller's options. */
 static erd_status by_bytes(const erd_image *image, const erd_generate_options *o, uint32_t n,
-                           erd_mesh **out, erd_generate_report *report, erd_error *err)
+                           uint32_t threads, erd_mesh **out, erd_generate_report *report,
+                           erd_error *err)
 {
     erd_generate_report r;
-    erd_status st = erdp_generate_by_bytes(image, o, n, out, &r, err);
+    erd_status st = erdp_generate_by_bytes(image, o, n, threads, out, &r, err);
     if (st == ERD_OK && report != NULL)
         (void)erdp_output_write(report, &r, sizeof r, sizeof r);
     return st;
@@ -554,7 +555,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         return st;
     if (cfg.method != ERD_METHOD_ED && g.w >= 2 && g.h >= 2) {
         if (cfg.point_selection == ERDP_POINTS_BYTES)
-            return by_bytes(image, o, g.n, out, report, err);
+            return by_bytes(image, o, g.n, cfg.threads, out, report, err);
         if (cfg.point_selection == ERDP_POINTS_GREEDY ||
             (cfg.point_selection == ERDP_POINTS_AUTO && cfg.method == ERD_METHOD_JOINT))
             return greedy(&g, out, report);

@@ -99,6 +99,9 @@ static const knob knobs[] = {
     {"greedy_sweeps", ERD_OPTION_INTEGER, 0.0, 8.0, 0, RULE_RANGE, 1.0, 1.0,
      CFG(greedy_sweeps),
      "greedy insertion: sweeps of the local value update after each insertion or removal"},
+    {"threads", ERD_OPTION_INTEGER, 0.0, 64.0, 0, RULE_RANGE, 1.0, 1.0, CFG(threads),
+     "threads for the parts that run in parallel, 0: every core (the mesh is the same for "
+     "every count; with more than 1 the allocator is called from several threads at once)"},
 };
 
 #define NKNOBS (sizeof knobs / sizeof knobs[0])

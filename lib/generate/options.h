@@ -49,6 +49,9 @@ typedef struct erdp_gen_config {
     double greedy_oversample;
     double greedy_edge_dist;
     uint32_t greedy_sweeps;
+
+    /* threads for the parts that run in parallel (0: every core) */
+    uint32_t threads;
 } erdp_gen_config;
 
 /* point_selection values. */

@@ -122,11 +122,80 @@ START_TEST(two_threads_share_a_const_mesh)
 }
 END_TEST
 
+/* The generator's `threads` option changes the speed, never the mesh: the
+ * same .erd bytes for 1, 2, 3 and every core, with both presets (the codec's
+ * makes its two point selections in parallel) and under rate control. */
+static void generated_bytes(const erd_image *img, int codec, uint32_t threads, uint32_t n,
+                            erd_buffer *b)
+{
+    erd_generate_options o;
+    erd_mesh *m = NULL;
+    erd_error err;
+    if (codec)
+        erd_generate_options_init_codec(&o);
+    else
+        erd_generate_options_init(&o);
+    o.points = n;
+    tu_set_option(&o, "threads", (double)threads);
+    ck_assert_msg(erd_generate(img, &o, &m, &err) == ERD_OK, "%s", err.message);
+    tu_encode(m, 0, b);
+    erd_mesh_destroy(m);
+}
+
+START_TEST(thread_count_never_changes_the_mesh)
+{
+    static const uint32_t counts[] = {2, 3, 0};
+    char path[2048];
+    erd_image *img = NULL;
+    erd_read_options ro;
+    int codec;
+    size_t k;
+    erd_read_options_init(&ro);
+    ro.flags = ERD_READ_TO_GREY;
+    ck_assert_ptr_nonnull(tu_source_file("tests/data/camera.png", path, sizeof path));
+    ck_assert_status(erd_image_read_file(path, &ro, &img, NULL), ERD_OK);
+    for (codec = 0; codec < 2; codec++) {
+        erd_buffer one;
+        generated_bytes(img, codec, 1, 1500, &one);
+        for (k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+            erd_buffer more;
+            generated_bytes(img, codec, counts[k], 1500, &more);
+            ck_assert_msg(more.size == one.size && memcmp(more.data, one.data, one.size) == 0,
+                          "%s preset: %u threads give %zu bytes, 1 thread %zu",
+                          codec ? "codec" : "mesh", (unsigned)counts[k], more.size, one.size);
+            erd_buffer_free(&more);
+        }
+        erd_buffer_free(&one);
+    }
+    {
+        erd_rate_options r;
+        erd_generate_options o;
+        erd_buffer b[2];
+        int i;
+        for (i = 0; i < 2; i++) {
+            erd_generate_options_init_codec(&o);
+            tu_set_option(&o, "threads", i == 0 ? 1.0 : 2.0);
+            erd_rate_options_init(&r);
+            r.max_bytes = 3000;
+            ck_assert_status(erd_buffer_init(&b[i], NULL), ERD_OK);
+            ck_assert_status(erd_encode_image(img, &o, &r, &b[i], NULL, NULL, NULL), ERD_OK);
+        }
+        ck_assert_msg(b[0].size == b[1].size && memcmp(b[0].data, b[1].data, b[0].size) == 0,
+                      "rate control: 2 threads give %zu bytes, 1 thread %zu", b[1].size,
+                      b[0].size);
+        erd_buffer_free(&b[0]);
+        erd_buffer_free(&b[1]);
+    }
+    erd_image_destroy(img);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("threads");
     TCase *tc = tcase_create("threads");
     tcase_add_test(tc, two_threads_share_a_const_mesh);
+    tcase_add_test(tc, thread_count_never_changes_the_mesh);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }
