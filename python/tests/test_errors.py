@@ -54,7 +54,7 @@ def test_decode_checksum(erd_bytes):
 
 
 def test_decode_unsupported(erd_bytes):
-    for offset, value in ((8, b"\x02"), (10, b"\x00\x01"), (20, b"\x03"), (22, b"\x01")):
+    for offset, value in ((8, b"\x02"), (10, b"\x00\x02"), (20, b"\x03"), (22, b"\x01")):
         with pytest.raises(erd.UnsupportedError) as e:
             erd.decode(patched(erd_bytes, offset, value))
         check(e, erd.UnsupportedError, "ERD_E_UNSUPPORTED")
