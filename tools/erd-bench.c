@@ -20,6 +20,9 @@ static const bench_command commands[] = {
      "case n liberd_s cgal_s speedup bytes_per_vertex cgal_bytes_per_vertex liberd_rate triangles note"},
     {"decode", bench_decode, "Decode + rasterise CPU time of .erd files (best of RUNS)",
      "file width height vertices decode_ms render_ms total_ms runs"},
+    {"encode", bench_encode, "Encode time and peak memory over image size, 1 and T threads",
+     "image size pixels points file_bytes psnr peak_bytes bytes_per_pixel seconds_1 seconds_T "
+     "threads speedup same"},
     {"raster", bench_raster, "ERD model pixel loops: rasteriser, exact error, wedge-value fits",
      "case pixels vertices seconds mpixels_per_s"},
     {"rd", bench_rd, "Rate-distortion: .erd vs JPEG, JPEG 2000 and WebP at matched file sizes",

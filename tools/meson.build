@@ -38,6 +38,7 @@ bench_sources += 'bench/bench_table2.c'
 bench_sources += 'bench/bench_rd.c'
 bench_sources += 'bench/bench_decode.c'
 bench_sources += 'bench/bench_scale.c'
+bench_sources += 'bench/bench_encode.c'
 bench_c_args += '-DERD_SHARED_IMAGES_DEFAULT="' + shared_images + '"'
 if have_cgal
   bench_sources += 'bench/cgal_timing.cpp'
