@@ -137,6 +137,15 @@ static void cols(const double *src, double *dst, const kernel *k, int sym, uint3
     }
 }
 
+/* |alpha| + beta of one pixel's smoothed Hessian. */
+static float mmsodd_of(double xx, double yy, double xy)
+{
+    double alpha = 0.5 * (xx + yy);
+    double half = 0.5 * (xx - yy);
+    double beta = sqrt(half * half + xy * xy);
+    return (float)(fabs(alpha) + beta);
+}
+
 static erd_status check_args(const erd_image *img, const erdp_mmsodd_params *p,
                              const erd_allocator *a, erdp_mmsodd_params *use, size_t *npix)
 {
@@ -221,12 +230,160 @@ erd_status erdp_smoothed_hessian(const erd_image *img, const erdp_mmsodd_params 
     return ERD_OK;
 }
 
+/* Whole-image MMSODD from the Hessian arrays (the folded variant). */
+static erd_status mmsodd_whole(const erd_image *img, const erdp_mmsodd_params *use,
+                               const erd_allocator *a, size_t npix, float *m)
+{
+    double *xx = NULL, *yy = NULL, *xy = NULL;
+    size_t i;
+    erd_status st = erdp_smoothed_hessian(img, use, a, &xx, &yy, &xy);
+    if (st != ERD_OK)
+        return st;
+    for (i = 0; i < npix; i++)
+        m[i] = mmsodd_of(xx[i], yy[i], xy[i]);
+    erdp_free(a, xx);
+    erdp_free(a, yy);
+    erdp_free(a, xy);
+    return ERD_OK;
+}
+
+/* Rows of one stage, kept in a ring keyed by row index: row q lives in slot
+ * q mod n while it is needed. */
+typedef struct ring {
+    double *rows;
+    int64_t *held; /* the row each slot holds, -1: none */
+    uint32_t n, w;
+} ring;
+
+static double *ring_slot(ring *r, int64_t q)
+{
+    return r->rows + (size_t)(q % r->n) * r->w;
+}
+
+/* The smooth-first MMSODD one row at a time, with the same operations in
+ * the same order as the whole-image path (rows() and cols() above), so the
+ * map is bit-identical to it; memory is a few rows instead of five doubles
+ * per pixel. Row q of the smoothed image g needs rows q - r .. q + r of the
+ * row-smoothed image t (the binomial's radius r; the extension folds every
+ * tap into that window), and row y of the map needs rows y - 1 .. y + 1 of
+ * g and of its row derivative. */
+typedef struct stream {
+    const uint16_t *data;
+    uint32_t w, h;
+    int sym;
+    kernel b, d1, d2;
+    double *in;   /* one image row as doubles */
+    ring t, g, gx; /* row-smoothed image; smoothed image; its d1 along x */
+} stream;
+
+static const double *t_row(stream *s, int64_t q)
+{
+    double *d = ring_slot(&s->t, q);
+    uint32_t x;
+    if (s->t.held[q % s->t.n] != q) {
+        const uint16_t *src = s->data + (size_t)q * s->w;
+        for (x = 0; x < s->w; x++)
+            s->in[x] = (double)src[x];
+        rows(s->in, d, &s->b, s->sym, s->w, 1);
+        s->t.held[q % s->t.n] = q;
+    }
+    return d;
+}
+
+/* dst = column correlation of rows fetched by `get` with k at row y (cols()
+ * for one output row). */
+static void col_row(stream *s, const double *(*get)(stream *, int64_t), const kernel *k,
+                    int64_t y, double *dst)
+{
+    int64_t r = (int64_t)(k->len / 2);
+    uint32_t x, j;
+    for (x = 0; x < s->w; x++)
+        dst[x] = 0.0;
+    for (j = 0; j < k->len; j++) {
+        int64_t q = tap_index(y + (int64_t)j - r, (int64_t)s->h, s->sym);
+        const double *src;
+        double c = k->c[j];
+        if (q < 0 || c == 0.0)
+            continue;
+        src = get(s, q);
+        for (x = 0; x < s->w; x++)
+            dst[x] += c * src[x];
+    }
+}
+
+static const double *g_row(stream *s, int64_t q)
+{
+    double *d = ring_slot(&s->g, q);
+    if (s->g.held[q % s->g.n] != q) {
+        col_row(s, t_row, &s->b, q, d);
+        rows(d, ring_slot(&s->gx, q), &s->d1, s->sym, s->w, 1);
+        s->g.held[q % s->g.n] = q;
+    }
+    return d;
+}
+
+static const double *gx_row(stream *s, int64_t q)
+{
+    (void)g_row(s, q); /* makes its d1 row too */
+    return ring_slot(&s->gx, q);
+}
+
+static erd_status mmsodd_stream(const erd_image *img, const erdp_mmsodd_params *use,
+                                const erd_allocator *a, float *m)
+{
+    stream s;
+    uint32_t w = erd_image_width(img), h = erd_image_height(img), x, k;
+    double *xx, *yy, *xy;
+    size_t nt, nrows;
+    int64_t y;
+    memset(&s, 0, sizeof s);
+    s.data = erd_image_cdata(img);
+    s.w = w;
+    s.h = h;
+    s.sym = use->symmetric_ext != 0;
+    binomial(&s.b, use->binomial_taps);
+    small_kernel(&s.d1, -0.5, 0.0, 0.5);
+    small_kernel(&s.d2, 1.0, -2.0, 1.0);
+    s.t.n = s.b.len; /* 2r + 1 */
+    s.g.n = s.gx.n = 3;
+    s.t.w = s.g.w = s.gx.w = w;
+    nt = (size_t)s.t.n;
+    nrows = nt + 3 + 3 + 4; /* t, g, gx, then in, xx, yy, xy */
+    s.t.rows = erdp_malloc_array(a, nrows * w, sizeof(double));
+    s.t.held = erdp_malloc_array(a, nt + 6, sizeof(int64_t));
+    if (s.t.rows == NULL || s.t.held == NULL) {
+        erdp_free(a, s.t.rows);
+        erdp_free(a, s.t.held);
+        return ERD_E_NOMEM;
+    }
+    s.g.rows = s.t.rows + nt * w;
+    s.gx.rows = s.g.rows + 3 * (size_t)w;
+    s.in = s.gx.rows + 3 * (size_t)w;
+    xx = s.in + w;
+    yy = xx + w;
+    xy = yy + w;
+    s.g.held = s.t.held + nt;
+    s.gx.held = s.g.held + 3;
+    for (k = 0; k < nt + 6; k++)
+        s.t.held[k] = -1;
+    for (y = 0; y < (int64_t)h; y++) {
+        float *out = m + (size_t)y * w;
+        rows(g_row(&s, y), xx, &s.d2, s.sym, w, 1);
+        col_row(&s, g_row, &s.d2, y, yy);
+        col_row(&s, gx_row, &s.d1, y, xy);
+        for (x = 0; x < w; x++)
+            out[x] = mmsodd_of(xx[x], yy[x], xy[x]);
+    }
+    erdp_free(a, s.t.rows);
+    erdp_free(a, s.t.held);
+    return ERD_OK;
+}
+
 erd_status erdp_mmsodd(const erd_image *img, const erdp_mmsodd_params *p,
                        const erd_allocator *a, float **out)
 {
     erdp_mmsodd_params use;
-    double *xx = NULL, *yy = NULL, *xy = NULL;
-    size_t npix = 0, i;
+    size_t npix = 0;
     float *m;
     erd_status st = check_args(img, p, a, &use, &npix);
     if (st != ERD_OK)
@@ -236,20 +393,11 @@ erd_status erdp_mmsodd(const erd_image *img, const erdp_mmsodd_params *p,
     m = erdp_malloc_array(a, npix, sizeof(float));
     if (m == NULL)
         return ERD_E_NOMEM;
-    st = erdp_smoothed_hessian(img, &use, a, &xx, &yy, &xy);
+    st = use.smooth_first ? mmsodd_stream(img, &use, a, m) : mmsodd_whole(img, &use, a, npix, m);
     if (st != ERD_OK) {
         erdp_free(a, m);
         return st;
     }
-    for (i = 0; i < npix; i++) {
-        double alpha = 0.5 * (xx[i] + yy[i]);
-        double half = 0.5 * (xx[i] - yy[i]);
-        double beta = sqrt(half * half + xy[i] * xy[i]);
-        m[i] = (float)(fabs(alpha) + beta);
-    }
-    erdp_free(a, xx);
-    erdp_free(a, yy);
-    erdp_free(a, xy);
     *out = m;
     return ERD_OK;
 }

@@ -26,6 +26,7 @@
 #include "generate/refine.h"
 #include "generate/sample.h"
 #include "model/mesh_impl.h"
+#include "model/span.h"
 
 /* value_step 0: s = round(sqrt(RD_STEP_K * MSE)) of the step-1 mesh, fitted
  * to the rate-distortion fronts of the tuning images (docs/tuning.md 6.1). */
@@ -502,6 +503,7 @@ static erd_status greedy(gen_ctx *g, erd_mesh **out, erd_generate_report *report
         st = final_values(g, &cand, &step);
     if (st == ERD_OK) {
         write_report(report, g, npoly, nsegs, 0, 0, step, ERDP_POINTS_GREEDY);
+        erdp_mesh_drop_spans(cand.mesh); /* the fits' cache: memory, not results */
         *out = cand.mesh;
         cand.mesh = NULL;
     }
@@ -590,6 +592,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     if (st != ERD_OK)
         goto done;
     write_report(report, &g, g.fixed.n, g.fixed.nsegs, passes, kept, step, ERDP_POINTS_ED);
+    erdp_mesh_drop_spans(cand.mesh); /* the fits' cache: memory, not results */
     *out = cand.mesh;
     cand.mesh = NULL;
 done:

@@ -158,6 +158,16 @@ void erdp_tri_iter_init(erdp_face_iter *it, uint32_t width, uint32_t height, con
     it->y_end = ya == yc && ymax == h - 1 ? ymax : ymax - 1;
 }
 
+void erdp_mesh_drop_spans(erd_mesh *m)
+{
+    if (m == NULL)
+        return;
+    erdp_free(&m->alloc, m->span_first);
+    erdp_free(&m->alloc, m->spans);
+    m->span_first = NULL;
+    m->spans = NULL;
+}
+
 erd_status erdp_mesh_build_spans(erd_mesh *m)
 {
     const erd_allocator *a = &m->alloc;

@@ -138,6 +138,11 @@ void erdp_face_coeffs(erdp_face_iter *it, const erd_mesh *m, uint32_t f);
  * ERD_E_LIMIT leave the mesh without a cache (walks still work). */
 erd_status erdp_mesh_build_spans(erd_mesh *m);
 
+/* Free m's span cache (walks then run the iterator; results are the same).
+ * About 12 bytes a pixel for a mesh a generator hands back or holds while
+ * it makes others. */
+void erdp_mesh_drop_spans(erd_mesh *m);
+
 typedef struct erdp_face_walk {
     erdp_face_iter it;
     const uint64_t *sp, *end;

@@ -96,6 +96,52 @@ END_TEST
 
 /* A constant image: zero extension sees a step at the border (so the border
  * lights up, as in the reference ED), symmetric extension sees nothing. */
+/* The map is computed a few rows at a time; it must equal, bit for bit, the
+ * same formula on the whole-image smoothed Hessian, at every size (tiny
+ * lattices where the extension wraps included), smoothing and extension. */
+START_TEST(mmsodd_by_rows_equals_the_whole_image_path)
+{
+    static const uint32_t sizes[][2] = {{1, 1}, {1, 7}, {7, 1}, {2, 3}, {5, 4},
+                                        {23, 17}, {64, 9}, {3, 40}};
+    static const uint32_t taps[] = {1, 3, 5, 9, 31};
+    erd_allocator a = std_alloc();
+    size_t si, ti, i;
+    int sym;
+    for (si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
+        uint32_t w = sizes[si][0], h = sizes[si][1];
+        erd_image *img = make_image(w, h, 12);
+        uint16_t *d = erd_image_data(img);
+        uint64_t seed = 11 + si;
+        for (i = 0; i < (size_t)w * h; i++)
+            d[i] = (uint16_t)tu_rand_below(&seed, 4096);
+        for (ti = 0; ti < sizeof taps / sizeof taps[0]; ti++)
+            for (sym = 0; sym <= 1; sym++) {
+                erdp_mmsodd_params p;
+                double *xx, *yy, *xy;
+                float *m;
+                erdp_mmsodd_params_default(&p);
+                p.binomial_taps = taps[ti];
+                p.symmetric_ext = sym;
+                ck_assert_status(erdp_mmsodd(img, &p, &a, &m), ERD_OK);
+                ck_assert_status(erdp_smoothed_hessian(img, &p, &a, &xx, &yy, &xy), ERD_OK);
+                for (i = 0; i < (size_t)w * h; i++) {
+                    double alpha = 0.5 * (xx[i] + yy[i]), half = 0.5 * (xx[i] - yy[i]);
+                    float want = (float)(fabs(alpha) + sqrt(half * half + xy[i] * xy[i]));
+                    ck_assert_msg(memcmp(&m[i], &want, sizeof want) == 0,
+                                  "%ux%u, %u taps, sym %d, pixel %zu: %.9g by rows, %.9g whole",
+                                  (unsigned)w, (unsigned)h, (unsigned)taps[ti], sym, i,
+                                  (double)m[i], (double)want);
+                }
+                erdp_free(&a, m);
+                erdp_free(&a, xx);
+                erdp_free(&a, yy);
+                erdp_free(&a, xy);
+            }
+        erd_image_destroy(img);
+    }
+}
+END_TEST
+
 START_TEST(mmsodd_boundary_behaviour)
 {
     erd_allocator a = std_alloc();
@@ -589,6 +635,7 @@ static Suite *density_suite(void)
     TCase *tc = tcase_create("mmsodd");
     tcase_add_test(tc, mmsodd_of_quadratic_is_exact_inside);
     tcase_add_test(tc, mmsodd_equals_max_directional_second_derivative);
+    tcase_add_test(tc, mmsodd_by_rows_equals_the_whole_image_path);
     tcase_add_test(tc, mmsodd_boundary_behaviour);
     tcase_add_test(tc, mmsodd_of_step_peaks_beside_edge);
     tcase_add_test(tc, mmsodd_rejects_bad_arguments_and_handles_tiny);
