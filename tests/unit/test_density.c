@@ -15,6 +15,14 @@ static erd_allocator std_alloc(void)
     return a;
 }
 
+static void free_maps(const erd_allocator *a, float *m, double *xx, double *yy, double *xy)
+{
+    erdp_free(a, m);
+    erdp_free(a, xx);
+    erdp_free(a, yy);
+    erdp_free(a, xy);
+}
+
 static erd_image *make_image(uint32_t w, uint32_t h, uint32_t bits)
 {
     erd_image *img = NULL;
@@ -86,16 +94,11 @@ START_TEST(mmsodd_equals_max_directional_second_derivative)
         ck_assert_msg(best <= m[i] * (1 + 1e-5) + 1e-6 && best >= m[i] * (1 - 1e-4) - 1e-6,
                       "pixel %zu: MMSODD %g, sampled max %g", i, m[i], best);
     }
-    erdp_free(&a, m);
-    erdp_free(&a, xx);
-    erdp_free(&a, yy);
-    erdp_free(&a, xy);
+    free_maps(&a, m, xx, yy, xy);
     erd_image_destroy(img);
 }
 END_TEST
 
-/* A constant image: zero extension sees a step at the border (so the border
- * lights up, as in the reference ED), symmetric extension sees nothing. */
 /* The map is computed a few rows at a time; it must equal, bit for bit, the
  * same formula on the whole-image smoothed Hessian, at every size (tiny
  * lattices where the extension wraps included), smoothing and extension. */
@@ -132,16 +135,15 @@ START_TEST(mmsodd_by_rows_equals_the_whole_image_path)
                                   (unsigned)w, (unsigned)h, (unsigned)taps[ti], sym, i,
                                   (double)m[i], (double)want);
                 }
-                erdp_free(&a, m);
-                erdp_free(&a, xx);
-                erdp_free(&a, yy);
-                erdp_free(&a, xy);
+                free_maps(&a, m, xx, yy, xy);
             }
         erd_image_destroy(img);
     }
 }
 END_TEST
 
+/* A constant image: zero extension sees a step at the border (so the border
+ * lights up, as in the reference ED), symmetric extension sees nothing. */
 START_TEST(mmsodd_boundary_behaviour)
 {
     erd_allocator a = std_alloc();
