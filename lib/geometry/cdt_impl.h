@@ -161,6 +161,18 @@ void erdp_cdt_flip(erd_cdt *c, uint32_t t, uint32_t i);
 erd_status erdp_cdt_insert_located(erd_cdt *c, int32_t x, int32_t y, uint32_t t, int where,
                                uint32_t *v);
 
+/* Replace the triangulation of c, which must be fresh (its four corners
+ * only, 2-D), by the canonical triangulation of the corners and the n
+ * points xy[2i], xy[2i+1], given in strictly increasing raster order (y,
+ * then x; corners may be among them), built by divide and conquer
+ * (cdt_sorted.c). The new vertices are numbered 4, 5, ... in the given
+ * order (corners keep 0..3) when ids is NULL; otherwise point i gets
+ * ids[i] (a corner its corner id, the others a permutation of 4..). The
+ * triangle ids differ from what insertion would give; the triangulation and
+ * the vertex ids do not. ERD_E_INVALID_ARG, ERD_E_OUT_OF_DOMAIN, ERD_E_LIMIT,
+ * ERD_E_NOMEM; on error c is unchanged. */
+erd_status erdp_cdt_build_sorted(erd_cdt *c, uint32_t n, const int32_t *xy, const uint32_t *ids);
+
 /* Order for bulk insertion (BRIO rounds drawn with a deterministic PRNG,
  * Hilbert order inside each round): keys[s] receives, for the s-th point to
  * insert, (x << 48) | (y << 32) | its input index. tmp: n scratch words.

@@ -1,2 +1,2 @@
-decoder_sources += files('predicates.c', 'cdt.c', 'cdt_locate.c', 'cdt_insert.c', 'cdt_order.c',
+decoder_sources += files('predicates.c', 'cdt.c', 'cdt_locate.c', 'cdt_insert.c', 'cdt_order.c', 'cdt_sorted.c',
   'cdt_constraint.c', 'cdt_validate.c')

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "geometry/cdt_impl.h"
 #include "testutil.h"
 
 /* ------------------------------------------------------------ helpers */
@@ -908,6 +909,220 @@ START_TEST(constraints_in_any_order_lattice)
 }
 END_TEST
 
+/* ------------------------------------------------ sorted construction */
+
+static int cmp_raster(const void *pa, const void *pb)
+{
+    const int32_t *a = pa, *b = pb;
+    if (a[1] != b[1])
+        return a[1] < b[1] ? -1 : 1;
+    return (a[0] > b[0]) - (a[0] < b[0]);
+}
+
+/* Sort the points into raster order and drop duplicates; returns the count. */
+static uint32_t raster_unique(int32_t *xy, uint32_t n)
+{
+    uint32_t i, m = 0;
+    qsort(xy, n, 2 * sizeof *xy, cmp_raster);
+    for (i = 0; i < n; i++)
+        if (m == 0 || xy[2 * m - 2] != xy[2 * i] || xy[2 * m - 1] != xy[2 * i + 1]) {
+            xy[2 * m] = xy[2 * i];
+            xy[2 * m + 1] = xy[2 * i + 1];
+            m++;
+        }
+    return m;
+}
+
+/* The sorted build against bulk insertion of the same raster-ordered points:
+ * the same triangles, the same vertex ids (corners 0..3, then the others in
+ * the given order), valid; then the same constraints give the same CDT. */
+static void sorted_vs_insertion(uint32_t w, uint32_t h, int32_t *xy, uint32_t n,
+                                const uint32_t *seg, uint32_t nseg, const char *what)
+{
+    erd_cdt *a = make(w, h), *b = make(w, h);
+    uint32_t *ida = malloc((n + 1) * sizeof *ida), v, i;
+    canon ka, kb;
+    n = raster_unique(xy, n);
+    ck_assert_status(erd_cdt_insert_points(a, n, xy, ida), ERD_OK);
+    {
+        erd_status st = erdp_cdt_build_sorted(b, n, xy, NULL);
+        ck_assert_msg(st == ERD_OK, "%s: sorted build: %s (%s)", what, erd_status_name(st),
+                      erd_cdt_last_error(b));
+    }
+    VALID(b);
+    ck_assert_uint_eq(erd_cdt_vertex_count(a), erd_cdt_vertex_count(b));
+    for (v = 0; v < erd_cdt_vertex_count(a); v++) {
+        int32_t xa, ya, xb, yb;
+        erd_cdt_vertex(a, v, &xa, &ya);
+        erd_cdt_vertex(b, v, &xb, &yb);
+        ck_assert_msg(xa == xb && ya == yb, "%s: vertex %u at (%d,%d) vs (%d,%d)", what, v, xa,
+                      ya, xb, yb);
+    }
+    canon_make(a, &ka);
+    canon_make(b, &kb);
+    canon_eq(&ka, &kb, what);
+    canon_free(&ka);
+    canon_free(&kb);
+    for (i = 0; i < nseg; i++) {
+        uint32_t p = ida[seg[2 * i]], q = ida[seg[2 * i + 1]];
+        erd_status sa, sb;
+        if (p == q)
+            continue;
+        sa = erd_cdt_insert_constraint(a, p, q);
+        sb = erd_cdt_insert_constraint(b, p, q);
+        ck_assert_msg(sa == sb, "%s: constraint %u: %s vs %s", what, i, erd_status_name(sa),
+                      erd_status_name(sb));
+    }
+    if (nseg > 0) {
+        VALID(b);
+        canon_make(a, &ka);
+        canon_make(b, &kb);
+        canon_eq(&ka, &kb, what);
+        canon_free(&ka);
+        canon_free(&kb);
+    }
+    free(ida);
+    erd_cdt_destroy(a);
+    erd_cdt_destroy(b);
+}
+
+START_TEST(sorted_build_matches_insertion)
+{
+    uint64_t s = 4242;
+    uint32_t round;
+    for (round = 0; round < 400; round++) {
+        uint32_t w = 2 + tu_rand_below(&s, round < 200 ? 12 : 70);
+        uint32_t h = 2 + tu_rand_below(&s, round < 200 ? 12 : 70);
+        uint32_t kind = round % 8, n = 0, cap = w * h + 8, i, nseg = 0;
+        int32_t *xy = malloc(2 * cap * sizeof *xy);
+        uint32_t *seg = malloc(2 * 64 * sizeof *seg);
+        char what[96];
+        if (kind == 0) { /* the full lattice: every quadruple of a square co-circular */
+            for (i = 0; i < w * h; i++) {
+                xy[2 * n] = (int32_t)(i % w);
+                xy[2 * n + 1] = (int32_t)(i / w);
+                n++;
+            }
+        } else if (kind == 1) { /* whole rows: long collinear runs */
+            uint32_t y;
+            for (y = 0; y < h; y++)
+                if (tu_rand_below(&s, 3) == 0)
+                    for (i = 0; i < w; i++) {
+                        xy[2 * n] = (int32_t)i;
+                        xy[2 * n + 1] = (int32_t)y;
+                        n++;
+                    }
+        } else if (kind == 2) { /* whole columns */
+            uint32_t x, y;
+            for (x = 0; x < w; x++)
+                if (tu_rand_below(&s, 3) == 0)
+                    for (y = 0; y < h; y++) {
+                        xy[2 * n] = (int32_t)x;
+                        xy[2 * n + 1] = (int32_t)y;
+                        n++;
+                    }
+        } else if (kind == 3) { /* the border only */
+            for (i = 0; i < w; i++)
+                if (tu_rand_below(&s, 2)) {
+                    xy[2 * n] = (int32_t)i;
+                    xy[2 * n + 1] = (int32_t)(tu_rand_below(&s, 2) ? 0 : h - 1);
+                    n++;
+                }
+            for (i = 0; i < h; i++)
+                if (tu_rand_below(&s, 2)) {
+                    xy[2 * n] = (int32_t)(tu_rand_below(&s, 2) ? 0 : w - 1);
+                    xy[2 * n + 1] = (int32_t)i;
+                    n++;
+                }
+        } else if (kind == 4) { /* a coarse sublattice: co-circular and collinear */
+            uint32_t st = 1 + tu_rand_below(&s, 3);
+            for (i = 0; i < w * h; i++)
+                if ((i % w) % st == 0 && (i / w) % st == 0 && tu_rand_below(&s, 4) != 0) {
+                    xy[2 * n] = (int32_t)(i % w);
+                    xy[2 * n + 1] = (int32_t)(i / w);
+                    n++;
+                }
+        } else if (kind == 5) { /* nothing but the corners */
+            n = 0;
+        } else { /* random subsets of several densities, duplicates included */
+            uint32_t m = tu_rand_below(&s, (kind == 6 ? 4 : 1) * w * h / 2 + 2);
+            for (i = 0; i < m && n < cap; i++) {
+                xy[2 * n] = (int32_t)tu_rand_below(&s, w);
+                xy[2 * n + 1] = (int32_t)tu_rand_below(&s, h);
+                n++;
+            }
+        }
+        /* constraints between random points (crossings refused on both) */
+        if (n >= 2 && round % 3 == 0) {
+            uint32_t k, m = raster_unique(xy, n);
+            n = m;
+            for (k = 0; k < 20; k++) {
+                seg[2 * nseg] = tu_rand_below(&s, m);
+                seg[2 * nseg + 1] = tu_rand_below(&s, m);
+                nseg++;
+            }
+        }
+        snprintf(what, sizeof what, "round %u (%ux%u, kind %u, %u points)", round, w, h, kind, n);
+        sorted_vs_insertion(w, h, xy, n, seg, nseg, what);
+        free(xy);
+        free(seg);
+    }
+}
+END_TEST
+
+START_TEST(sorted_build_large_and_wide)
+{
+    /* a decoder-sized case, and domains above 2^14 (the exact 128-bit
+     * incircle path) */
+    static const uint32_t dims[4][3] = {{512, 512, 5000}, {20000, 300, 3000},
+                                        {300, 40000, 3000}, {65535, 65535, 4000}};
+    uint64_t s = 99;
+    uint32_t k;
+    for (k = 0; k < 4; k++) {
+        uint32_t w = dims[k][0], h = dims[k][1], n = dims[k][2], i;
+        int32_t *xy = malloc(2 * n * sizeof *xy);
+        uint32_t seg[2 * 40];
+        for (i = 0; i < n; i++) {
+            /* clustered on a coarse lattice, so that ties occur */
+            xy[2 * i] = (int32_t)(tu_rand_below(&s, w / 4 + 1) * 4 % w);
+            xy[2 * i + 1] = (int32_t)(tu_rand_below(&s, h / 4 + 1) * 4 % h);
+        }
+        for (i = 0; i < 40; i++)
+            seg[i] = tu_rand_below(&s, 50);
+        sorted_vs_insertion(w, h, xy, n, seg, 20, "large");
+        free(xy);
+    }
+}
+END_TEST
+
+START_TEST(sorted_build_ids_and_errors)
+{
+    erd_cdt *c = make(10, 8), *d;
+    int32_t xy[] = {0, 0, 3, 0, 9, 0, 2, 4, 5, 4, 0, 7, 9, 7};
+    uint32_t ids[] = {0, 5, 1, 4, 6, 3, 2}, bad[] = {0, 5, 1, 4, 4, 3, 2};
+    int32_t unsorted[] = {3, 1, 2, 1};
+    int32_t x, y;
+    ck_assert_status(erdp_cdt_build_sorted(c, 2, unsorted, NULL), ERD_E_INVALID_ARG);
+    ck_assert_status(erdp_cdt_build_sorted(c, 7, xy, bad), ERD_E_INVALID_ARG);
+    ck_assert_uint_eq(erd_cdt_vertex_count(c), 4);
+    ck_assert_uint_eq(erd_cdt_triangle_count(c), 2);
+    VALID(c);
+    ck_assert_status(erdp_cdt_build_sorted(c, 7, xy, ids), ERD_OK);
+    VALID(c);
+    ck_assert_uint_eq(erd_cdt_vertex_count(c), 7);
+    erd_cdt_vertex(c, 4, &x, &y);
+    ck_assert(x == 2 && y == 4);
+    erd_cdt_vertex(c, 5, &x, &y);
+    ck_assert(x == 3 && y == 0);
+    /* not fresh any more */
+    ck_assert_status(erdp_cdt_build_sorted(c, 7, xy, ids), ERD_E_INVALID_ARG);
+    d = make(1, 9);
+    ck_assert_status(erdp_cdt_build_sorted(d, 0, NULL, NULL), ERD_E_INVALID_ARG);
+    erd_cdt_destroy(c);
+    erd_cdt_destroy(d);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("cdt");
@@ -936,6 +1151,9 @@ int main(void)
     tcase_add_test(tc, grid_with_constraints);
     tcase_add_test(tc, constraints_in_any_order_random);
     tcase_add_test(tc, constraints_in_any_order_lattice);
+    tcase_add_test(tc, sorted_build_matches_insertion);
+    tcase_add_test(tc, sorted_build_large_and_wide);
+    tcase_add_test(tc, sorted_build_ids_and_errors);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }
