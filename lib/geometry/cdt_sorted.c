@@ -38,23 +38,17 @@
 
 #define NOE UINT32_MAX
 
-/* Points per vertical strip (see erdp_cdt_build_sorted). */
-#ifndef STRIP_POINTS
-#define STRIP_POINTS 128u
-#endif
-
 typedef struct dc_pt {
     int32_t x, y;
 } dc_pt;
 
 /* Frames: 0 is (u, v) = (y, x), in which raster order is lexicographic; 1 is
- * (x, y) itself, in which the vertical strips of the top levels are
- * separated. The rings are stored once: r[0][e] is the next edge
+ * (x, y) itself, in which the cuts across columns separate the halves. The rings are stored once: r[0][e] is the next edge
  * counter-clockwise around org(e) in frame 0, r[1][e] the previous one.
  * A reflection reverses every cyclic order, so in frame 1 the two arrays
  * swap roles: frame f's onext is r[f] and its oprev r[f ^ 1]. */
 typedef struct dc_ctx {
-    const dc_pt *p;        /* the points, strip by strip, each in raster order */
+    const dc_pt *p;        /* the points (dc_arrays.p) */
     uint32_t *org;         /* per directed edge; NOE once deleted */
     uint32_t *r[2];
     uint32_t next_pair, free_pair, cap_pairs;
@@ -72,8 +66,7 @@ static inline int64_t dc_orient(const dc_pt *p, uint32_t a, uint32_t b, uint32_t
 /* Counter-clockwise in frame f. */
 static inline int dc_ccw(const dc_ctx *d, int f, uint32_t a, uint32_t b, uint32_t c)
 {
-    int64_t o = dc_orient(d->p, a, b, c);
-    return f ? o > 0 : o < 0;
+    return dc_orient(d->p, a, f ? b : c, f ? c : b) > 0;
 }
 
 /* The rare cases out of line: large domains (128-bit determinant) and exact
@@ -174,8 +167,14 @@ static inline void delete_edge(dc_ctx *d, uint32_t e)
  * ldo, ldi: the left one's ccw hull edge out of its first point and cw hull
  * edge out of its last; rdi, rdo: the same for the right one. *le, *re:
  * the merged triangulation's. */
-static void dc_merge(dc_ctx *d, int f, uint32_t ldo, uint32_t ldi, uint32_t rdi, uint32_t rdo,
-                     uint32_t n, uint32_t *le, uint32_t *re)
+#if defined(__GNUC__)
+#define DC_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define DC_ALWAYS_INLINE inline
+#endif
+static DC_ALWAYS_INLINE void dc_merge(dc_ctx *d, const int f, uint32_t ldo, uint32_t ldi,
+                                      uint32_t rdi, uint32_t rdo, uint32_t n, uint32_t *le,
+                                      uint32_t *re)
 {
     uint32_t *nx = d->r[f], *pv = d->r[f ^ 1], basel, guard;
     /* the lower common tangent of the two hulls */
@@ -240,92 +239,160 @@ static void dc_merge(dc_ctx *d, int f, uint32_t ldo, uint32_t ldi, uint32_t rdi,
     *re = rdo;
 }
 
-/* Points lo..hi-1 (at least 2), lexicographic in frame 0. *le: the ccw hull
- * edge out of the first point; *re: the cw hull edge out of the last. */
-static void dc_build(dc_ctx *d, uint32_t lo, uint32_t hi, uint32_t *le, uint32_t *re)
+/* The merge specialised for each frame. */
+static void dc_merge0(dc_ctx *d, uint32_t ldo, uint32_t ldi, uint32_t rdi, uint32_t rdo,
+                      uint32_t n, uint32_t *le, uint32_t *re)
 {
-    uint32_t n = hi - lo;
-    if (n == 2) {
-        uint32_t a = make_edge(d, lo, lo + 1);
-        *le = a;
-        *re = a ^ 1u;
-        return;
-    }
-    if (n == 3) {
-        uint32_t s1 = lo, s2 = lo + 1, s3 = lo + 2;
-        uint32_t a = make_edge(d, s1, s2), b = make_edge(d, s2, s3), c;
-        splice(d->r[0], d->r[1], a ^ 1u, b);
-        if (dc_ccw(d, 0, s1, s2, s3)) {
-            (void)connect(d, 0, b, a);
-            *le = a;
-            *re = b ^ 1u;
-        } else if (dc_ccw(d, 0, s1, s3, s2)) {
-            c = connect(d, 0, b, a);
-            *le = c ^ 1u;
-            *re = c;
-        } else {
-            *le = a;
-            *re = b ^ 1u;
-        }
-        return;
-    }
-    {
-        uint32_t mid = lo + n / 2, ldo, ldi, rdi, rdo;
-        dc_build(d, lo, mid, &ldo, &ldi);
-        dc_build(d, mid, hi, &rdi, &rdo);
-        if (!d->fail)
-            dc_merge(d, 0, ldo, ldi, rdi, rdo, n, le, re);
-    }
+    dc_merge(d, 0, ldo, ldi, rdi, rdo, n, le, re);
 }
 
-/* One strip's hull edges in frame 1, from its frame-0 *re (a cw hull edge
- * there, so an edge with the outer face on its frame-1 right: a ccw hull
- * edge of frame 1). Walking the outer face (frame-0 lnext) visits every
- * such edge; *le1 leaves the strip's frame-1 first point (vmin), *re1 (cw)
- * its last (vmax). */
-static void strip_hull(dc_ctx *d, uint32_t re0, uint32_t vmin, uint32_t vmax, uint32_t n,
-                       uint32_t *le1, uint32_t *re1)
+static void dc_merge1(dc_ctx *d, uint32_t ldo, uint32_t ldi, uint32_t rdi, uint32_t rdo,
+                      uint32_t n, uint32_t *le, uint32_t *re)
 {
-    uint32_t e = re0, guard;
-    *le1 = *re1 = NOE;
-    for (guard = 0; guard <= 2u * n + 2u; guard++) {
-        if (d->org[e] == vmin)
-            *le1 = e;
-        if (dest(d, e) == vmax)
-            *re1 = e ^ 1u;
+    dc_merge(d, 1, ldo, ldi, rdi, rdo, n, le, re);
+}
+
+/* The hull edges of a triangulation in frame g from any edge h0 with the
+ * outer face on its frame-0 left (frame 0's cw hull edges, frame 1's ccw
+ * ones): walking the outer face (frame-0 lnext) visits them all. *le: the
+ * frame-g ccw hull edge out of `first`, *re: the frame-g cw hull edge out
+ * of `last` (the subset's first and last points in g's order). */
+static void hull_edges(dc_ctx *d, int g, uint32_t h0, uint32_t first, uint32_t last,
+                       uint32_t n, uint32_t *le, uint32_t *re)
+{
+    uint32_t e = h0, guard, found = 0;
+    *le = *re = NOE;
+    for (guard = 0; guard <= 2u * n + 2u && found != 3u; guard++) {
+        /* outer on the frame-0 left: frame 0's cw edge out of org(e) and
+         * frame 1's ccw edge out of org(e); the reverse is the other kind
+         * out of dest(e) */
+        if (g == 0) {
+            if (d->org[e] == last) {
+                *re = e;
+                found |= 2u;
+            }
+            if (dest(d, e) == first) {
+                *le = e ^ 1u;
+                found |= 1u;
+            }
+        } else {
+            if (d->org[e] == first) {
+                *le = e;
+                found |= 1u;
+            }
+            if (dest(d, e) == last) {
+                *re = e ^ 1u;
+                found |= 2u;
+            }
+        }
         e = d->r[1][e ^ 1u]; /* frame-0 lnext */
-        if (e == re0)
-            break;
     }
-    if (*le1 == NOE || *re1 == NOE)
+    if (found != 3u)
         d->fail = 1;
 }
 
-/* Strips s0..s1-1 merged in frame 1 (a balanced tree). */
-static void merge_strips(dc_ctx *d, const uint32_t *sfirst, const uint32_t *sle,
-                         const uint32_t *sre, uint32_t s0, uint32_t s1, uint32_t *le,
-                         uint32_t *re)
+/* The recursion's index lists: the points of a range [lo, hi) in raster
+ * order are R[lo..hi), in (x, y) order X[lo..hi) (point indices are raster
+ * ranks among the points, so raster order is index order); xr[i] is the
+ * (x, y) rank of point i; T is scratch for the partitions. */
+typedef struct dc_lists {
+    uint32_t *R, *X, *xr, *T;
+} dc_lists;
+
+/* The range [lo, hi) (at least 2 points). Each box is cut across its
+ * longer side (alternating cuts, as in Shewchuk's Triangle, which keep the
+ * boxes from getting thin and so the edges that later merges delete few):
+ * across rows the halves are the raster order's (frame 0), across columns
+ * the (x, y) order's (frame 1); the other list is split stably, so each
+ * half has both orders again (the range's own lists are then out of
+ * order). *le, *re: the hull edges in frame `want`. */
+static void dc_build(dc_ctx *d, dc_lists *L, uint32_t lo, uint32_t hi, int want, uint32_t *le,
+                     uint32_t *re)
 {
-    uint32_t mid, ldo, ldi, rdi, rdo;
-    if (s1 - s0 == 1) {
-        *le = sle[s0];
-        *re = sre[s0];
+    uint32_t n = hi - lo;
+    const dc_pt *p = d->p;
+    if (n <= 3) {
+        uint32_t e0, e1, s1 = L->R[lo], s2 = L->R[lo + 1];
+        if (n == 2) {
+            uint32_t a = make_edge(d, s1, s2);
+            e0 = a;
+            e1 = a ^ 1u;
+        } else {
+            uint32_t s3 = L->R[lo + 2];
+            uint32_t a = make_edge(d, s1, s2), b = make_edge(d, s2, s3), c;
+            splice(d->r[0], d->r[1], a ^ 1u, b);
+            if (dc_ccw(d, 0, s1, s2, s3)) {
+                (void)connect(d, 0, b, a);
+                e0 = a;
+                e1 = b ^ 1u;
+            } else if (dc_ccw(d, 0, s1, s3, s2)) {
+                c = connect(d, 0, b, a);
+                e0 = c ^ 1u;
+                e1 = c;
+            } else {
+                e0 = a;
+                e1 = b ^ 1u;
+            }
+        }
+        if (want == 0) {
+            *le = e0;
+            *re = e1;
+        } else
+            hull_edges(d, 1, e1, L->X[lo], L->X[hi - 1], n, le, re);
         return;
     }
-    mid = s0 + (s1 - s0) / 2;
-    merge_strips(d, sfirst, sle, sre, s0, mid, &ldo, &ldi);
-    merge_strips(d, sfirst, sle, sre, mid, s1, &rdi, &rdo);
-    if (!d->fail)
-        dc_merge(d, 1, ldo, ldi, rdi, rdo, sfirst[s1] - sfirst[s0], le, re);
+    {
+        uint32_t mid = lo + n / 2, ldo, ldi, rdi, rdo, i, nl = 0, nr = 0, *A, key;
+        /* the ends in both orders, before a partition disorders a list */
+        uint32_t r0 = L->R[lo], r1 = L->R[hi - 1], x0 = L->X[lo], x1 = L->X[hi - 1];
+        uint32_t wdt = (uint32_t)(p[x1].x - p[x0].x), hgt = (uint32_t)(p[r1].y - p[r0].y);
+        int f = wdt > hgt;
+        if (f) { /* R by (x, y) rank below the right half's first */
+            A = L->R;
+            key = L->xr[L->X[mid]];
+            for (i = lo; i < hi; i++) {
+                uint32_t v = A[i];
+                if (L->xr[v] < key)
+                    L->T[lo + nl++] = v;
+                else
+                    L->T[mid + nr++] = v;
+            }
+        } else { /* X by raster index below the lower half's first */
+            A = L->X;
+            key = L->R[mid];
+            for (i = lo; i < hi; i++) {
+                uint32_t v = A[i];
+                if (v < key)
+                    L->T[lo + nl++] = v;
+                else
+                    L->T[mid + nr++] = v;
+            }
+        }
+        memcpy(A + lo, L->T + lo, n * sizeof *A);
+        dc_build(d, L, lo, mid, f, &ldo, &ldi);
+        dc_build(d, L, mid, hi, f, &rdi, &rdo);
+        if (d->fail)
+            return;
+        if (f)
+            dc_merge1(d, ldo, ldi, rdi, rdo, n, le, re);
+        else
+            dc_merge0(d, ldo, ldi, rdi, rdo, n, le, re);
+        if (d->fail || f == want)
+            return;
+        if (want == 0)
+            hull_edges(d, 0, *le, r0, r1, n, le, re);
+        else
+            hull_edges(d, 1, *re, x0, x1, n, le, re);
+    }
 }
 
 erd_status erdp_cdt_build_sorted(erd_cdt *c, uint32_t n, const int32_t *xy, const uint32_t *ids)
 {
     const erd_allocator *a;
     erdp_cdt_xy *pts = NULL;
-    uint32_t *vid = NULL, *hid = NULL, m = 0, i, k, nt, nnew = 0, le, re, nstrips;
-    uint32_t *sfirst = NULL, *sle, *sre, *dvid = NULL;
+    uint32_t *vid = NULL, *hid = NULL, m = 0, i, k, nt, nnew = 0, le, re, *xcount = NULL;
     dc_pt *dp = NULL;
+    dc_lists lists;
     uint8_t *seen = NULL;
     uint32_t cx[4], cy[4];
     static const uint8_t raster_corner[4] = {0, 1, 3, 2}; /* corner ids in raster order */
@@ -333,6 +400,7 @@ erd_status erdp_cdt_build_sorted(erd_cdt *c, uint32_t n, const int32_t *xy, cons
     erd_status st = ERD_OK;
     size_t ne;
 
+    memset(&lists, 0, sizeof lists);
     if (c == NULL || (n > 0 && xy == NULL))
         return ERD_E_INVALID_ARG;
     a = &c->alloc;
@@ -409,48 +477,30 @@ erd_status erdp_cdt_build_sorted(erd_cdt *c, uint32_t n, const int32_t *xy, cons
         (st = erdp_cdt_reserve_triangles(c, 2u * m)) != ERD_OK)
         goto done;
 
-    /* Vertical strips of about STRIP_POINTS points each (Dwyer's cuts: the
-     * recursion inside a strip then splits boxes that are neither much
-     * wider nor much taller than high, which keeps the edges that later
-     * merges delete few), each in raster order, every strip with at least
-     * two points. */
-    nstrips = m / STRIP_POINTS;
-    if (nstrips > c->w / 4u)
-        nstrips = c->w / 4u;
-    if (nstrips < 1)
-        nstrips = 1;
-    sfirst = erdp_malloc_array(a, (size_t)nstrips + 1, 3 * sizeof *sfirst);
+    /* The recursion's lists (the (x, y) order by a counting sort of the
+     * raster order by x, which is stable). */
     dp = erdp_malloc_array(a, m, sizeof *dp);
-    dvid = erdp_malloc_array(a, m, sizeof *dvid);
-    if (sfirst == NULL || dp == NULL || dvid == NULL) {
+    lists.R = erdp_malloc_array(a, m, 4 * sizeof *lists.R);
+    xcount = erdp_calloc(a, (size_t)c->w + 1, sizeof *xcount);
+    if (dp == NULL || lists.R == NULL || xcount == NULL) {
         st = ERD_E_NOMEM;
         goto done;
     }
-    sle = sfirst + nstrips + 1;
-    sre = sle + nstrips + 1;
-    for (;; nstrips /= 2) {
-        uint32_t j, ok = 1;
-        for (j = 0; j <= nstrips; j++)
-            sfirst[j] = 0;
-        for (i = 0; i < m; i++)
-            sfirst[(uint64_t)pts[i].x * nstrips / c->w + 1]++;
-        for (j = 0; j < nstrips; j++) {
-            ok &= sfirst[j + 1] >= 2;
-            sfirst[j + 1] += sfirst[j];
-        }
-        if (ok || nstrips == 1)
-            break;
+    lists.X = lists.R + m;
+    lists.xr = lists.X + m;
+    lists.T = lists.xr + m;
+    for (i = 0; i < m; i++) {
+        dp[i].x = pts[i].x;
+        dp[i].y = pts[i].y;
+        lists.R[i] = i;
+        xcount[pts[i].x + 1]++;
     }
-    {
-        uint32_t *fill = sle; /* scratch until the strips are built */
-        for (k = 0; k < nstrips; k++)
-            fill[k] = sfirst[k];
-        for (i = 0; i < m; i++) {
-            uint32_t j = fill[(uint64_t)pts[i].x * nstrips / c->w]++;
-            dp[j].x = pts[i].x;
-            dp[j].y = pts[i].y;
-            dvid[j] = vid[i];
-        }
+    for (i = 0; i < c->w; i++)
+        xcount[i + 1] += xcount[i];
+    for (i = 0; i < m; i++) {
+        uint32_t r = xcount[pts[i].x]++;
+        lists.xr[i] = r;
+        lists.X[r] = i;
     }
 
     memset(&d, 0, sizeof d);
@@ -467,21 +517,7 @@ erd_status erdp_cdt_build_sorted(erd_cdt *c, uint32_t n, const int32_t *xy, cons
         st = ERD_E_NOMEM;
         goto dc_done;
     }
-    for (k = 0; k < nstrips && !d.fail; k++) {
-        uint32_t lo = sfirst[k], hi = sfirst[k + 1], vmin = lo, vmax = lo, le0, re0;
-        dc_build(&d, lo, hi, &le0, &re0);
-        if (nstrips == 1 || d.fail)
-            break;
-        for (i = lo + 1; i < hi; i++) { /* the strip's first and last in (x, y) order */
-            if (dp[i].x < dp[vmin].x || (dp[i].x == dp[vmin].x && dp[i].y < dp[vmin].y))
-                vmin = i;
-            if (dp[i].x > dp[vmax].x || (dp[i].x == dp[vmax].x && dp[i].y > dp[vmax].y))
-                vmax = i;
-        }
-        strip_hull(&d, re0, vmin, vmax, hi - lo, &sle[k], &sre[k]);
-    }
-    if (nstrips > 1 && !d.fail)
-        merge_strips(&d, sfirst, sle, sre, 0, nstrips, &le, &re);
+    dc_build(&d, &lists, 0, m, 0, &le, &re);
     (void)le;
     (void)re;
     if (d.fail) {
@@ -518,7 +554,7 @@ erd_status erdp_cdt_build_sorted(erd_cdt *c, uint32_t n, const int32_t *xy, cons
     for (i = 0; i < ne; i++) {
         uint32_t h = hid[i];
         if (h != CDTP_HNONE) {
-            uint32_t v = dvid[d.org[i]];
+            uint32_t v = vid[d.org[i]];
             c->tri[(size_t)h + 3u * (size_t)(h / 3u)] = v;
             c->tri[(size_t)h + 3u * (size_t)(h / 3u) + 3u] = hid[i ^ 1u];
             c->vedge[v] = h;
@@ -537,9 +573,9 @@ dc_done:
     erdp_free(a, d.r[1]);
     erdp_free(a, hid);
 done:
-    erdp_free(a, sfirst);
     erdp_free(a, dp);
-    erdp_free(a, dvid);
+    erdp_free(a, lists.R);
+    erdp_free(a, xcount);
     erdp_free(a, pts);
     erdp_free(a, vid);
     erdp_free(a, seen);
