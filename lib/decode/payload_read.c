@@ -418,17 +418,12 @@ static void release(dec_ctx *c)
 static erd_status build_mesh(dec_ctx *c, const erd_allocator *user, erd_mesh **mesh)
 {
     erd_error e2;
-    erd_mesh_desc d;
     erd_status st;
-    erd_mesh_desc_init(&d);
-    d.width = c->w;
-    d.height = c->h;
-    d.bits = c->bits;
-    d.npoints = c->nv;
-    d.xy = c->xy;
-    d.nsegments = c->nsegs;
-    d.segments = c->idx;
-    st = erd_mesh_create(&d, user, mesh, &e2);
+    /* the points are in raster order: the sorted construction, which gives
+     * erd_mesh_create's vertex ids (corners 0..3, the others in raster
+     * order) */
+    st = erdp_mesh_create_sorted(c->w, c->h, c->bits, c->nv, c->xy, c->nsegs, c->idx, user, mesh,
+                                 &e2);
     if (st == ERD_E_NOMEM)
         return erdp_fail(c->err, st, "out of memory building the mesh");
     if (st != ERD_OK)

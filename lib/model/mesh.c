@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "geometry/cdt_impl.h"
 #include "model/mesh_impl.h"
 #include "model/wedges.h"
 
@@ -244,47 +245,95 @@ fail:
                                                      : "mesh: invalid triangles");
 }
 
+/* The mesh of a finished triangulation, read from its own arrays (a CDT is
+ * consistent by construction, so nothing is re-validated): vertices,
+ * triangles with their constrained-edge masks, and the wedges walked along
+ * its half-edges. Face ids are the CDT's triangle ids. */
 erd_status erd_mesh_adopt_cdt(erd_cdt *cdt, uint32_t bits, const erd_allocator *alloc,
                               erd_mesh **out, erd_error *err)
 {
     erd_allocator a;
-    uint32_t nv, nt, t, v;
-    int32_t *xy = NULL;
-    uint32_t *tv = NULL, *tn = NULL;
-    uint8_t *tc = NULL;
+    erd_mesh *m;
+    erdp_wedges w;
+    uint32_t nv, nt, v, t;
+    size_t n3;
     erd_status st;
 
     if (cdt == NULL || out == NULL)
         return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: NULL triangulation or output");
+    if (bits < 1 || bits > 16)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: bad size, bit depth or arrays");
     st = erdp_allocator_resolve(alloc, &a);
     if (st != ERD_OK)
         return erdp_fail(err, st, "mesh: incomplete allocator");
-    nv = erd_cdt_vertex_count(cdt);
-    nt = erd_cdt_triangle_count(cdt);
-    xy = erdp_malloc_array(&a, nv ? nv : 1, 2 * sizeof(int32_t));
-    tv = erdp_malloc_array(&a, nt ? nt : 1, 3 * sizeof(uint32_t));
-    tn = erdp_malloc_array(&a, nt ? nt : 1, 3 * sizeof(uint32_t));
-    tc = erdp_malloc_array(&a, nt ? nt : 1, 1);
-    if (xy == NULL || tv == NULL || tn == NULL || tc == NULL) {
-        st = erdp_fail(err, ERD_E_NOMEM, "mesh: out of memory");
-        goto done;
+    nv = cdt->nv;
+    nt = cdt->degenerate ? 0 : cdt->nt;
+    n3 = (size_t)nt * 3;
+    if (nv == 0)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: bad size, bit depth or arrays");
+    m = erdp_calloc(&a, 1, sizeof *m);
+    if (m == NULL)
+        return erdp_fail(err, ERD_E_NOMEM, "mesh: out of memory");
+    m->alloc = a;
+    m->width = cdt->w;
+    m->height = cdt->h;
+    m->bits = bits;
+    m->maxval = (1u << bits) - 1u;
+    m->one_d = nt == 0;
+    m->nverts = nv;
+    m->ntris = nt;
+    m->ncons = cdt->degenerate ? 0 : cdt->ncons;
+    m->vxy = erdp_malloc_array(&a, nv, 2 * sizeof(int32_t));
+    m->tri_v = erdp_malloc_array(&a, n3 ? n3 : 1, sizeof(uint32_t));
+    m->tri_cons = erdp_calloc(&a, nt ? nt : 1, 1);
+    if (m->vxy == NULL || m->tri_v == NULL || m->tri_cons == NULL) {
+        st = ERD_E_NOMEM;
+        goto fail;
     }
-    for (v = 0; v < nv && st == ERD_OK; v++)
-        st = erd_cdt_vertex(cdt, v, &xy[2 * v], &xy[2 * v + 1]);
-    for (t = 0; t < nt && st == ERD_OK; t++)
-        st = erd_cdt_triangle(cdt, t, &tv[3 * t], &tn[3 * t], &tc[t]);
-    if (st != ERD_OK) {
-        st = erdp_fail(err, ERD_E_INTERNAL, "mesh: triangulation query failed");
-        goto done;
+    for (v = 0; v < nv; v++) {
+        m->vxy[2 * (size_t)v] = cdt->vxy[v].x;
+        m->vxy[2 * (size_t)v + 1] = cdt->vxy[v].y;
     }
-    st = erdp_mesh_build(erd_cdt_width(cdt), erd_cdt_height(cdt), bits, nv, xy, nt, tv, tn,
-                         tc, cdt, &a, out, err);
-done:
-    erdp_free(&a, xy);
-    erdp_free(&a, tv);
-    erdp_free(&a, tn);
-    erdp_free(&a, tc);
-    return st;
+    for (t = 0; t < nt; t++) {
+        const uint32_t *p = cdt->tri + 6u * (size_t)t;
+        m->tri_v[3 * (size_t)t] = p[0];
+        m->tri_v[3 * (size_t)t + 1] = p[1];
+        m->tri_v[3 * (size_t)t + 2] = p[2];
+        m->tri_cons[t] = (uint8_t)((p[3] >> 31) | ((p[4] >> 31) << 1) | ((p[5] >> 31) << 2));
+    }
+    st = erdp_wedges_from_cdt(cdt, m->vxy, &a, &w);
+    if (st != ERD_OK)
+        goto fail;
+    m->nwedges = w.nwedges;
+    m->nmulti = w.nmulti;
+    m->vert_wfirst = w.vert_wfirst;
+    m->wedge_vert = w.wedge_vert;
+    m->wedge_from = w.wedge_from;
+    m->wedge_to = w.wedge_to;
+    if (m->one_d) {
+        erdp_free(&a, w.corner_w);
+        st = build_line_faces(m);
+        if (st != ERD_OK)
+            goto fail;
+    } else {
+        m->nfaces = nt;
+        m->face_v = m->tri_v;
+        m->face_w = w.corner_w;
+    }
+    m->values = erdp_calloc(&a, m->nwedges ? m->nwedges : 1, sizeof(uint16_t));
+    if (m->values == NULL) {
+        st = ERD_E_NOMEM;
+        goto fail;
+    }
+    m->cdt = cdt;
+    *out = m;
+    return ERD_OK;
+fail:
+    mesh_free_arrays(m);
+    erdp_free(&a, m);
+    return erdp_fail(err, st, st == ERD_E_NOMEM ? "mesh: out of memory"
+                              : st == ERD_E_INTERNAL ? "mesh: inconsistent vertex star"
+                                                     : "mesh: invalid triangles");
 }
 
 void erd_mesh_desc_init(erd_mesh_desc *d)
@@ -365,6 +414,85 @@ erd_status erd_mesh_create(const erd_mesh_desc *desc, const erd_allocator *alloc
         erd_mesh_destroy(m);
         return st;
     }
+    *out = m;
+    return ERD_OK;
+fail:
+    erdp_free(&a, ids);
+    erd_cdt_destroy(cdt);
+    return st;
+}
+
+erd_status erdp_mesh_create_sorted(uint32_t width, uint32_t height, uint32_t bits, uint32_t n,
+                                   const int32_t *xy, uint32_t nsegments, const uint32_t *segments,
+                                   const erd_allocator *alloc, erd_mesh **out, erd_error *err)
+{
+    erd_allocator a;
+    erd_cdt *cdt = NULL;
+    erd_mesh *m = NULL;
+    uint32_t *ids = NULL, i, ncorner = 0, s;
+    erd_status st;
+    if (width == 1 || height == 1) {
+        erd_mesh_desc d;
+        erd_mesh_desc_init(&d);
+        d.width = width;
+        d.height = height;
+        d.bits = bits;
+        d.npoints = n;
+        d.xy = xy;
+        d.nsegments = nsegments;
+        d.segments = segments;
+        return erd_mesh_create(&d, alloc, out, err);
+    }
+    if (out == NULL || bits < 1 || bits > 16 || (n > 0 && xy == NULL) ||
+        (nsegments > 0 && segments == NULL))
+        return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: NULL array or bad bit depth");
+    st = erdp_allocator_resolve(alloc, &a);
+    if (st != ERD_OK)
+        return erdp_fail(err, st, "mesh: incomplete allocator");
+    st = erd_cdt_create(width, height, &a, &cdt);
+    if (st != ERD_OK)
+        return erdp_fail(err, st, "mesh: cannot create the triangulation (%ux%u)", width, height);
+    st = erdp_cdt_build_sorted(cdt, n, xy, NULL);
+    if (st != ERD_OK) {
+        st = erdp_fail(err, st, "mesh: point insertion failed: %s", erd_cdt_last_error(cdt));
+        goto fail;
+    }
+    if (nsegments > 0) {
+        /* the ids erdp_cdt_build_sorted gave: corners 0..3, the others 4..
+         * in order */
+        ids = erdp_malloc_array(&a, n ? n : 1, sizeof *ids);
+        if (ids == NULL) {
+            st = erdp_fail(err, ERD_E_NOMEM, "mesh: out of memory");
+            goto fail;
+        }
+        for (i = 0; i < n; i++) {
+            int32_t x = xy[2 * (size_t)i], y = xy[2 * (size_t)i + 1];
+            int cx = x == 0 ? 0 : (uint32_t)x == width - 1 ? 1 : -1;
+            int cy = y == 0 ? 0 : (uint32_t)y == height - 1 ? 1 : -1;
+            if (cx >= 0 && cy >= 0) {
+                ids[i] = cy == 0 ? (uint32_t)cx : cx == 1 ? 2u : 3u;
+                ncorner++;
+            } else
+                ids[i] = 4u + i - ncorner;
+        }
+    }
+    for (s = 0; s < nsegments; s++) {
+        uint32_t i0 = segments[2 * (size_t)s], i1 = segments[2 * (size_t)s + 1];
+        if (i0 >= n || i1 >= n || ids[i0] == ids[i1]) {
+            st = erdp_fail(err, ERD_E_INVALID_ARG, "mesh: segment %u has a bad or zero-length index pair", s);
+            goto fail;
+        }
+        st = erd_cdt_insert_constraint(cdt, ids[i0], ids[i1]);
+        if (st != ERD_OK) {
+            st = erdp_fail(err, st, "mesh: segment %u: %s", s, erd_cdt_last_error(cdt));
+            goto fail;
+        }
+    }
+    erdp_free(&a, ids);
+    ids = NULL;
+    st = erd_mesh_adopt_cdt(cdt, bits, &a, &m, err);
+    if (st != ERD_OK)
+        goto fail;
     *out = m;
     return ERD_OK;
 fail:

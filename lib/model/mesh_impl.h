@@ -67,6 +67,15 @@ erd_status erdp_mesh_build(uint32_t width, uint32_t height, uint32_t bits,
                            const uint8_t *tri_cons, erd_cdt *cdt,
                            const erd_allocator *alloc, erd_mesh **out, erd_error *err);
 
+/* erd_mesh_create for n distinct points xy[2i], xy[2i+1] given in strictly
+ * increasing raster order (corners among them or not), built by the
+ * sorted construction (erdp_cdt_build_sorted) instead of insertion: the
+ * same mesh, vertex ids included (corners 0..3, then the others in the
+ * given order), with other triangle ids. Segments as in erd_mesh_desc. */
+erd_status erdp_mesh_create_sorted(uint32_t width, uint32_t height, uint32_t bits, uint32_t n,
+                                   const int32_t *xy, uint32_t nsegments, const uint32_t *segments,
+                                   const erd_allocator *alloc, erd_mesh **out, erd_error *err);
+
 /* The wedge of every triangle corner, face_w[3t + corner] (3 * triangle
  * count entries, NULL when the mesh has no triangles): the codec's predictor
  * reads whole stars through it instead of one erd_mesh_corner_wedge call per

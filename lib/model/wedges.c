@@ -8,6 +8,7 @@
  * input gives ERD_E_INTERNAL instead of a loop. */
 #include <string.h>
 
+#include "geometry/cdt_impl.h"
 #include "model/wedges.h"
 
 int erdp_dir_less(int64_t ax, int64_t ay, int64_t bx, int64_t by)
@@ -287,6 +288,190 @@ done:
     erdp_vec_free(&wv, a);
     erdp_vec_free(&wf, a);
     erdp_vec_free(&wt, a);
+    if (st != ERD_OK)
+        erdp_wedges_free(w, a);
+    return st;
+}
+
+/* ------------------------------------------------ straight from a CDT
+ *
+ * The same wedges as erdp_wedges_build, read from the triangulation's own
+ * half-edges: each vertex's fan is walked from its outgoing half-edge by the
+ * twin links (the next triangle counter-clockwise is across the edge
+ * entering v), so no corner table is built and no corner is searched for.
+ * The wedge arrays are sized once by the bound nverts + 2 * (constrained
+ * edges): a vertex has at most one wedge more than its constrained edges. */
+
+/* Grow the fan scratch to hold k + 2 entries. */
+static erd_status fan_grow(fan *f, uint32_t *cap, uint32_t k, const erd_allocator *a)
+{
+    uint32_t n = *cap * 2u, *p;
+    uint8_t *b;
+    if (k + 2u <= *cap)
+        return ERD_OK;
+    if (n < k + 2u)
+        n = k + 2u;
+    if ((p = erdp_realloc_array(a, f->corner, n, sizeof *p)) == NULL)
+        return ERD_E_NOMEM;
+    f->corner = p;
+    if ((p = erdp_realloc_array(a, f->edge_end, n, sizeof *p)) == NULL)
+        return ERD_E_NOMEM;
+    f->edge_end = p;
+    if ((p = erdp_realloc_array(a, f->starts, n, sizeof *p)) == NULL)
+        return ERD_E_NOMEM;
+    f->starts = p;
+    if ((b = erdp_realloc_array(a, f->bound, n, 1)) == NULL)
+        return ERD_E_NOMEM;
+    f->bound = b;
+    *cap = n;
+    return ERD_OK;
+}
+
+erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_allocator *a,
+                                erdp_wedges *w)
+{
+    uint32_t nverts = c->nv, v, total = 0, cap = 64, nt = c->degenerate ? 0 : c->nt;
+    size_t maxw = (size_t)nverts + 2u * (size_t)c->ncons + 1u, n3 = (size_t)nt * 3;
+    fan f;
+    erd_status st = ERD_OK;
+
+    memset(w, 0, sizeof *w);
+    memset(&f, 0, sizeof f);
+    w->vert_wfirst = erdp_malloc_array(a, (size_t)nverts + 1, sizeof(uint32_t));
+    w->wedge_vert = erdp_malloc_array(a, maxw, sizeof(uint32_t));
+    w->wedge_from = erdp_malloc_array(a, maxw, sizeof(uint32_t));
+    w->wedge_to = erdp_malloc_array(a, maxw, sizeof(uint32_t));
+    w->corner_w = erdp_malloc_array(a, n3 ? n3 : 1, sizeof(uint32_t));
+    f.corner = erdp_malloc_array(a, cap, sizeof(uint32_t));
+    f.edge_end = erdp_malloc_array(a, cap, sizeof(uint32_t));
+    f.bound = erdp_malloc_array(a, cap, 1);
+    f.starts = erdp_malloc_array(a, cap, sizeof(uint32_t));
+    if (w->vert_wfirst == NULL || w->wedge_vert == NULL || w->wedge_from == NULL ||
+        w->wedge_to == NULL || w->corner_w == NULL || f.corner == NULL || f.edge_end == NULL ||
+        f.bound == NULL || f.starts == NULL) {
+        st = ERD_E_NOMEM;
+        goto done;
+    }
+    for (v = 0; v < nverts; v++) {
+        uint32_t deg = 0, ns = 0, j, first, pos, h, h0, guard;
+        int hull = 0;
+        w->vert_wfirst[v] = total;
+        if (nt == 0) { /* 1-D: one wedge without a boundary */
+            w->wedge_vert[total] = v;
+            w->wedge_from[total] = w->wedge_to[total] = ERD_NONE;
+            total++;
+            continue;
+        }
+        /* counter-clockwise from the outgoing half-edge; a hull vertex
+         * starts again from the hull edge leaving it */
+        h = h0 = c->vedge[v];
+        for (guard = 0; guard <= nt; guard++) {
+            uint32_t nx;
+            if (deg + 2u > cap && (st = fan_grow(&f, &cap, deg, a)) != ERD_OK)
+                goto done;
+            f.corner[deg] = h;
+            f.edge_end[deg] = CDTP_HV(c, erdp_cdt_next(h));
+            f.bound[deg] = (uint8_t)((CDTP_TW(c, h) & CDTP_CFLAG) != 0 ||
+                                     (CDTP_TW(c, h) & CDTP_HMASK) == CDTP_HNONE);
+            deg++;
+            nx = CDTP_TW(c, erdp_cdt_prev(h)) & CDTP_HMASK;
+            if (nx == CDTP_HNONE) {
+                hull = 1;
+                break;
+            }
+            h = nx;
+            if (h == h0)
+                break;
+        }
+        if (guard > nt) {
+            st = ERD_E_INTERNAL;
+            goto done;
+        }
+        if (hull && (CDTP_TW(c, h0) & CDTP_HMASK) != CDTP_HNONE) {
+            /* rotate clockwise to the hull edge leaving v, then collect */
+            for (guard = 0; guard <= nt; guard++) {
+                uint32_t in = CDTP_TW(c, h0) & CDTP_HMASK;
+                if (in == CDTP_HNONE)
+                    break;
+                h0 = erdp_cdt_next(in);
+            }
+            deg = 0;
+            for (h = h0, guard = 0; guard <= nt; guard++) {
+                uint32_t nx;
+                if (deg + 2u > cap && (st = fan_grow(&f, &cap, deg, a)) != ERD_OK)
+                    goto done;
+                f.corner[deg] = h;
+                f.edge_end[deg] = CDTP_HV(c, erdp_cdt_next(h));
+                f.bound[deg] = (uint8_t)((CDTP_TW(c, h) & CDTP_CFLAG) != 0 ||
+                                         (CDTP_TW(c, h) & CDTP_HMASK) == CDTP_HNONE);
+                deg++;
+                nx = CDTP_TW(c, erdp_cdt_prev(h)) & CDTP_HMASK;
+                if (nx == CDTP_HNONE)
+                    break;
+                h = nx;
+            }
+            if (guard > nt) {
+                st = ERD_E_INTERNAL;
+                goto done;
+            }
+        }
+        if (hull) { /* e_k: the hull edge entering v */
+            f.edge_end[deg] = CDTP_HV(c, erdp_cdt_prev(h));
+            f.bound[deg] = 1;
+        }
+        for (j = 0; j < deg; j++)
+            if (f.bound[j])
+                f.starts[ns++] = j;
+        if (!hull && ns < 2)
+            ns = 0;
+        if (ns == 0) {
+            for (j = 0; j < deg; j++)
+                w->corner_w[f.corner[j]] = total;
+            w->wedge_vert[total] = v;
+            w->wedge_from[total] = w->wedge_to[total] = ERD_NONE;
+            total++;
+            continue;
+        }
+        if (total + ns > maxw) {
+            st = ERD_E_INTERNAL;
+            goto done;
+        }
+        first = 0;
+        for (j = 1; j < ns; j++) {
+            uint32_t e1 = f.edge_end[f.starts[j]], e0 = f.edge_end[f.starts[first]];
+            if (erdp_dir_less((int64_t)xy[2 * e1] - xy[2 * v], (int64_t)xy[2 * e1 + 1] - xy[2 * v + 1],
+                              (int64_t)xy[2 * e0] - xy[2 * v], (int64_t)xy[2 * e0 + 1] - xy[2 * v + 1]))
+                first = j;
+        }
+        pos = ns - 1;
+        for (j = 0; j < deg; j++) {
+            if (pos + 1 < ns && f.starts[pos + 1] == j)
+                pos++;
+            else if (j == f.starts[0])
+                pos = 0;
+            w->corner_w[f.corner[j]] = total + (pos + ns - first) % ns;
+        }
+        for (j = 0; j < ns; j++) {
+            uint32_t s = (first + j) % ns, to;
+            if (s + 1 < ns)
+                to = f.edge_end[f.starts[s + 1]];
+            else
+                to = hull ? f.edge_end[deg] : f.edge_end[f.starts[0]];
+            w->wedge_vert[total + j] = v;
+            w->wedge_from[total + j] = f.edge_end[f.starts[s]];
+            w->wedge_to[total + j] = to;
+        }
+        total += ns;
+        if (ns >= 2)
+            w->nmulti++;
+    }
+    w->vert_wfirst[nverts] = total;
+    w->nwedges = total;
+done:
+    erdp_free(a, f.corner);
+    erdp_free(a, f.edge_end);
+    erdp_free(a, f.bound);
+    erdp_free(a, f.starts);
     if (st != ERD_OK)
         erdp_wedges_free(w, a);
     return st;

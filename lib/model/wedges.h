@@ -34,6 +34,12 @@ erd_status erdp_wedges_build(uint32_t nverts, const int32_t *xy, uint32_t ntris,
                              const uint8_t *tri_cons, const erd_allocator *a,
                              erdp_wedges *w);
 
+/* The same wedges derived directly from a triangulation's half-edges (its
+ * vertex coordinates as xy[2*nverts]); corner_w follows its triangle ids.
+ * ERD_E_NOMEM, ERD_E_INTERNAL (inconsistent links). */
+erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_allocator *a,
+                                erdp_wedges *w);
+
 void erdp_wedges_free(erdp_wedges *w, const erd_allocator *a);
 
 #endif
