@@ -85,6 +85,31 @@ void erdp_grid_work_row(const erdp_grid *g, uint32_t y, erdp_grid_work *wk)
         rowd[c] = t.w0 * erdp_grid_level_density(l0[c]) + t.w1 * erdp_grid_level_density(l1[c]);
 }
 
+/* The site densities of the row last given to erdp_grid_work_row into
+ * wk->site[0..w): erdp_grid_work_site of every site, stepped instead of
+ * multiplied. Between two cell centres the taps stay and the weights move
+ * by 2 per site (w0 - 2, w1 + 2: r grows by 2 until it wraps at 2B), so the
+ * density moves by 2 (rowd[c1] - rowd[c0]); w0 = 2B - r is odd (r has the
+ * parity of 2i + 1 - B), and the taps last (w0 + 1) / 2 sites. */
+static void work_sites(const erdp_grid_work *wk, uint32_t w)
+{
+    const erdp_grid_taps *xt = wk->xt;
+    const int64_t *rowd = wk->rowd;
+    int64_t *sd = wk->site;
+    uint32_t x = 0;
+    while (x < w) {
+        const erdp_grid_taps *t = &xt[x];
+        int64_t r0 = rowd[t->c0], r1 = rowd[t->c1], d = t->w0 * r0 + t->w1 * r1;
+        int64_t step = 2 * (r1 - r0);
+        uint32_t run = (uint32_t)((t->w0 + 1) / 2), k;
+        if (run > w - x)
+            run = w - x;
+        for (k = 0; k < run; k++, d += step)
+            sd[x + k] = d;
+        x += run;
+    }
+}
+
 /* The error e of a border site: only the targets that exist, in the order
  * ahead, behind-below, below, ahead-below; each but the last gets
  * floor(e * weight / S), the last the rest. */
@@ -136,43 +161,88 @@ static inline int64_t dither_site(uint8_t *row, uint32_t x, int64_t f, int64_t t
     return on ? f - level : f;
 }
 
+#if defined(__GNUC__)
+#define GD_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define GD_ALWAYS_INLINE inline
+#endif
+
+/* The interior sites of a row (positions i = 1 .. w-2 in visiting order,
+ * direction dir; the row below exists): S = 16, so each share is a shift.
+ * The error carried to the site ahead stays in a register instead of a
+ * round trip through memory (which would sit on the one serial chain of
+ * the dither, site to site), and each error of the row below is summed in
+ * registers from its three contributions and stored once. The border
+ * sites before and after (spread_border) work in memory, so the row below
+ * is read where they added to it and written back where this stops. */
+static GD_ALWAYS_INLINE uint32_t dither_interior(const erdp_grid_work *wk, uint32_t w,
+                                                 uint8_t *row, int64_t *cur, int64_t *next,
+                                                 int64_t threshold, int64_t level, uint8_t taken,
+                                                 uint8_t mark, const int dir)
+{
+    const int64_t *sd = wk->site;
+    /* visiting position 1: x1; the error array index is x + 1 */
+    ptrdiff_t x = dir > 0 ? 1 : (ptrdiff_t)w - 2, end = dir > 0 ? (ptrdiff_t)w - 1 : 0;
+    int64_t carry = 0, acc_prev = next[x - dir + 1], acc_cur = next[x + 1];
+    uint32_t count = 0;
+    for (; x != end; x += dir) {
+        int64_t f = sd[x] + cur[x + 1] + carry;
+        uint8_t site = row[x];
+        int tk = (site & taken) != 0, on = tk || f >= threshold, nw = on && !tk;
+        int64_t e = on ? f - level : f, s7, s3, s5;
+        row[x] = (uint8_t)((site & (uint8_t)~mark) | (nw ? mark : 0));
+        count += (uint32_t)nw;
+        s7 = floor_div16(e * 7);
+        s3 = floor_div16(e * 3);
+        s5 = floor_div16(e * 5);
+        carry = s7;
+        next[x - dir + 1] = acc_prev + s3;
+        acc_prev = acc_cur + s5;
+        acc_cur = e - s7 - s3 - s5; /* next[x + dir] was 0 */
+    }
+    /* x is now the row's last site */
+    cur[x + 1] += carry;
+    next[x - dir + 1] = acc_prev;
+    next[x + 1] += acc_cur;
+    return count;
+}
+
 uint32_t erdp_grid_dither_pass(const erdp_grid *g, erdp_grid_work *wk, uint32_t w, uint32_t h,
                                uint8_t *map, uint8_t taken, uint8_t mark)
 {
-    int64_t *cur = wk->e0, *next = wk->e1, *sd = wk->site, level = 2 * (int64_t)g->threshold;
+    int64_t *cur = wk->e0, *next = wk->e1, level = 2 * (int64_t)g->threshold;
     const int64_t threshold = (int64_t)g->threshold;
     uint32_t y, i, count = 0;
     memset(cur, 0, ((size_t)w + 2) * sizeof *cur);
     for (y = 0; y < h; y++) {
         int dir = (y & 1u) ? -1 : 1, below = y + 1 < h;
         uint8_t *row = map + (size_t)y * w;
-        memset(next, 0, ((size_t)w + 2) * sizeof *next);
         erdp_grid_work_row(g, y, wk);
-        for (i = 0; i < w; i++)
-            sd[i] = erdp_grid_work_site(wk, i);
-        for (i = 0; i < w; i++) {
-            uint32_t x = dir > 0 ? i : w - 1 - i;
-            ptrdiff_t xi = (ptrdiff_t)x + 1;
-            int64_t e = dither_site(row, x, sd[x] + cur[xi], threshold, level, taken, mark,
-                                    &count);
-            if (i > 0 && i + 1 < w && below) {
-                /* the interior, S = 16: the same split, until the row's
-                 * last site */
-                for (; i + 1 < w; i++) {
-                    int64_t s7 = floor_div16(e * 7), s3 = floor_div16(e * 3);
-                    int64_t s5 = floor_div16(e * 5);
-                    cur[xi + dir] += s7;
-                    next[xi - dir] += s3;
-                    next[xi] += s5;
-                    next[xi + dir] += e - s7 - s3 - s5;
-                    if (i + 2 == w)
-                        break; /* the next site is the last: a border site */
-                    x = dir > 0 ? i + 1 : w - 2 - i;
-                    xi = (ptrdiff_t)x + 1;
-                    e = dither_site(row, x, sd[x] + cur[xi], threshold, level, taken, mark,
-                                    &count);
-                }
-            } else {
+        work_sites(wk, w);
+        if (below && w >= 3) {
+            /* the first site, the interior, the last site; the interior
+             * stores every error of the row below but those the border
+             * sites add to, which start at 0 */
+            uint32_t xf = dir > 0 ? 0 : w - 1, xl = dir > 0 ? w - 1 : 0;
+            int64_t e;
+            next[xf + 1] = next[xf + 1 + dir] = next[xl + 1] = 0;
+            e = dither_site(row, xf, wk->site[xf] + cur[xf + 1], threshold, level, taken, mark,
+                            &count);
+            spread_border(cur, next, (ptrdiff_t)xf + 1, dir, e, 1, 0, 1);
+            count += dir > 0 ? dither_interior(wk, w, row, cur, next, threshold, level, taken,
+                                               mark, 1)
+                             : dither_interior(wk, w, row, cur, next, threshold, level, taken,
+                                               mark, -1);
+            e = dither_site(row, xl, wk->site[xl] + cur[xl + 1], threshold, level, taken, mark,
+                            &count);
+            spread_border(cur, next, (ptrdiff_t)xl + 1, dir, e, 0, 1, 1);
+        } else {
+            memset(next, 0, ((size_t)w + 2) * sizeof *next);
+            for (i = 0; i < w; i++) {
+                uint32_t x = dir > 0 ? i : w - 1 - i;
+                ptrdiff_t xi = (ptrdiff_t)x + 1;
+                int64_t e = dither_site(row, x, wk->site[x] + cur[xi], threshold, level, taken,
+                                        mark, &count);
                 spread_border(cur, next, xi, dir, e, i + 1 < w, i > 0, below);
             }
         }

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "codec/value_predict.h"
+#include "geometry/cdt_impl.h"
 #include "model/mesh_impl.h"
 #include "util/util.h"
 
@@ -23,13 +24,12 @@ erd_status erdp_pred_init(erdp_pred *p, const erd_mesh *mesh, uint32_t qmid,
     p->last = qmid;
     p->star_cap = 64;
     p->cached = ERD_NONE;
-    p->star = erdp_malloc_array(a, p->star_cap, sizeof *p->star);
     p->fw = erdp_malloc_array(a, p->star_cap, FW * sizeof *p->fw);
     p->stamp = erdp_calloc(a, n, sizeof *p->stamp);
     p->done = erdp_calloc(a, n, 1);
     p->q = erdp_calloc(a, n, sizeof *p->q);
     p->mag = erdp_calloc(a, n, sizeof *p->mag);
-    if (!p->star || !p->fw || !p->stamp || !p->done || !p->q || !p->mag) {
+    if (!p->fw || !p->stamp || !p->done || !p->q || !p->mag) {
         erdp_pred_free(p, a);
         return ERD_E_NOMEM;
     }
@@ -38,7 +38,6 @@ erd_status erdp_pred_init(erdp_pred *p, const erd_mesh *mesh, uint32_t qmid,
 
 void erdp_pred_free(erdp_pred *p, const erd_allocator *a)
 {
-    erdp_free(a, p->star);
     erdp_free(a, p->fw);
     erdp_free(a, p->stamp);
     erdp_free(a, p->done);
@@ -48,50 +47,65 @@ void erdp_pred_free(erdp_pred *p, const erd_allocator *a)
 }
 
 /* The star of v with the wedges each face sees and its constrained edges at
- * v, fetched once per vertex (all of v's wedges use it). */
+ * v, fetched once per vertex (all of v's wedges use it), straight from the
+ * triangulation's half-edges: counter-clockwise from v's outgoing
+ * half-edge (the next triangle is across the edge entering v) and, when
+ * that meets the hull, clockwise from it for the rest of the fan. The
+ * order does not matter: the sums over the star are over sets. */
 static erd_status load_star(erdp_pred *p, const erd_allocator *a, uint32_t v)
 {
-    const erd_cdt *cdt = erd_mesh_cdt(p->mesh);
+    const erd_cdt *c = erd_mesh_cdt(p->mesh);
     const uint32_t *cw = erdp_mesh_corner_wedges(p->mesh);
-    uint32_t count = 0, i, nt = erd_mesh_triangle_count(p->mesh);
-    erd_status st;
+    uint32_t count = 0, nt = erd_mesh_triangle_count(p->mesh), h, h0, guard;
+    int pass, closed = 0;
     p->cached = ERD_NONE;
     p->count = 0;
     if (nt == 0 || cw == NULL) {
         p->cached = v;
         return ERD_OK;
     }
-    st = erd_cdt_vertex_star(cdt, v, p->star, p->star_cap, &count);
-    if (st == ERD_E_BUFFER_TOO_SMALL) {
-        uint32_t *ns = erdp_realloc_array(a, p->star, count, sizeof *ns);
-        uint32_t *nf;
-        if (ns == NULL)
-            return ERD_E_NOMEM;
-        p->star = ns;
-        nf = erdp_realloc_array(a, p->fw, count, FW * sizeof *nf);
-        if (nf == NULL)
-            return ERD_E_NOMEM;
-        p->fw = nf;
-        p->star_cap = count;
-        st = erd_cdt_vertex_star(cdt, v, p->star, p->star_cap, &count);
-    }
-    if (st != ERD_OK)
-        return st;
-    for (i = 0; i < count; i++) {
-        uint32_t t = p->star[i] / 3, c = p->star[i] % 3;
-        uint32_t cn = c == 2 ? 0 : c + 1, cp = c == 0 ? 2 : c - 1;
-        const uint32_t *f = cw + 3 * (size_t)t;
-        uint8_t cons = 0;
-        if (t >= nt)
+    if (c == NULL || c->degenerate || c->nt != nt || v >= c->nv)
+        return ERD_E_INVALID_ARG;
+    h0 = c->vedge[v];
+    for (pass = 0; pass < 2; pass++) {
+        if (pass == 1) { /* the hull was met: clockwise from the start */
+            h = CDTP_TW(c, h0) & CDTP_HMASK;
+            if (h == CDTP_HNONE)
+                break;
+            h = erdp_cdt_next(h);
+        } else
+            h = h0;
+        for (guard = 0; guard <= nt; guard++) {
+            uint32_t t = h / 3u, k = h - 3u * t, kn = k == 2 ? 0 : k + 1, kp = k == 0 ? 2 : k - 1;
+            const uint32_t *f = cw + 3 * (size_t)t, *tw = c->tri + 6u * (size_t)t + 3u;
+            uint32_t *o, nx;
+            if (count == p->star_cap) {
+                uint32_t ncap = 2 * p->star_cap, *nf;
+                nf = erdp_realloc_array(a, p->fw, ncap, FW * sizeof *nf);
+                if (nf == NULL)
+                    return ERD_E_NOMEM;
+                p->fw = nf;
+                p->star_cap = ncap;
+            }
+            o = p->fw + FW * (size_t)count++;
+            o[0] = f[k];
+            o[1] = f[kn];
+            o[2] = f[kp];
+            /* edge k runs v -> corner kn, edge kp runs corner kp -> v */
+            o[3] = (tw[k] >> 31) | ((tw[kp] >> 31) << 1);
+            nx = pass == 0 ? tw[kp] & CDTP_HMASK : tw[k] & CDTP_HMASK;
+            if (nx == CDTP_HNONE)
+                break;
+            h = pass == 0 ? nx : erdp_cdt_next(nx);
+            if (pass == 0 && h == h0) {
+                closed = 1;
+                break;
+            }
+        }
+        if (guard > nt)
             return ERD_E_INTERNAL;
-        st = erd_cdt_triangle(cdt, t, NULL, NULL, &cons);
-        if (st != ERD_OK)
-            return st;
-        p->fw[FW * i] = f[c];
-        p->fw[FW * i + 1] = f[cn];
-        p->fw[FW * i + 2] = f[cp];
-        /* Edge c runs v -> corner cn, edge cp runs corner cp -> v. */
-        p->fw[FW * i + 3] = ((cons >> c) & 1u) | (((cons >> cp) & 1u) << 1);
+        if (closed)
+            break; /* an interior vertex: the sweep closed */
     }
     p->count = count;
     p->cached = v;

@@ -14,9 +14,8 @@
 
 typedef struct erdp_pred {
     const erd_mesh *mesh;
-    uint32_t *star;      /* scratch for a vertex star */
     uint32_t *fw;        /* per star face: wedges seen at v and the next two corners, edge bits */
-    uint32_t star_cap;   /* capacity of star and fw (faces) */
+    uint32_t star_cap;   /* capacity of fw (faces) */
     uint32_t cached;     /* vertex whose star is loaded, or ERD_NONE */
     uint32_t count;      /* faces in the loaded star */
     uint32_t *stamp;     /* per wedge: last wedge that counted it, +1 */
