@@ -32,7 +32,7 @@ endif
 # erd-bench: one executable, one source per subcommand in bench/ (append to
 # bench_sources), plus the optional C++ file with the CGAL timings.
 bench_sources = ['erd-bench.c', 'bench/bench_util.c', 'bench/bench_cdt.c']
-bench_sources += 'bench/bench_raster.c'
+bench_sources += ['bench/bench_raster.c', 'bench/raster_ref.c']
 bench_c_args = ['-D_POSIX_C_SOURCE=200809L']
 bench_sources += 'bench/bench_table2.c'
 bench_sources += 'bench/bench_rd.c'

@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "bench.h"
+#include "bench/raster_ref.h"
 #include "cli.h"
 
 static void usage(FILE *f)
@@ -17,9 +18,13 @@ static void usage(FILE *f)
         "Builds an N x N mesh (default 512) of about --vertices vertices (default 5000:\n"
         "random polylines inserted as constraints, then random points) and times, single-\n"
         "threaded, the median of R runs (default 25) of each operation (only case NAME when\n"
-        "given, e.g. for a profiler). TSV columns:\n"
+        "given, e.g. for a profiler), the operations taking turns run by run, so that the\n"
+        "machine's speed drifts alike for all. TSV columns:\n"
         "  case           render (erd_mesh_render_into, after a fit: the mesh keeps its owned\n"
         "                 runs), render_cold (the same on a fresh clone: a decoder's case),\n"
+        "                 render_0.1.0 (liberd 0.1.0's rasteriser, kept in erd-bench as the\n"
+        "                 baseline, on the same mesh; checked to give the same image),\n"
+        "                 memset (clearing the image: the floor of any renderer),\n"
         "                 squared_error (erd_mesh_squared_error, after a fit), squared_error_cold\n"
         "                 (the same on a fresh clone),\n"
         "                 continuous (erd_mesh_render_continuous, incl. allocation),\n"
@@ -30,6 +35,7 @@ static void usage(FILE *f)
         "  seconds        median thread-CPU seconds per run (CLOCK_THREAD_CPUTIME_ID; the\n"
         "                 wall clock on a shared machine also counts other processes)\n"
         "  mpixels_per_s  pixels / seconds / 1e6\n"
+        "  vs_0.1.0       render_0.1.0's median time / this case's (render cases; else NA)\n"
         "Mesh statistics (triangles, wedges, constrained edges) go to stderr.\n");
 }
 
@@ -130,14 +136,23 @@ static erd_image *make_image(uint32_t n, uint64_t *rng)
     return img;
 }
 
-typedef enum op { OP_RENDER, OP_RENDER_COLD, OP_SE, OP_SE_COLD, OP_CONT, OP_JOINT, OP_FACE, OP_LINE } op;
-#define NOPS 8
+typedef enum op {
+    OP_RENDER, OP_RENDER_COLD, OP_REF, OP_MEMSET, OP_SE, OP_SE_COLD, OP_CONT, OP_JOINT, OP_FACE,
+    OP_LINE
+} op;
+#define NOPS 10
 
-static int run_op(op o, erd_mesh *m, const erd_image *img, erd_image *dst, double *secs)
+static int run_op(op o, erd_mesh *m, const bench_ref_mesh *ref, const erd_image *img,
+                  erd_image *dst, double *secs)
 {
     double t0 = cpu_now();
     erd_status st = ERD_OK;
-    if (o == OP_RENDER) {
+    if (o == OP_REF) {
+        bench_ref_render(ref, erd_image_data(dst));
+    } else if (o == OP_MEMSET) {
+        memset(erd_image_data(dst), 0,
+               sizeof(uint16_t) * erd_image_width(dst) * erd_image_height(dst));
+    } else if (o == OP_RENDER) {
         st = erd_mesh_render_into(m, dst);
     } else if (o == OP_RENDER_COLD || o == OP_SE_COLD) {
         /* a decoder's case: a fresh mesh without the fits' span cache (the
@@ -177,9 +192,9 @@ static int run_op(op o, erd_mesh *m, const erd_image *img, erd_image *dst, doubl
 
 int bench_raster(int argc, char **argv)
 {
-    static const char *names[NOPS] = {"render", "render_cold", "squared_error",
-                                       "squared_error_cold", "continuous", "joint_ls",
-                                       "face_ls", "line_search"};
+    static const char *names[NOPS] = {"render", "render_cold", "render_0.1.0", "memset",
+                                       "squared_error", "squared_error_cold", "continuous",
+                                       "joint_ls", "face_ls", "line_search"};
     unsigned long size = 512, nv = 5000, repeat = 25, seed = 1;
     const char *only = NULL;
     uint64_t rng;
@@ -190,8 +205,9 @@ int bench_raster(int argc, char **argv)
     erd_image *img = NULL, *dst = NULL;
     erd_error err;
     erd_status st;
-    double *t = NULL;
-    int i, rc = 1;
+    double *t = NULL, med[NOPS];
+    bench_ref_mesh ref;
+    int i, rc = 1, ran[NOPS];
 
     for (i = 1; i < argc; i += 2) {
         const char *a = argv[i];
@@ -264,19 +280,67 @@ int bench_raster(int argc, char **argv)
         cli_error("raster", "erd_mesh_fit failed");
         goto done;
     }
-    printf("case\tpixels\tvertices\tseconds\tmpixels_per_s\n");
-    for (i = 0; i < NOPS; i++) {
+    if (bench_ref_load(m, &ref) != 0) {
+        cli_error("raster", "out of memory");
+        goto done;
+    }
+    {
+        /* the baseline must give the library's image */
+        erd_image *a = NULL;
+        int same;
+        if (erd_mesh_render(m, &a) != ERD_OK) {
+            cli_error("raster", "erd_mesh_render failed");
+            bench_ref_free(&ref);
+            goto done;
+        }
+        bench_ref_render(&ref, erd_image_data(dst));
+        same = memcmp(erd_image_data(a), erd_image_data(dst),
+                      sizeof(uint16_t) * (size_t)size * size) == 0;
+        erd_image_destroy(a);
+        if (!same) {
+            cli_error("raster", "the library's image differs from liberd 0.1.0's");
+            bench_ref_free(&ref);
+            goto done;
+        }
+        fprintf(stderr, "erd-bench raster: render and render_0.1.0 give the same image\n");
+    }
+    /* repeat rounds of every case in turn; times[i * repeat + r] */
+    free(t);
+    t = malloc(sizeof(double) * repeat * NOPS);
+    if (t == NULL) {
+        cli_error("raster", "out of memory");
+        bench_ref_free(&ref);
+        goto done;
+    }
+    for (i = 0; i < NOPS; i++)
+        ran[i] = only == NULL || strcmp(only, names[i]) == 0;
+    {
         unsigned long r;
-        double med, px = (double)size * (double)size;
-        if (only != NULL && strcmp(only, names[i]) != 0)
-            continue;
         for (r = 0; r < repeat; r++)
-            if (run_op((op)i, m, img, dst, &t[r]) != 0)
-                goto done;
-        qsort(t, repeat, sizeof *t, cmp_double);
-        med = t[repeat / 2];
-        printf("%s\t%.0f\t%u\t%.6f\t%.1f\n", names[i], px, erd_mesh_vertex_count(m), med,
-               px / med / 1e6);
+            for (i = 0; i < NOPS; i++)
+                if (ran[i] && run_op((op)i, m, &ref, img, dst, &t[(size_t)i * repeat + r]) != 0) {
+                    bench_ref_free(&ref);
+                    goto done;
+                }
+    }
+    bench_ref_free(&ref);
+    printf("case\tpixels\tvertices\tseconds\tmpixels_per_s\tvs_0.1.0\n");
+    for (i = 0; i < NOPS; i++)
+        if (ran[i]) {
+            qsort(t + (size_t)i * repeat, repeat, sizeof *t, cmp_double);
+            med[i] = t[(size_t)i * repeat + repeat / 2];
+        }
+    for (i = 0; i < NOPS; i++) {
+        double px = (double)size * (double)size;
+        char vs[32];
+        if (!ran[i])
+            continue;
+        if (ran[OP_REF] && (i == OP_RENDER || i == OP_RENDER_COLD || i == OP_REF))
+            snprintf(vs, sizeof vs, "%.2f", med[OP_REF] / med[i]);
+        else
+            snprintf(vs, sizeof vs, "NA");
+        printf("%s\t%.0f\t%u\t%.6f\t%.1f\t%s\n", names[i], px, erd_mesh_vertex_count(m), med[i],
+               px / med[i] / 1e6, vs);
         fflush(stdout);
     }
     rc = 0;
