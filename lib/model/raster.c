@@ -1,11 +1,94 @@
 /* Rasteriser: the model (wedge values), the continuous model (vertex
  * values), and the paper's error image. */
 #include <math.h>
+#include <string.h>
 
 #include "image/image_impl.h"
 #include "model/raster.h"
 
 typedef char erdp_chunk_table_is_8_wide[ERDP_CHUNK == 8 ? 1 : -1];
+
+/* ------------------------------------------------- the pixel runs
+ *
+ * One run of `count` pixels of a face: q = floor(T / 4D) with T stepping by
+ * tx (raster.h), eight pixels a chunk. The lanes of a chunk compute
+ * double(T) + k double(tx), which is the exact double(T + k tx) (integers
+ * below 2^53), times 1 / 4D: the same double as erdp_value_at's, so the
+ * same q. For an owned pixel 0 <= q <= maxval (a convex combination of the
+ * corner values, and T > 0), so no clamp is needed; lanes past the end of
+ * the run are thrown away (the image keeps its samples there), whatever
+ * they hold. SSE2 (every x86-64): two doubles a register, truncation that
+ * is defined for any double, and 16-bit samples packed with a bias of
+ * 32768 (the signed pack saturates at 32767). Elsewhere, erdp_value_chunk. */
+#if defined(__SSE2__)
+#include <emmintrin.h>
+
+typedef struct run_face {
+    __m128d off[4]; /* k * tx for the lane pairs (0, 1) .. (6, 7) */
+    __m128d inv;    /* 1 / 4D */
+    int64_t tx;
+} run_face;
+
+static inline void run_face_init(run_face *r, const erdp_value_face *v)
+{
+    double tdx = (double)v->tx;
+    r->off[0] = _mm_set_pd(tdx, 0.0);
+    r->off[1] = _mm_set_pd(3.0 * tdx, 2.0 * tdx);
+    r->off[2] = _mm_set_pd(5.0 * tdx, 4.0 * tdx);
+    r->off[3] = _mm_set_pd(7.0 * tdx, 6.0 * tdx);
+    r->inv = _mm_set1_pd(v->inv);
+    r->tx = v->tx;
+}
+
+/* The eight samples from T on, as 16-bit values in one register. */
+static inline __m128i run_chunk(const run_face *r, int64_t t)
+{
+    __m128d td = _mm_set1_pd((double)t);
+    __m128i q0 = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(td, r->off[0]), r->inv));
+    __m128i q1 = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(td, r->off[1]), r->inv));
+    __m128i q2 = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(td, r->off[2]), r->inv));
+    __m128i q3 = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(td, r->off[3]), r->inv));
+    __m128i bias = _mm_set1_epi32(32768);
+    __m128i lo = _mm_sub_epi32(_mm_unpacklo_epi64(q0, q1), bias);
+    __m128i hi = _mm_sub_epi32(_mm_unpacklo_epi64(q2, q3), bias);
+    return _mm_xor_si128(_mm_packs_epi32(lo, hi), _mm_set1_epi16((short)0x8000));
+}
+
+/* Write the run p[0 .. count) from T, and nothing else: whole chunks, then
+ * the last count % 8 samples by one store each of 4, 2 and 1 samples,
+ * taken or sent to scratch by the bits of the count, without a branch.
+ * Writing exactly the run never reads the image, so a run never waits for
+ * the store of a neighbouring face's run to the same row (a chunk blended
+ * with the image would load what that store just wrote, and a partial
+ * overlap cannot be forwarded). `room` (samples of the image from p) is
+ * not needed. */
+static inline void run_put(const run_face *r, uint16_t *p, int64_t t, uint32_t count,
+                           size_t room)
+{
+    uint16_t tmp[ERDP_CHUNK], junk[4];
+    uint32_t o;
+    __m128i q;
+    (void)room;
+    while (count >= ERDP_CHUNK) {
+        _mm_storeu_si128((__m128i *)(void *)p, run_chunk(r, t));
+        p += ERDP_CHUNK;
+        t += ERDP_CHUNK * r->tx;
+        count -= ERDP_CHUNK;
+    }
+    q = run_chunk(r, t);
+    _mm_storeu_si128((__m128i *)(void *)tmp, q);
+    memcpy(count & 4 ? p : junk, tmp, 8);
+    o = count & 4;
+    memcpy(count & 2 ? p + o : junk, tmp + o, 4);
+    o += count & 2;
+    memcpy(count & 1 ? p + o : junk, tmp + o, 2);
+}
+#else
+typedef struct run_face {
+    const erdp_value_face *v;
+} run_face;
+
+static inline void run_face_init(run_face *r, const erdp_value_face *v) { r->v = v; }
 
 /* keep[n][k]: 0xffff where lane k of a chunk with n pixels of the run left
  * keeps the image's sample (k >= n) */
@@ -20,42 +103,243 @@ static const uint16_t keep[ERDP_CHUNK + 1][ERDP_CHUNK] = {
     {0, 0, 0, 0, 0, 0, 0, 0xffff},
     {0, 0, 0, 0, 0, 0, 0, 0}};
 
+static inline void run_put(const run_face *r, uint16_t *restrict p, int64_t t, uint32_t count,
+                           size_t room)
+{
+    const erdp_value_face *v = r->v;
+    uint32_t n, k;
+    for (n = 0; n < count; n += ERDP_CHUNK, p += ERDP_CHUNK) {
+        uint32_t left = count - n;
+        uint16_t q[ERDP_CHUNK];
+        const uint16_t *mk;
+        if (room - n < ERDP_CHUNK) {
+            for (k = 0; k < left; k++)
+                p[k] = (uint16_t)erdp_value_at(v, t + (int64_t)k * v->tx);
+            break;
+        }
+        erdp_value_chunk(v, t, q);
+        mk = keep[left < ERDP_CHUNK ? left : ERDP_CHUNK];
+        for (k = 0; k < ERDP_CHUNK; k++)
+            p[k] = (uint16_t)((q[k] & ~mk[k]) | (p[k] & mk[k]));
+        t += ERDP_CHUNK * v->tx;
+    }
+}
+#endif
+
+/* ------------------------------------------------------- the faces */
+
+/* Walker of the edge from (xa, ya) down to (xb, yb) on row ya (span.c's
+ * edge_walk: the root is xa there; floor(dx / den) through a double
+ * division, exact for |dx|, den < 2^16). */
+static inline erdp_edge_walk walker(int32_t xa, int32_t ya, int32_t xb, int32_t yb)
+{
+    erdp_edge_walk e;
+    int32_t dx = xb - xa, den = yb - ya + (int32_t)(yb == ya), q, r, neg;
+    q = (int32_t)((double)dx / (double)den);
+    r = dx - q * den;
+    neg = -(int32_t)(r < 0);
+    e.den = den;
+    e.dq = q + neg;
+    e.dr = r + (den & neg);
+    e.q = xa;
+    e.t = 0;
+    return e;
+}
+
+#if defined(__GNUC__)
+#define RS_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define RS_ALWAYS_INLINE inline
+#endif
+
+/* Rows y0..y1 of a face between the walkers *b0 (left bound) and *b1
+ * (right bound), T of (0, y0) being trow; `tie`: the face reaches the last
+ * column, so its rule applies (span.h: a right bound exactly at W-1 keeps
+ * the pixel). The walkers are left on row y1 + 1. */
+static RS_ALWAYS_INLINE void face_rows(const run_face *r, uint16_t *out, size_t npix, int32_t w,
+                                       int32_t y0, int32_t y1, erdp_edge_walk *b0,
+                                       erdp_edge_walk *b1, int64_t trow, int64_t tx, int64_t ty,
+                                       const int tie)
+{
+    int32_t yy, q0 = b0->q, t0 = b0->t, dq0 = b0->dq, dr0 = b0->dr, den0 = b0->den;
+    int32_t q1 = b1->q, t1 = b1->t, dq1 = b1->dq, dr1 = b1->dr, den1 = b1->den;
+    uint16_t *row = out + (size_t)y0 * (size_t)w;
+    for (yy = y0; yy <= y1; yy++, trow += ty, row += w) {
+        int32_t lo = q0, hi = q1 - 1, c;
+        if (tie && hi == w - 2)
+            hi += (int32_t)(t1 == 0);
+        /* erdp_edge_step, both walkers */
+        t0 += dr0;
+        c = -(int32_t)(t0 > 0);
+        q0 += dq0 - c;
+        t0 -= den0 & c;
+        t1 += dr1;
+        c = -(int32_t)(t1 > 0);
+        q1 += dq1 - c;
+        t1 -= den1 & c;
+        if (lo <= hi)
+            run_put(r, row + lo, trow + tx * lo, (uint32_t)(hi - lo + 1),
+                    npix - (size_t)(row + lo - out));
+    }
+    b0->q = q0;
+    b0->t = t0;
+    b1->q = q1;
+    b1->t = t1;
+}
+
+/* What the rows of one face need, set up ahead (face_setup_2d). */
+typedef struct face_setup {
+    int64_t trow, tx, ty; /* T at (0, y0), its steps in x and y */
+    double inv;           /* 1 / 4D */
+    erdp_edge_walk b0, b1, nx; /* left and right bound on row y0; the edge below the middle corner */
+    int32_t y0, ysw, y1;  /* rows y0..ysw-1, then (nx replacing the bound on its side) ysw..y1 */
+    int32_t up, tie;      /* nx replaces b1 (else b0); the face reaches the last column */
+} face_setup;
+
+/* Face f of a 2-D mesh: erdp_face_iter's ownership rule (span.h, span.c:
+ * the same walkers, switch and tie rules), set up for the renderer alone.
+ * T is taken relative to the top corner, where the barycentric numerators
+ * are (D, 0, 0): T = (4 z_top + 2) D + 1 there, the same affine function
+ * as erdp_value_face_init's. */
+static inline void face_setup_2d(const erd_mesh *m, uint32_t f, const int64_t z[3],
+                                 face_setup *fs)
+{
+    const uint32_t *fv = m->face_v + 3 * (size_t)f;
+    const int32_t *p0 = m->vxy + 2 * (size_t)fv[0], *p1 = m->vxy + 2 * (size_t)fv[1];
+    const int32_t *p2 = m->vxy + 2 * (size_t)fv[2];
+    int32_t x[3], y[3], xt, yt, xa, ya, xc, yc, ymid, ymax, xu, xl, up, yy, y_end;
+    int32_t w = (int32_t)m->width, h = (int32_t)m->height, pointed;
+    int64_t d, tx, ty;
+    int top, ia, ic;
+    x[0] = p0[0];
+    y[0] = p0[1];
+    x[1] = p1[0];
+    y[1] = p1[1];
+    x[2] = p2[0];
+    y[2] = p2[1];
+    d = ((int64_t)x[1] - x[0]) * ((int64_t)y[2] - y[0]) - ((int64_t)y[1] - y[0]) * ((int64_t)x[2] - x[0]);
+    tx = 4 * (z[0] * (y[1] - y[2]) + z[1] * (y[2] - y[0]) + z[2] * (y[0] - y[1]));
+    ty = 4 * (z[0] * (x[2] - x[1]) + z[1] * (x[0] - x[2]) + z[2] * (x[1] - x[0]));
+    fs->inv = 1.0 / (4.0 * (double)d);
+    /* the top corner (the first of the lowest rows), then the next corner
+     * in orient-positive order (A, right chain) and the one after (C) */
+    {
+        /* masks, not branches: the shapes vary from face to face */
+        int32_t m1 = -(int32_t)(y[1] < y[0]), y01 = (y[1] & m1) | (y[0] & ~m1), m2, mu;
+        m2 = -(int32_t)(y[2] < y01);
+        top = (int)((2 & m2) | (1 & m1 & ~m2));
+        /* A = (top + 1) % 3, C = (top + 2) % 3, by arithmetic */
+        ia = top + 1 - 3 * (top >> 1);
+        ic = top + 2 - 3 * ((top + 1) >> 1);
+        xt = x[top];
+        yt = y[top];
+        xa = x[ia];
+        ya = y[ia];
+        xc = x[ic];
+        yc = y[ic];
+        up = ya < yc;
+        mu = -up;
+        ymid = (ya & mu) | (yc & ~mu);
+        ymax = (yc & mu) | (ya & ~mu);
+        xu = (xa & mu) | (xc & ~mu);
+        xl = (xc & mu) | (xa & ~mu);
+    }
+    fs->tie = (x[0] == w - 1) | (x[1] == w - 1) | (x[2] == w - 1);
+    fs->b0 = walker(xt, yt, xc, yc);
+    fs->b1 = walker(xt, yt, xa, ya);
+    fs->nx = walker(xu, ymid, xl, ymax);
+    /* a flat top keeps its row, a pointed top's row is empty */
+    pointed = ymid > yt;
+    if (pointed) {
+        erdp_edge_step(&fs->b0);
+        erdp_edge_step(&fs->b1);
+    }
+    /* a bottom edge keeps its row only on the last image row; the switch
+     * comes on the middle row (never for a flat bottom) */
+    y_end = ya == yc && ymax == h - 1 ? ymax : ymax - 1;
+    yy = yt + pointed;
+    fs->y0 = yy;
+    fs->y1 = y_end;
+    fs->ysw = ya == yc ? y_end + 1 : ymid;
+    fs->up = up;
+    fs->tx = tx;
+    fs->ty = ty;
+    fs->trow = (4 * z[top] + 2) * d + 1 + ty * (yy - yt) - tx * xt;
+}
+
+/* The rows of a face set up by face_setup_2d, in two loops (above and
+ * below the switch). */
+static void face_draw_2d(const face_setup *fs, uint16_t *out, size_t npix, int32_t w,
+                         uint32_t maxval)
+{
+    erdp_value_face v;
+    run_face r;
+    erdp_edge_walk b0 = fs->b0, b1 = fs->b1;
+    int32_t yy = fs->y0, y1;
+    int64_t trow = fs->trow;
+    v.tx = fs->tx;
+    v.ty = fs->ty;
+    v.t0 = 0; /* unused: the runs take T from trow */
+    v.inv = fs->inv;
+    v.maxv = (double)maxval;
+    run_face_init(&r, &v);
+    y1 = fs->ysw - 1 < fs->y1 ? fs->ysw - 1 : fs->y1;
+    if (y1 >= yy) {
+        if (fs->tie)
+            face_rows(&r, out, npix, w, yy, y1, &b0, &b1, trow, fs->tx, fs->ty, 1);
+        else
+            face_rows(&r, out, npix, w, yy, y1, &b0, &b1, trow, fs->tx, fs->ty, 0);
+        trow += fs->ty * (y1 + 1 - yy);
+        yy = y1 + 1;
+    }
+    if (yy > fs->y1)
+        return;
+    if (fs->up)
+        b1 = fs->nx;
+    else
+        b0 = fs->nx;
+    if (fs->tie)
+        face_rows(&r, out, npix, w, yy, fs->y1, &b0, &b1, trow, fs->tx, fs->ty, 1);
+    else
+        face_rows(&r, out, npix, w, yy, fs->y1, &b0, &b1, trow, fs->tx, fs->ty, 0);
+}
+
+/* Faces are set up a block at a time, then drawn: the set-up of one face
+ * (divisions among it) does not wait behind the loops of the one before,
+ * whose exits the branch predictor often misses. */
+#define SETUP_BLOCK 32
+
 void erdp_raster_faces(const erd_mesh *m, const uint16_t *wedge_values,
                        const uint16_t *vertex_values, uint16_t *out)
 {
     size_t npix = (size_t)m->width * m->height;
     uint32_t f;
+    if (!m->one_d && m->span_first == NULL) {
+        face_setup fs[SETUP_BLOCK];
+        for (f = 0; f < m->nfaces; f += SETUP_BLOCK) {
+            uint32_t n = m->nfaces - f < SETUP_BLOCK ? m->nfaces - f : SETUP_BLOCK, k;
+            for (k = 0; k < n; k++) {
+                int64_t z[3];
+                erdp_face_values(m, f + k, wedge_values, vertex_values, z);
+                face_setup_2d(m, f + k, z, &fs[k]);
+            }
+            for (k = 0; k < n; k++)
+                face_draw_2d(&fs[k], out, npix, (int32_t)m->width, m->maxval);
+        }
+        return;
+    }
     for (f = 0; f < m->nfaces; f++) {
         erdp_face_walk wk;
         erdp_span s;
         erdp_value_face v;
+        run_face r;
         int64_t z[3];
         erdp_face_values(m, f, wedge_values, vertex_values, z);
         erdp_face_walk_init(&wk, m, f);
         erdp_value_face_init(&v, &wk.it, z, m->maxval);
-        while (erdp_face_walk_next(&wk, &s)) {
-            uint16_t *restrict p = out + s.start;
-            int64_t t = erdp_value_run_start(&v, &s);
-            uint32_t n, k;
-            for (n = 0; n < s.count; n += ERDP_CHUNK, p += ERDP_CHUNK) {
-                uint32_t left = s.count - n;
-                uint16_t q[ERDP_CHUNK];
-                const uint16_t *mk;
-                if (s.start + n + ERDP_CHUNK > npix) {
-                    /* the image's last pixels: exactly the run */
-                    for (k = 0; k < left; k++)
-                        p[k] = (uint16_t)erdp_value_at(&v, t + (int64_t)k * v.tx);
-                    break;
-                }
-                /* a whole chunk; pixels past the run (other faces', still in
-                 * the image) get their own value back */
-                erdp_value_chunk(&v, t, q);
-                mk = keep[left < ERDP_CHUNK ? left : ERDP_CHUNK];
-                for (k = 0; k < ERDP_CHUNK; k++)
-                    p[k] = (uint16_t)((q[k] & ~mk[k]) | (p[k] & mk[k]));
-                t += ERDP_CHUNK * v.tx;
-            }
-        }
+        run_face_init(&r, &v);
+        while (erdp_face_walk_next(&wk, &s))
+            run_put(&r, out + s.start, erdp_value_run_start(&v, &s), s.count, npix - s.start);
     }
 }
 
