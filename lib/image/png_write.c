@@ -13,6 +13,13 @@
 
 #include "image/png_common.h"
 
+/* zlib's Z_RLE (3 since zlib 1.2.0), without needing zlib's header. */
+#ifdef Z_RLE
+#define ERDP_Z_RLE Z_RLE
+#else
+#define ERDP_Z_RLE 3
+#endif
+
 typedef struct png_writer {
     erdp_png_base base; /* first: libpng's error and memory pointer */
     const erd_image *img;
@@ -92,6 +99,15 @@ static erd_status encode(png_writer *w)
         sig.gray = (png_byte)img->bits;
         png_set_sBIT(w->png, w->info, &sig);
     }
+    /* Paeth on every row and zlib's run-length strategy: on liberd's
+     * decoded images (piecewise linear, so Paeth predicts them nearly
+     * exactly) and on photographs alike, smaller files than libpng's
+     * defaults (adaptive filters, deflate level 6: lena at 2 % 93,355 ->
+     * 91,860 bytes; the lena photograph 167,370 -> 155,729) for about a
+     * quarter of the instructions (108.9 -> 29.2 M on lena at 2 %). The
+     * level does not matter to Z_RLE. */
+    png_set_filter(w->png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
+    png_set_compression_strategy(w->png, ERDP_Z_RLE);
     png_write_info(w->png, w->info);
     rowbytes = png_get_rowbytes(w->png, w->info);
     w->row = erdp_malloc(w->base.alloc, rowbytes);
