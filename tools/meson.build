@@ -36,7 +36,7 @@ bench_sources += ['bench/bench_raster.c', 'bench/raster_ref.c']
 bench_c_args = ['-D_POSIX_C_SOURCE=200809L']
 bench_sources += 'bench/bench_table2.c'
 bench_sources += 'bench/bench_rd.c'
-bench_sources += 'bench/bench_decode.c'
+bench_sources += ['bench/bench_decode.c', 'bench/bench_decoders.c']
 bench_sources += 'bench/bench_scale.c'
 bench_c_args += '-DERD_SHARED_IMAGES_DEFAULT="' + shared_images + '"'
 if have_cgal

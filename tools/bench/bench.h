@@ -26,6 +26,7 @@ extern "C" {
 
 int bench_cdt(int argc, char **argv);
 int bench_decode(int argc, char **argv);
+int bench_decoders(int argc, char **argv);
 int bench_table2(int argc, char **argv);
 int bench_raster(int argc, char **argv);
 int bench_rd(int argc, char **argv);
