@@ -162,6 +162,26 @@ static inline int64_t dither_site(uint8_t *row, uint32_t x, int64_t f, int64_t t
 }
 
 #if defined(__GNUC__)
+#define ERDP_UNLIKELY(x) __builtin_expect(!!(x), 0)
+#else
+#define ERDP_UNLIKELY(x) (x)
+#endif
+
+/* Clear `mark` in row[0..n), eight sites a word. */
+static void clear_marks(uint8_t *row, uint32_t n, uint8_t mark)
+{
+    uint64_t keep = 0x0101010101010101ull * (uint8_t)~mark, v;
+    uint32_t i;
+    for (i = 0; i + 8 <= n; i += 8) {
+        memcpy(&v, row + i, 8);
+        v &= keep;
+        memcpy(row + i, &v, 8);
+    }
+    for (; i < n; i++)
+        row[i] &= (uint8_t)~mark;
+}
+
+#if defined(__GNUC__)
 #define GD_ALWAYS_INLINE __attribute__((always_inline)) inline
 #else
 #define GD_ALWAYS_INLINE inline
@@ -186,12 +206,18 @@ static GD_ALWAYS_INLINE uint32_t dither_interior(const erdp_grid_work *wk, uint3
     int64_t carry = 0, acc_prev = next[x - dir + 1], acc_cur = next[x + 1];
     uint32_t count = 0;
     for (; x != end; x += dir) {
-        int64_t f = sd[x] + cur[x + 1] + carry;
-        uint8_t site = row[x];
-        int tk = (site & taken) != 0, on = tk || f >= threshold, nw = on && !tk;
-        int64_t e = on ? f - level : f, s7, s3, s5;
-        row[x] = (uint8_t)((site & (uint8_t)~mark) | (nw ? mark : 0));
-        count += (uint32_t)nw;
+        int64_t f = sd[x] + cur[x + 1] + carry, e = f, s7, s3, s5;
+        /* Branches, not masks: a site is on rarely (a few per cent of the
+         * sites are chosen or taken), so the predicted path carries the
+         * error on with no compare or select on the site-to-site chain.
+         * The row's old marks were cleared before. */
+        if (ERDP_UNLIKELY(f >= threshold || (row[x] & taken) != 0)) {
+            e = f - level;
+            if ((row[x] & taken) == 0) {
+                row[x] = (uint8_t)(row[x] | mark);
+                count++;
+            }
+        }
         s7 = floor_div16(e * 7);
         s3 = floor_div16(e * 3);
         s5 = floor_div16(e * 5);
@@ -226,6 +252,7 @@ uint32_t erdp_grid_dither_pass(const erdp_grid *g, erdp_grid_work *wk, uint32_t 
             uint32_t xf = dir > 0 ? 0 : w - 1, xl = dir > 0 ? w - 1 : 0;
             int64_t e;
             next[xf + 1] = next[xf + 1 + dir] = next[xl + 1] = 0;
+            clear_marks(row, w, mark); /* the interior's mark once it is chosen */
             e = dither_site(row, xf, wk->site[xf] + cur[xf + 1], threshold, level, taken, mark,
                             &count);
             spread_border(cur, next, (ptrdiff_t)xf + 1, dir, e, 1, 0, 1);

@@ -3,7 +3,7 @@
  * reading, decoding and writing the output included), in paired rounds.
  *
  * For each image: liberd encodes it at the density asked (erd-encode's
- * settings), which sets the target size S; cwebp (-m 6, quality bisected),
+ * settings), which sets the target size S; cwebp (-m 6, its -size search),
  * opj_compress (-I, ratio raised until it fits) and avifenc (4:0:0, min =
  * max quantizer bisected) make the largest files they can that are not
  * larger than S, when those programs are installed. Then every round runs
@@ -292,9 +292,23 @@ static int bench_image(const char *dir, const char *name, double density, int ru
     erd_buffer_free(&buf);
     /* the others at matched size */
     if (have_prog("cwebp") && have_prog("dwebp")) {
+        /* cwebp's own size search (-size, 10 passes), its target lowered
+         * until the file fits; the quality steps are too coarse at these
+         * rates (lena: q 0 gives 2800 bytes, q 5 4794) */
+        long want = target;
+        int tries;
         snprintf(dc[1].file, sizeof dc[1].file, "%s/o.webp", tmp);
-        dc[1].ok = bisect_quality("cwebp -quiet -m 6 -q %d -alpha_q %d %s -o %s", in_png,
-                                  dc[1].file, 0, 100, 1, target, &dc[1].bytes) >= 0;
+        for (tries = 0; tries < 12 && !dc[1].ok; tries++, want = want * 97 / 100) {
+            snprintf(cmd, sizeof cmd, "cwebp -quiet -m 6 -pass 10 -size %ld %s -o %s", want,
+                     in_png, dc[1].file);
+            if (run_quiet(cmd) != 0)
+                break;
+            dc[1].bytes = file_size(dc[1].file);
+            dc[1].ok = dc[1].bytes > 0 && dc[1].bytes <= target;
+        }
+        if (!dc[1].ok)
+            dc[1].ok = bisect_quality("cwebp -quiet -m 6 -q %d -alpha_q %d %s -o %s", in_png,
+                                      dc[1].file, 0, 100, 1, target, &dc[1].bytes) >= 0;
     }
     if (have_prog("opj_compress") && have_prog("opj_decompress")) {
         double raw = (double)erd_image_width(img) * erd_image_height(img) *
