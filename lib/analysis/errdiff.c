@@ -5,8 +5,9 @@
  * accumulated value f reaches t is chosen and emits output level 2t, and the
  * error f - 2t*b is spread to the unvisited neighbours with the weights 7/16
  * (ahead), 3/16 (behind-below), 5/16 (below) and 1/16 (ahead-below). Weights
- * of targets outside the image are dropped and the rest renormalised, so no
- * error leaks out ("no-leak" borders). Rows alternate direction (serpentine).
+ * of targets beside the image are dropped and the rest renormalised; what
+ * would go below the last row leaks (see spread). Rows alternate direction
+ * (serpentine).
  * Only two rows of error are kept.
  *
  * The count falls as t grows (not strictly: dithering is chaotic), so the
@@ -38,6 +39,7 @@ void erdp_ed_params_default(erdp_ed_params *p)
     p->max_passes = 60;
     p->tolerance = 0;
     p->taken_feedback = 0;
+    p->border_n = 0;
 }
 
 typedef struct ed_ctx {
@@ -46,16 +48,55 @@ typedef struct ed_ctx {
     uint32_t w, h;
     int serpentine, feedback;
     double *row0, *row1; /* w+2 each, index x+1 */
+    int capped;          /* the border caps apply (cap_border) */
+    uint32_t lcount[4], lcap[4]; /* vertices on rows 0, H-1, columns 0, W-1; caps */
 } ed_ctx;
 
+/* Bit l set when pixel idx lies on border line l. */
+static unsigned lines_of(const ed_ctx *c, size_t idx)
+{
+    uint32_t x = (uint32_t)(idx % c->w), y = (uint32_t)(idx / c->w);
+    return (y == 0 ? 1u : 0u) | (y == c->h - 1 ? 2u : 0u) | (x == 0 ? 4u : 0u) |
+           (x == c->w - 1 ? 8u : 0u);
+}
+
+/* 1 when a point at pixel idx would put a border line over its cap. */
+static int on_full_line(const ed_ctx *c, size_t idx)
+{
+    unsigned b, l;
+    if (!c->capped)
+        return 0;
+    b = lines_of(c, idx);
+    for (l = 0; l < 4; l++)
+        if (((b >> l) & 1u) && c->lcount[l] >= c->lcap[l])
+            return 1;
+    return 0;
+}
+
+static void count_lines(ed_ctx *c, size_t idx)
+{
+    unsigned b = lines_of(c, idx), l;
+    for (l = 0; l < 4; l++)
+        c->lcount[l] += (b >> l) & 1u;
+}
+
 /* Send error e of the pixel at padded index xi to its unvisited neighbours,
- * renormalising the weights of the targets that exist. */
+ * renormalising the weights of the targets that exist in a row with a row
+ * below it. The last row keeps only its share ahead (7/16): the rest would
+ * go below the image and leaks, as does all of the last pixel's error.
+ * Renormalising there too sent the error every row above had passed down
+ * (the positive residue of the dither, about W/4 points' worth) along the
+ * last row, which turned it into a row of points: lena at 2 %, 113 of 5243
+ * on row 511 with the codec defaults, 115-131 of 200 at N = 200. */
 static void spread(double *cur, double *next, size_t xi, int dir, double e, int ahead,
                    int behind, int below)
 {
     int wsum = (ahead ? 7 : 0) + (below ? 5 + (behind ? 3 : 0) + (ahead ? 1 : 0) : 0);
-    if (wsum == 0)
-        return; /* the last pixel: nowhere to send the error */
+    if (!below) {
+        if (ahead)
+            cur[(ptrdiff_t)xi + dir] += e * (7.0 / 16.0);
+        return;
+    }
     e /= (double)wsum;
     if (ahead)
         cur[(ptrdiff_t)xi + dir] += 7.0 * e;
@@ -211,7 +252,7 @@ static int has_vertex_neighbour(const ed_ctx *c, const uint8_t *out, uint32_t id
 }
 
 /* Add `deficit` points (two phases, see the file comment). */
-static erd_status top_up(const ed_ctx *c, uint8_t *out, uint32_t deficit,
+static erd_status top_up(ed_ctx *c, uint8_t *out, uint32_t deficit,
                          const erd_allocator *a)
 {
     size_t npix = (size_t)c->w * c->h, i;
@@ -221,7 +262,8 @@ static erd_status top_up(const ed_ctx *c, uint8_t *out, uint32_t deficit,
     hp.v = erdp_malloc_array(a, npix, sizeof(uint32_t));
     if (hp.v == NULL)
         return ERD_E_NOMEM;
-    for (phase = 0; phase < 2 && deficit > 0; phase++) {
+    /* with the border caps, a last phase without them (tiny lattices) */
+    for (phase = 0; phase < (c->capped ? 3 : 2) && deficit > 0; phase++) {
         hp.n = 0;
         for (i = 0; i < npix; i++)
             if (!out[i] && !(c->taken != NULL && c->taken[i]))
@@ -229,9 +271,12 @@ static erd_status top_up(const ed_ctx *c, uint8_t *out, uint32_t deficit,
         heap_build(&hp);
         while (deficit > 0 && hp.n > 0) {
             uint32_t idx = heap_pop(&hp);
-            if (phase == 0 && has_vertex_neighbour(c, out, idx))
+            if ((phase == 0 && has_vertex_neighbour(c, out, idx)) ||
+                (phase < 2 && on_full_line(c, idx)))
                 continue;
             out[idx] = 1;
+            if (c->capped)
+                count_lines(c, idx);
             deficit--;
         }
     }
@@ -268,12 +313,71 @@ static erd_status trim(const ed_ctx *c, uint8_t *out, uint32_t surplus,
     return ERD_OK;
 }
 
+/* No border line (row 0 or H-1, column 0 or W-1) may hold more than
+ * max(8, 3 N / H) vertices (W for a column), N the vertices in all (taken
+ * pixels included): a line over its cap gives up its chosen points of
+ * smallest density, and the same number is added elsewhere by the top-up
+ * rule, off the lines at their cap. Error diffusion runs along the border
+ * with one-sided neighbourhoods, and the refinement's error density is
+ * largest there (border pixels lie on hull edges, interpolated from two
+ * vertices), which left up to 48 of 5243 vertices on lena's row 511. */
+static erd_status cap_border(ed_ctx *c, uint8_t *out, uint32_t target, uint32_t border_n,
+                             const erd_allocator *a)
+{
+    size_t npix = (size_t)c->w * c->h, i;
+    uint32_t ntaken = 0, line, moved = 0;
+    if (c->w < 3 || c->h < 3)
+        return ERD_OK;
+    for (i = 0; c->taken != NULL && i < npix; i++)
+        ntaken += c->taken[i] != 0;
+    memset(c->lcount, 0, sizeof c->lcount);
+    for (line = 0; line < 4; line++) {
+        double lim = 3.0 * (double)(border_n != 0 ? border_n : target + ntaken) /
+                     (double)(line < 2 ? c->h : c->w);
+        c->lcap[line] = (uint32_t)floor(lim > 8.0 ? lim : 8.0);
+    }
+    for (line = 0; line < 4; line++) {
+        int row = line < 2;
+        uint32_t len = row ? c->w : c->h, k;
+        for (k = 0; k < len; k++) {
+            size_t idx = row ? (size_t)(line == 0 ? 0 : c->h - 1) * c->w + k
+                             : (size_t)k * c->w + (line == 2 ? 0 : c->w - 1);
+            c->lcount[line] += out[idx] || (c->taken != NULL && c->taken[idx]);
+        }
+    }
+    for (line = 0; line < 4; line++) {
+        int row = line < 2;
+        uint32_t len = row ? c->w : c->h, k;
+        while (c->lcount[line] > c->lcap[line]) {
+            /* the chosen point of smallest density on the line (the last on ties) */
+            size_t at = SIZE_MAX;
+            unsigned b, l;
+            for (k = 0; k < len; k++) {
+                size_t idx = row ? (size_t)(line == 0 ? 0 : c->h - 1) * c->w + k
+                                 : (size_t)k * c->w + (line == 2 ? 0 : c->w - 1);
+                if (out[idx] && (at == SIZE_MAX || c->d[idx] <= c->d[at]))
+                    at = idx;
+            }
+            if (at == SIZE_MAX)
+                break; /* only taken pixels left there */
+            out[at] = 0;
+            b = lines_of(c, at);
+            for (l = 0; l < 4; l++)
+                c->lcount[l] -= (b >> l) & 1u;
+            moved++;
+        }
+    }
+    c->capped = 1;
+    return moved > 0 ? top_up(c, out, moved, a) : ERD_OK;
+}
+
 erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,
                                const uint8_t *taken, uint8_t *out, uint32_t have,
-                               uint32_t target, const erd_allocator *a)
+                               uint32_t target, uint32_t border_n, const erd_allocator *a)
 {
     ed_ctx ctx;
     size_t npix, i, free_px = 0;
+    erd_status st = ERD_OK;
     if (density == NULL || out == NULL || a == NULL || erdp_mul_overflow(w, h, &npix))
         return ERD_E_INVALID_ARG;
     for (i = 0; i < npix; i++)
@@ -286,10 +390,10 @@ erd_status erdp_ed_exact_count(const float *density, uint32_t w, uint32_t h,
     ctx.w = w;
     ctx.h = h;
     if (have > target)
-        return trim(&ctx, out, have - target, a);
-    if (have < target)
-        return top_up(&ctx, out, target - have, a);
-    return ERD_OK;
+        st = trim(&ctx, out, have - target, a);
+    else if (have < target)
+        st = top_up(&ctx, out, target - have, a);
+    return st == ERD_OK ? cap_border(&ctx, out, target, border_n, a) : st;
 }
 
 static erd_status check(const float *density, uint32_t w, uint32_t h,
@@ -341,6 +445,7 @@ erd_status erdp_error_diffusion(const float *density, uint32_t w, uint32_t h,
     if (target == 0)
         return ERD_OK;
 
+    memset(&ctx, 0, sizeof ctx);
     d = erdp_malloc_array(a, npix, sizeof(float));
     best = erdp_malloc(a, npix);
     ctx.row0 = erdp_malloc_array(a, (size_t)w + 2, sizeof(double));
@@ -366,7 +471,7 @@ erd_status erdp_error_diffusion(const float *density, uint32_t w, uint32_t h,
     ctx.serpentine = p->serpentine != 0;
     ctx.feedback = p->taken_feedback != 0;
 
-    /* Threshold search. With no-leak borders the dither conserves mass, so
+    /* Threshold search. The dither conserves mass but for the last row, so
      * count(t) is close to sum(d)/(2t): step by that model until the target
      * is bracketed (lo: too many points, hi: too few), then interpolate in
      * 1/t inside the bracket, bisecting whenever the same end moved twice in
@@ -423,6 +528,8 @@ erd_status erdp_error_diffusion(const float *density, uint32_t w, uint32_t h,
         st = trim(&ctx, out, best_count - target, a);
     else if (best_count < target)
         st = top_up(&ctx, out, target - best_count, a);
+    if (st == ERD_OK)
+        st = cap_border(&ctx, out, target, p->border_n, a);
     if (passes != NULL)
         *passes = npass;
 done:

@@ -2,6 +2,7 @@
  * against the format's bounds and the caller's limits before use. */
 #include <string.h>
 
+#include "codec/container.h"
 #include "codec/contexts.h"
 #include "codec/grid_dither.h"
 #include "codec/value_predict.h"
@@ -187,8 +188,11 @@ static erd_status get_grid(dec_ctx *c, uint32_t remaining)
     uint32_t v, cx, cy, npred = 0, nrem, nadd, k, j, next, prev;
     size_t npix = (size_t)c->npix, i;
     erd_status st;
-    if (erdp_get_eg(&c->rc, &c->m.grid_size, ERDP_GRID_MAX_LOG2 - ERDP_GRID_MIN_LOG2, &v) != 0)
+    uint32_t leak;
+    if (erdp_get_eg(&c->rc, &c->m.grid_size, ERDP_GRID_SIZE_MAX, &v) != 0)
         return bad(c, "grid block size out of range");
+    leak = v >= ERDP_GRID_SIZE_LEAK; /* the dither of 1.1 (5.3.2) */
+    v %= ERDP_GRID_SIZE_LEAK;
     {
         uint64_t b = (uint64_t)1 << (v + ERDP_GRID_MIN_LOG2);
         uint64_t mem = c->mem + 48 * (uint64_t)c->w + ((c->w - 1) / b + 1) * ((c->h - 1) / b + 1);
@@ -198,6 +202,7 @@ static erd_status get_grid(dec_ctx *c, uint32_t remaining)
     }
     if ((st = erdp_grid_alloc(g, c->w, c->h, v + ERDP_GRID_MIN_LOG2, &c->a)) != ERD_OK)
         return erdp_fail(c->err, st, "out of memory");
+    g->leak = leak;
     if (erdp_get_eg(&c->rc, &c->m.threshold, UINT32_MAX - 1u, &v) != 0)
         return bad(c, "grid threshold out of range");
     g->threshold = v + 1;

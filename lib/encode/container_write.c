@@ -72,6 +72,7 @@ static uint32_t exact_step(const erd_mesh *mesh)
 static erd_status encode_common(const erd_mesh *mesh, const erd_encode_options *o,
                                 erd_buffer *out, int with_header, erd_error *err)
 {
+    uint32_t flags = 0;
     erd_encode_options opt;
     erd_buffer tmp;
     erd_status st;
@@ -92,7 +93,7 @@ static erd_status encode_common(const erd_mesh *mesh, const erd_encode_options *
         return erdp_fail(err, st, "out of memory");
     if (with_header)
         tmp.size = ERDP_HEADER_BYTES;
-    st = erdp_payload_write(mesh, opt.value_step, &tmp, err);
+    st = erdp_payload_write(mesh, opt.value_step, &tmp, &flags, err);
     if (st == ERD_OK && with_header) {
         size_t n = tmp.size - ERDP_HEADER_BYTES;
         uint8_t *h = tmp.data, crc[4];
@@ -102,9 +103,9 @@ static erd_status encode_common(const erd_mesh *mesh, const erd_encode_options *
         }
         memcpy(h, erdp_signature, 8);
         h[8] = ERDP_VERSION_MAJOR;
-        h[9] = ERDP_VERSION_MINOR;
-        h[10] = 0;
-        h[11] = 0;
+        h[9] = flags != 0 ? ERDP_VERSION_MINOR_LEAK : ERDP_VERSION_MINOR;
+        h[10] = (uint8_t)(flags >> 8);
+        h[11] = (uint8_t)flags;
         erdp_put32(h + 12, erd_mesh_width(mesh));
         erdp_put32(h + 16, erd_mesh_height(mesh));
         h[20] = 1; /* channels */

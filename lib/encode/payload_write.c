@@ -2,6 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "codec/container.h"
 #include "codec/contexts.h"
 #include "codec/grid_dither.h"
 #include "codec/value_predict.h"
@@ -86,7 +87,8 @@ static erd_status put_grid(enc_ctx *c, const erdp_grid *g)
     size_t npix = (size_t)c->w * c->h, i;
     erd_status st;
     erdp_put_bits(&c->rc, 1, 1);
-    erdp_put_eg(&c->rc, &c->m.grid_size, g->log2b - ERDP_GRID_MIN_LOG2);
+    erdp_put_eg(&c->rc, &c->m.grid_size,
+                g->log2b - ERDP_GRID_MIN_LOG2 + (g->leak ? ERDP_GRID_SIZE_LEAK : 0u));
     erdp_put_eg(&c->rc, &c->m.threshold, g->threshold - 1);
     for (cy = 0; cy < g->gh; cy++)
         for (cx = 0; cx < g->gw; cx++) {
@@ -288,12 +290,14 @@ static erd_status write_mode(const erd_mesh *mesh, uint32_t value_step, int mode
 }
 
 erd_status erdp_payload_write(const erd_mesh *mesh, uint32_t value_step, erd_buffer *out,
-                              erd_error *err)
+                              uint32_t *flags, erd_error *err)
 {
     size_t base = out->size, n0;
     erd_status st = write_mode(mesh, value_step, 0, out, err);
-    if (st != ERD_OK ||
-        !erdp_grid_fits(erdp_mesh_grid(mesh), erd_mesh_width(mesh), erd_mesh_height(mesh)))
+    const erdp_grid *g = erdp_mesh_grid(mesh);
+    if (flags != NULL)
+        *flags = 0;
+    if (st != ERD_OK || !erdp_grid_fits(g, erd_mesh_width(mesh), erd_mesh_height(mesh)))
         return st;
     /* Both ways; keep the shorter (the grid's corrections can outgrow the map). */
     n0 = out->size - base;
@@ -305,6 +309,8 @@ erd_status erdp_payload_write(const erd_mesh *mesh, uint32_t value_step, erd_buf
     if (out->size - base - n0 < n0) {
         memmove(out->data + base, out->data + base + n0, out->size - base - n0);
         out->size -= n0;
+        if (flags != NULL && g->leak)
+            *flags = ERDP_FLAG_GRID_LEAK;
     } else {
         out->size = base + n0;
     }

@@ -42,7 +42,20 @@ typedef struct erdp_gen_config {
     uint32_t ed_refine_radius;
     uint32_t ed_grid_block;
     double ed_refine_oversample;
+
+    /* point selection: ERDP_POINTS_*, and greedy insertion's parameters */
+    uint32_t point_selection;
+    double greedy_edge_share;
+    double greedy_oversample;
+    double greedy_edge_dist;
+    uint32_t greedy_sweeps;
 } erdp_gen_config;
+
+/* point_selection values. */
+#define ERDP_POINTS_AUTO 0   /* greedy for ERD_METHOD_JOINT, error diffusion otherwise */
+#define ERDP_POINTS_ED 1     /* error diffusion (the paper's pipeline) */
+#define ERDP_POINTS_GREEDY 2 /* greedy insertion and thinning */
+#define ERDP_POINTS_BYTES 3  /* both, each encoded; the better per byte */
 
 /* Validate `o` (NULL: the defaults) and resolve it into `c`. ERD_OK, or
  * ERD_E_INVALID_ARG with the reason in err. */

@@ -32,6 +32,7 @@ erd_status erdp_grid_alloc(erdp_grid *g, uint32_t w, uint32_t h, uint32_t log2b,
     g->gw = (w - 1) / b + 1;
     g->gh = (h - 1) / b + 1;
     g->threshold = 1;
+    g->leak = 0;
     g->level = erdp_calloc(a, (size_t)g->gw * g->gh, 1);
     return g->level != NULL ? ERD_OK : ERD_E_NOMEM;
 }

@@ -18,6 +18,10 @@ typedef struct erdp_grid {
     uint32_t log2b;     /* block side B = 2^log2b */
     uint32_t gw, gh;    /* ceil(W / B) x ceil(H / B) cells */
     uint32_t threshold; /* T >= 1 */
+    /* 1: the last row's error share meant for the row below leaks (format
+     * 1.1, formats/erd.md 5.3.2; what the generator dithers), 0: it is
+     * renormalised onto the row (format 1.0's dither) */
+    uint32_t leak;
     uint8_t *level;     /* gw * gh levels, row-major, each 0..ERDP_GRID_MAX_LEVEL */
 } erdp_grid;
 

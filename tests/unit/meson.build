@@ -17,6 +17,7 @@ unit_tests = [
   'generate',
   'segdist',
   'threads',
+  'points',
   'rate',
 ]
 unit_extra = {}
@@ -26,7 +27,7 @@ unit_deps = {'threads': [dependency('threads')]}
 # Suites with cases that need the benchmark images (testutil.h,
 # tu_images_case): those cases run as '<name>-images', which meson reports
 # as skipped, with the reason, when the images are absent.
-image_suites = ['image', 'codec', 'edges', 'generate', 'rate']
+image_suites = ['image', 'codec', 'edges', 'generate', 'rate', 'points']
 
 if check_dep.found()
   testutil = static_library('testutil', 'testutil.c',

@@ -77,7 +77,7 @@ END_TEST
 
 START_TEST(round_trip_of_dense_and_extreme_meshes)
 {
-    tu_mesh_recipe r = {7, 40, 30, 8, 1200, 3, 1, 0}; /* every site a vertex */
+    tu_mesh_recipe r = {7, 40, 30, 8, 1200, 3, 1, 0, 0}; /* every site a vertex */
     check_round_trip(&r);
     r.seed = 8; r.width = 65535; r.height = 2; r.points = 300; r.bands = 0; r.bits = 16;
     check_round_trip(&r);
@@ -90,7 +90,7 @@ END_TEST
 
 START_TEST(quantised_values_reconstruct_as_specified)
 {
-    tu_mesh_recipe r = {11, 50, 40, 10, 100, 3, 0, 0};
+    tu_mesh_recipe r = {11, 50, 40, 10, 100, 3, 0, 0, 0};
     erd_mesh *m = NULL, *d;
     erd_buffer b;
     uint32_t v, steps[] = {2, 5, 64, 1024}, s;
@@ -126,7 +126,7 @@ END_TEST
 
 START_TEST(headerless_payload_round_trips)
 {
-    tu_mesh_recipe r = {12, 70, 33, 8, 150, 4, 1, 0};
+    tu_mesh_recipe r = {12, 70, 33, 8, 150, 4, 1, 0, 0};
     erd_mesh *m = NULL, *d = NULL;
     erd_buffer p, f;
     ck_assert_status(tu_random_mesh(&r, &m), ERD_OK);
@@ -191,7 +191,7 @@ static int same_values_by_position(const erd_mesh *a, const erd_mesh *b)
 
 START_TEST(automatic_step_is_exact)
 {
-    tu_mesh_recipe r = {21, 40, 30, 8, 30, 0, 0, 0};
+    tu_mesh_recipe r = {21, 40, 30, 8, 30, 0, 0, 0, 0};
     erd_mesh *m = NULL, *d = NULL;
     uint32_t K, k, s;
     uint16_t *v;
@@ -223,7 +223,7 @@ END_TEST
 
 START_TEST(api_rejects_bad_arguments_and_keeps_outputs)
 {
-    tu_mesh_recipe r = {13, 20, 20, 8, 10, 0, 0, 0};
+    tu_mesh_recipe r = {13, 20, 20, 8, 10, 0, 0, 0, 0};
     erd_mesh *m = NULL, *d = NULL;
     erd_buffer b;
     erd_encode_options o;
@@ -266,7 +266,7 @@ END_TEST
 
 START_TEST(file_helpers_and_inspect)
 {
-    tu_mesh_recipe r = {14, 90, 60, 8, 200, 5, 1, 0};
+    tu_mesh_recipe r = {14, 90, 60, 8, 200, 5, 1, 0, 0};
     erd_mesh *m = NULL, *d = NULL;
     erd_file_info info;
     erd_buffer b;
@@ -415,18 +415,22 @@ static void round_trip_dir(const char *dir)
         erd_read_options_init(&ro);
         ro.flags = ERD_READ_TO_GREY;
         ck_assert_status(erd_image_read_file(path, &ro, &img, NULL), ERD_OK);
-        /* per-vertex defaults (points as a map), then the codec's (as a grid) */
-        for (pass = 0; pass < 2; pass++) {
+        /* per-vertex defaults (points as a map), the codec's with the grid's
+         * error diffusion (as a grid), the codec's (either) */
+        for (pass = 0; pass < 3; pass++) {
             if (pass == 0)
                 erd_generate_options_init(&go);
             else
                 erd_generate_options_init_codec(&go);
+            if (pass == 1)
+                tu_set_option(&go, "point_selection", 1);
             go.density = 0.02;
             ck_assert_msg(erd_generate(img, &go, &m, &err) == ERD_OK, "%s: %s", path,
                           err.message);
             tu_encode(m, pass == 0 ? 1 : 0, &b);
             mode = inspect_ok(&b).points_mode;
-            ck_assert_msg(mode == (uint32_t)pass, "%s: points mode %u", e->d_name, mode);
+            if (pass < 2)
+                ck_assert_msg(mode == (uint32_t)pass, "%s: points mode %u", e->d_name, mode);
             dm = decode_ok(&b);
             diff = tu_mesh_diff(m, dm);
             ck_assert_msg(diff == NULL, "%s (pass %d): %s", e->d_name, pass, diff);
@@ -593,9 +597,9 @@ START_TEST(grid_meshes_are_stored_as_their_grid_and_keep_it)
 {
     /* the last one is too small for its grid to pay: stored as a map */
     static const tu_mesh_recipe rs[] = {
-        {201, 64, 64, 8, 300, 3, 1, 3}, {202, 100, 37, 8, 300, 2, 0, 4},
-        {203, 9, 130, 12, 40, 0, 1, 6}, {205, 200, 150, 8, 2000, 5, 1, 4},
-        {204, 5, 5, 8, 6, 0, 0, 2},
+        {201, 64, 64, 8, 300, 3, 1, 3, 0}, {202, 100, 37, 8, 300, 2, 0, 4, 0},
+        {203, 9, 130, 12, 40, 0, 1, 6, 0}, {205, 200, 150, 8, 2000, 5, 1, 4, 0},
+        {204, 5, 5, 8, 6, 0, 0, 2, 0},
     };
     const size_t nr = sizeof rs / sizeof rs[0];
     size_t i;
@@ -796,7 +800,7 @@ END_TEST
 
 START_TEST(header_fields_are_validated)
 {
-    tu_mesh_recipe r = {15, 12, 10, 8, 10, 0, 0, 0};
+    tu_mesh_recipe r = {15, 12, 10, 8, 10, 0, 0, 0, 0};
     erd_mesh *m = NULL, *d = NULL;
     erd_buffer b;
     erd_decode_limits l;

@@ -1,4 +1,4 @@
-/* Format 1.0 is frozen (formats/erd.md 11): the golden vectors of
+/* Formats 1.0 and 1.1 are frozen (formats/erd.md 11): the golden vectors of
  * formats/vectors/ as they were when it was frozen, held here as constants.
  *
  * These hashes are deliberately not read from SHA256SUMS and nothing
@@ -64,11 +64,15 @@ static const struct frozen_vector {
     {"v15-12x9-16bit-extremes.erd",
      "886ee5cd9ca3fe27181e22e8ea429c66aad2040638521718ccf7968b46f7aae4",
      "259d58df47e831276bfe472cdb69760fcc9185d1a1fc17db83491bf8ad6c53b5"},
+    /* format 1.1 */
+    {"v16-52x37-8bit-q-grid-leak.erd",
+     "185176275062e85baa049e62eeb21e89f8f49ffda22307fcb1987a08fd8b6400",
+     "6aa5bae1938defd9efb9b40bb1d2b53171ef15f4e70818943f36b7aff13b038f"},
 };
 #define NFROZEN (sizeof frozen / sizeof frozen[0])
 
 #define FROZEN_MSG                                                                       \
-    "format 1.0 is frozen (formats/erd.md 11): a change that breaks this file must not " \
+    "formats 1.0 and 1.1 are frozen (formats/erd.md 11): a change that breaks this file must not " \
     "land; change the format through the minor version or the flags instead"
 
 static unsigned char *read_file(const char *path, size_t *n)

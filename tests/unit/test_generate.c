@@ -8,14 +8,6 @@
 #include "generate/decimate.h"
 #include "generate/generate_impl.h"
 
-/* Set tuning option `name`, which must succeed. */
-static void set_opt(erd_generate_options *o, const char *name, double v)
-{
-    erd_error err;
-    err.message[0] = '\0';
-    ck_assert_msg(erd_generate_options_set_number(o, name, v, &err) == ERD_OK, "%s = %g: %s",
-                  name, v, err.message);
-}
 
 /* The value of tuning option `name` in o. */
 static double get_opt(const erd_generate_options *o, const char *name)
@@ -73,13 +65,16 @@ static erd_image *load(const char *path)
     return img;
 }
 
-static erd_mesh *generate(const erd_image *img, erd_generate_method m, double density, uint32_t points)
+/* erd_generate with the defaults but method, size and point selection. */
+static erd_mesh *generate_ps(const erd_image *img, erd_generate_method m, double density,
+                             uint32_t points, int point_selection)
 {
     erd_generate_options o;
     erd_mesh *mesh = NULL;
     erd_error err;
     erd_status st;
     erd_generate_options_init(&o);
+    tu_set_option(&o, "point_selection", point_selection);
     o.method = m;
     o.density = density;
     o.points = points;
@@ -88,6 +83,11 @@ static erd_mesh *generate(const erd_image *img, erd_generate_method m, double de
     ck_assert_msg(st == ERD_OK, "generate (method %d, density %g, points %u): %s: %s", (int)m,
                   density, points, erd_status_name(st), err.message);
     return mesh;
+}
+
+static erd_mesh *generate(const erd_image *img, erd_generate_method m, double density, uint32_t points)
+{
+    return generate_ps(img, m, density, points, 0);
 }
 
 START_TEST(generate_hits_exact_size)
@@ -156,14 +156,15 @@ START_TEST(generate_is_deterministic)
 }
 END_TEST
 
-/* The methods share points and triangulation and differ in values only; and
- * the joint fit is never worse than the others on the same mesh. */
+/* With the same point selection (error diffusion, the paper's methods'
+ * own) the methods share points and triangulation and differ in values
+ * only; and the joint fit is never worse than the others on the same mesh. */
 START_TEST(methods_share_the_mesh_and_joint_is_best)
 {
     erd_image *img = synthetic(160, 120, 8);
-    erd_mesh *j = generate(img, ERD_METHOD_JOINT, 0.03, 0);
-    erd_mesh *p = generate(img, ERD_METHOD_PAPER, 0.03, 0);
-    erd_mesh *e = generate(img, ERD_METHOD_ERDED, 0.03, 0);
+    erd_mesh *j = generate_ps(img, ERD_METHOD_JOINT, 0.03, 0, 1);
+    erd_mesh *p = generate_ps(img, ERD_METHOD_PAPER, 0.03, 0, 1);
+    erd_mesh *e = generate_ps(img, ERD_METHOD_ERDED, 0.03, 0, 1);
     uint64_t sj, sp, se;
     ck_assert_uint_eq(erd_mesh_triangle_count(j), erd_mesh_triangle_count(p));
     ck_assert_uint_eq(erd_mesh_wedge_count(j), erd_mesh_wedge_count(e));
@@ -277,8 +278,8 @@ START_TEST(tuning_options_are_listed_and_round_trip)
             ck_assert_str_ne(info.name, other.name);
         }
         ck_assert(get_opt(&o, info.name) == info.default_mesh);
-        set_opt(&o, info.name, info.default_mesh);  /* every default is valid */
-        set_opt(&o, info.name, info.default_codec);
+        tu_set_option(&o, info.name, info.default_mesh);  /* every default is valid */
+        tu_set_option(&o, info.name, info.default_codec);
         ck_assert(get_opt(&o, info.name) == info.default_codec);
     }
     ck_assert_uint_eq(o.tuning_count, n);
@@ -467,11 +468,11 @@ START_TEST(invalid_options_and_images)
     ck_assert_msg(strstr(err.message, "value_step") != NULL, "message: %s", err.message);
     /* damaged private data is refused, not used */
     erd_generate_options_init(&o);
-    set_opt(&o, "edge_high", 0.1);
+    tu_set_option(&o, "edge_high", 0.1);
     o.tuning[0].key = 1000;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     erd_generate_options_init(&o);
-    set_opt(&o, "edge_high", 0.1);
+    tu_set_option(&o, "edge_high", 0.1);
     o.tuning[0].value = 7.0;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     ck_assert_msg(strstr(err.message, "edge_high") != NULL, "message: %s", err.message);
@@ -755,12 +756,13 @@ START_TEST(refinement_never_loses)
     uint32_t i;
     erd_generate_options_init(&o);
     ck_assert(get_opt(&o, "ed_refine_passes") == 1.0);
+    tu_set_option(&o, "point_selection", 1); /* the refinement belongs to error diffusion */
     o.points = 400;
-    set_opt(&o, "ed_refine_passes", 0);
+    tu_set_option(&o, "ed_refine_passes", 0);
     erd_generate_report_init(&r);
     ck_assert_status(erd_generate_with_report(img, &o, &plain, &r, &err), ERD_OK);
     ck_assert_uint_eq(r.refine_passes, 0);
-    set_opt(&o, "ed_refine_passes", 3);
+    tu_set_option(&o, "ed_refine_passes", 3);
     erd_generate_report_init(&r);
     ck_assert_status(erd_generate_with_report(img, &o, &refined, &r, &err), ERD_OK);
     ck_assert_uint_le(r.refine_passes, 3);
@@ -912,9 +914,10 @@ static void check_grid_round_trip(erd_image *img, double oversample)
     uint32_t *ra, *rb;
     uint64_t se_a, se_b;
     erd_generate_options_init_codec(&o);
+    tu_set_option(&o, "point_selection", 1); /* the grid's error diffusion */
     o.points = 700;
-    set_opt(&o, "ed_grid_block", 8);
-    set_opt(&o, "ed_refine_oversample", oversample);
+    tu_set_option(&o, "ed_grid_block", 8);
+    tu_set_option(&o, "ed_refine_oversample", oversample);
     ck_assert_status(erd_generate(img, &o, &m, NULL), ERD_OK);
     ck_assert_uint_eq(erd_mesh_vertex_count(m), 700);
     ck_assert_status(erd_generate(img, &o, &m2, NULL), ERD_OK);

@@ -20,17 +20,26 @@
 /* ------------------------------------------------- v1 .. v8: recipes */
 
 static const tu_mesh_recipe recipes[] = {
-    {101, 1, 1, 8, 0, 0, 0, 0},
-    {102, 9, 1, 8, 3, 0, 1, 0},
-    {103, 16, 16, 8, 20, 1, 0, 0},
-    {104, 64, 48, 12, 120, 4, 1, 0},
-    {105, 40, 30, 8, 60, 3, 0, 0},
-    {106, 33, 20, 1, 40, 2, 0, 0},
-    {107, 48, 40, 8, 60, 2, 1, 3},
-    {108, 70, 21, 10, 150, 1, 0, 3},
+    {101, 1, 1, 8, 0, 0, 0, 0, 0},
+    {102, 9, 1, 8, 3, 0, 1, 0, 0},
+    {103, 16, 16, 8, 20, 1, 0, 0, 0},
+    {104, 64, 48, 12, 120, 4, 1, 0, 0},
+    {105, 40, 30, 8, 60, 3, 0, 0, 0},
+    {106, 33, 20, 1, 40, 2, 0, 0, 0},
+    {107, 48, 40, 8, 60, 2, 1, 3, 0},
+    {108, 70, 21, 10, 150, 1, 0, 3, 0},
 };
 static const uint32_t recipe_steps[] = {1, 1, 1, 1, 4, 1, 3, 1};
 #define NRECIPES (sizeof recipes / sizeof recipes[0])
+
+/* v16..: recipes of format 1.1 (after the hand-built v9..v15). v16: the
+ * leaking grid dither (header flag GRID_LEAK, version 1.1), with points on
+ * the last row and a last row that would otherwise collect the leftover. */
+static const tu_mesh_recipe late_recipes[] = {
+    {116, 52, 37, 8, 90, 2, 1, 3, 1},
+};
+static const uint32_t late_steps[] = {2};
+#define NLATE (sizeof late_recipes / sizeof late_recipes[0])
 
 /* ------------------------------------------- v9 .. v15: hand-built */
 
@@ -632,12 +641,19 @@ static void make_budget_points(hand_vector *hv)
 
 size_t tu_vector_count(void)
 {
-    return NRECIPES + NHANDS;
+    return NRECIPES + NHANDS + NLATE;
 }
 
 void tu_vector_name(size_t i, char *buf, size_t cap)
 {
     const tu_mesh_recipe *r;
+    if (i >= NRECIPES + NHANDS) {
+        r = &late_recipes[i - NRECIPES - NHANDS];
+        snprintf(buf, cap, "v%zu-%ux%u-%ubit%s-grid-leak.erd", i + 1, (unsigned)r->width,
+                 (unsigned)r->height, (unsigned)r->bits,
+                 late_steps[i - NRECIPES - NHANDS] > 1 ? "-q" : "");
+        return;
+    }
     if (i >= NRECIPES) {
         snprintf(buf, cap, "%s", hands[i - NRECIPES].name);
         return;
@@ -652,7 +668,10 @@ void tu_vector_name(size_t i, char *buf, size_t cap)
 void tu_vector_make(size_t i, erd_buffer *file)
 {
     erd_mesh *m = NULL;
-    if (i < NRECIPES) {
+    if (i >= NRECIPES + NHANDS) {
+        ck_assert_status(tu_random_mesh(&late_recipes[i - NRECIPES - NHANDS], &m), ERD_OK);
+        tu_encode(m, late_steps[i - NRECIPES - NHANDS], file);
+    } else if (i < NRECIPES) {
         ck_assert_status(tu_random_mesh(&recipes[i], &m), ERD_OK);
         tu_encode(m, recipe_steps[i], file);
     } else {
@@ -678,6 +697,27 @@ void tu_vector_make(size_t i, erd_buffer *file)
 void tu_vector_check_path(size_t i, const erd_mesh *decoded)
 {
     hand_vector *hv;
+    if (i >= NRECIPES + NHANDS) {
+        /* v16: version 1.1, the flag, the leaking dither, points on the last row */
+        erd_file_info fi;
+        erd_buffer b;
+        uint32_t v, last = 0;
+        tu_vector_make(i, &b);
+        memset(&fi, 0, sizeof fi);
+        fi.size = sizeof fi;
+        ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &fi, NULL, NULL), ERD_OK);
+        ck_assert_uint_eq(fi.version_minor, 1);
+        ck_assert_uint_eq(fi.flags, 1);
+        ck_assert_uint_eq(fi.points_mode, 1);
+        erd_buffer_free(&b);
+        for (v = 0; v < erd_mesh_vertex_count(decoded); v++) {
+            int32_t x, y;
+            erd_mesh_vertex(decoded, v, &x, &y);
+            last += (uint32_t)y == erd_mesh_height(decoded) - 1;
+        }
+        ck_assert_uint_ge(last, 3);
+        return;
+    }
     if (i < NRECIPES)
         return;
     hv = &hands[i - NRECIPES];

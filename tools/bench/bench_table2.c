@@ -47,14 +47,19 @@ static const table_case cases[] = {
 static const char *const tuning_images[] = {"camera", "boat", "barbara", "man", "mandrill"};
 static const double tuning_densities[] = {0.5, 1, 2, 3};
 
+/* joint-ed: joint least squares on the error-diffusion points of the
+ * paper's pipeline (point_selection 1), the default of joint before greedy
+ * insertion, side by side with joint's own (point_selection 0). */
 static const struct {
     const char *name;
     erd_generate_method method;
+    int point_selection; /* 0: the method's own (or --set point_selection) */
 } methods[] = {
-    {"erded", ERD_METHOD_ERDED},
-    {"paper", ERD_METHOD_PAPER},
-    {"joint", ERD_METHOD_JOINT},
-    {"ed", ERD_METHOD_ED},
+    {"erded", ERD_METHOD_ERDED, 0},
+    {"paper", ERD_METHOD_PAPER, 0},
+    {"joint-ed", ERD_METHOD_JOINT, 1},
+    {"joint", ERD_METHOD_JOINT, 0},
+    {"ed", ERD_METHOD_ED, 0},
 };
 
 #define NCASES (sizeof cases / sizeof cases[0])
@@ -75,21 +80,23 @@ static void usage(FILE *f)
             "Re-measures Table II of Mostafavian & Adams on the images in DIR\n"
             "(default %s).\n"
             "  --image NAME  only this image (lena, peppers, bull, cthead12, wheel256)\n"
-            "  --method M    only this method (erded, paper, joint, ed)\n"
+            "  --method M    only this method (erded, paper, joint-ed, joint, ed)\n"
             "  --repeat R    time R runs and report the fastest (default 1)\n"
             "  --set K=V     set a tuning option of the generator, e.g. edge_high=0.06\n"
             "                (erd-encode --list-options lists them); repeatable\n"
             "  --tuning      run the tuning images instead (camera, boat, barbara, man,\n"
             "                mandrill at 0.5, 1, 2, 3 %%; no paper figures)\n"
             "  --tune-image S  tuning mode on DIR/S.png instead (repeatable, up to 8)\n"
-            "  --summary     after the table, print the comparison with the paper to\n"
-            "                stderr: erded and paper within 0.5 dB of the paper, joint\n"
-            "                at least 1 dB above Proposed, ed on lena at 2 %%\n"
+            "  --summary     after the table, print to stderr the comparison with the\n"
+            "                paper (erded and paper within 0.5 dB of it, joint at least\n"
+            "                1 dB above Proposed, ed on lena at 2 %%) and each method's\n"
+            "                mean over the Table II cases run\n"
             "Columns (TSV, one header row):\n"
             "  image        file stem (stand-ins say so in `note`)\n"
             "  density_pct  sampling density, percent of the pixels\n"
             "  n            mesh vertices\n"
-            "  method       erded | paper | joint | ed\n"
+            "  method       erded | paper | joint-ed | joint | ed (joint-ed: joint's\n"
+            "               values on the error-diffusion points, point_selection 1)\n"
             "  psnr         dB (peak 2^bits - 1)\n"
             "  paper_psnr   Table II: ERDED column for erded, Proposed for paper and\n"
             "               joint; empty for stand-ins and ed\n"
@@ -99,6 +106,9 @@ static void usage(FILE *f)
             "               by other load on a shared machine\n"
             "  n0           corners plus polyline vertices\n"
             "  segments     constrained segments given to the triangulation\n"
+            "  border       the most vertices on one border row or column, over its\n"
+            "               cap max(8, 3 N / H) (rows) or max(8, 3 N / W) (columns):\n"
+            "               at most 1 unless the image has an edge along that line\n"
             "  note         \"stand-in for <paper image>\" or empty\n",
             ERD_SHARED_IMAGES_DEFAULT);
 }
@@ -110,11 +120,19 @@ typedef struct summary {
     double joint_min;                          /* smallest joint delta */
     const table_case *joint_min_case;
     double ed_lena2;                           /* NAN when not run */
+    double psnr_sum[NMETHODS];                 /* over the Table II images */
+    unsigned psnr_cnt[NMETHODS];
+    double border_max;                         /* largest border column */
+    unsigned rows;
 } summary;
 
 static void summary_add(summary *s, size_t m, const table_case *tc, double psnr, double paper)
 {
     double d = psnr - paper;
+    if (tc->paper == NULL) {
+        s->psnr_sum[m] += psnr;
+        s->psnr_cnt[m]++;
+    }
     if (methods[m].method == ERD_METHOD_ED && tc->paper == NULL &&
         strcmp(tc->image, "lena") == 0 && tc->density_pct == 2.0)
         s->ed_lena2 = psnr;
@@ -144,7 +162,9 @@ static void summary_print(const summary *s)
     }
     for (m = 0; m < NMETHODS; m++)
         if (s->cases[m] > 0 && methods[m].method != ERD_METHOD_JOINT)
-            fprintf(stderr, "# %s within 0.5 dB of the paper: %u of %u (target: 10 of 12)\n",
+            fprintf(stderr,
+                    "# %s within 0.5 dB of the paper: %u of %u (an earlier target, 10 of 12; "
+                    "withdrawn: the paper's pipeline differs in unpublished ways)\n",
                     methods[m].name, s->close[m], s->cases[m]);
     for (m = 0; m < NMETHODS; m++)
         if (s->cases[m] > 0 && methods[m].method == ERD_METHOD_JOINT)
@@ -154,7 +174,41 @@ static void summary_print(const summary *s)
                     s->joint_ahead, s->cases[m], s->joint_below, s->joint_min,
                     s->joint_min_case->image, s->joint_min_case->density_pct);
     if (!isnan(s->ed_lena2))
-        fprintf(stderr, "# ed on lena at 2 %%: %.2f dB (target: 26.45 +- 0.3)\n", s->ed_lena2);
+        fprintf(stderr,
+                "# ed on lena at 2 %%: %.2f dB (the reference 26.45 +- 0.3 was with the "
+                "zero-extension MMSODD)\n",
+                s->ed_lena2);
+    for (m = 0; m < NMETHODS; m++)
+        if (s->psnr_cnt[m] > 0)
+            fprintf(stderr, "# %s: mean %.3f dB over %u Table II cases\n", methods[m].name,
+                    s->psnr_sum[m] / s->psnr_cnt[m], s->psnr_cnt[m]);
+    fprintf(stderr, "# border: the fullest border line holds %.2f of its cap (over %u meshes)\n",
+            s->border_max, s->rows);
+}
+
+/* The most vertices on one border line of `mesh` relative to that line's
+ * cap, max(8, 3 N / H) for rows and max(8, 3 N / W) for columns. */
+static double border_load(const erd_mesh *mesh)
+{
+    uint32_t w = erd_mesh_width(mesh), h = erd_mesh_height(mesh);
+    uint32_t n = erd_mesh_vertex_count(mesh), c[4] = {0, 0, 0, 0}, v;
+    double worst = 0.0;
+    int l;
+    for (v = 0; v < n; v++) {
+        int32_t x, y;
+        if (erd_mesh_vertex(mesh, v, &x, &y) != ERD_OK)
+            continue;
+        c[0] += y == 0;
+        c[1] += (uint32_t)y == h - 1;
+        c[2] += x == 0;
+        c[3] += (uint32_t)x == w - 1;
+    }
+    for (l = 0; l < 4; l++) {
+        double cap = 3.0 * n / (double)(l < 2 ? h : w);
+        double load = (double)c[l] / (cap < 8.0 ? 8.0 : cap);
+        worst = load > worst ? load : worst;
+    }
+    return worst;
 }
 
 static int listed(const char *name, char **list, int n)
@@ -246,7 +300,7 @@ int bench_table2(int argc, char **argv)
         }
     }
     printf("image\tdensity_pct\tn\tmethod\tpsnr\tpaper_psnr\tdelta_db\tseconds\tcpu_seconds\tn0"
-           "\tsegments"
+           "\tsegments\tborder"
            "\tnote\n");
     for (c = 0; c < ncases; c++) {
         const table_case *tc = &list[c];
@@ -285,6 +339,11 @@ int bench_table2(int argc, char **argv)
             erd_generate_report_init(&rep);
             o.density = tc->density_pct / 100.0;
             o.method = methods[m].method;
+            if (methods[m].point_selection != 0 &&
+                erd_generate_options_set_number(&o, "point_selection",
+                                                (double)methods[m].point_selection,
+                                                &err) != ERD_OK)
+                return cli_status_error(tc->image, ERD_E_INVALID_ARG, &err);
             for (r = 0; r < repeat && st == ERD_OK; r++) {
                 double t0, t1;
                 clock_t c0, c1;
@@ -307,7 +366,8 @@ int bench_table2(int argc, char **argv)
                 erd_mesh_destroy(mesh);
                 continue;
             }
-            paper = tc->paper != NULL || methods[m].method == ERD_METHOD_ED
+            paper = tc->paper != NULL || methods[m].method == ERD_METHOD_ED ||
+                            methods[m].point_selection != 0
                         ? NAN
                         : methods[m].method == ERD_METHOD_ERDED ? tc->erded : tc->proposed;
             summary_add(&sum, m, tc, psnr, paper);
@@ -317,7 +377,13 @@ int bench_table2(int argc, char **argv)
                 printf("\t\t");
             else
                 printf("%.2f\t%+.2f\t", paper, psnr - paper);
-            printf("%.4f\t%.4f\t%u\t%u\t", best, best_cpu, rep.initial_points, rep.segments);
+            {
+                double load = border_load(mesh);
+                sum.border_max = load > sum.border_max ? load : sum.border_max;
+                sum.rows++;
+                printf("%.4f\t%.4f\t%u\t%u\t%.2f\t", best, best_cpu, rep.initial_points,
+                       rep.segments, load);
+            }
             if (tc->paper != NULL && tc->paper[0] != '\0')
                 printf("stand-in for %s", tc->paper);
             printf("\n");
