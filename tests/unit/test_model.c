@@ -1,6 +1,7 @@
 /* Wedges (counts, canonical numbering), mesh construction and accessors,
  * the three wedge-value methods and their guarantees. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "fit/fit.h"
@@ -658,6 +659,223 @@ START_TEST(fit_rejects_bad_input)
 }
 END_TEST
 
+/* ------------------------------------------------ sorted construction */
+
+/* A triangle as a key independent of the triangle's id and of which corner
+ * is listed first: the corner with the smallest vertex id first, then the
+ * others in order, with the constrained flags and the wedges of the same
+ * corners. */
+typedef struct tri_key {
+    uint32_t v[3], w[3], cons;
+} tri_key;
+
+static int cmp_tri_key(const void *pa, const void *pb)
+{
+    const tri_key *a = pa, *b = pb;
+    int k;
+    for (k = 0; k < 3; k++)
+        if (a->v[k] != b->v[k])
+            return a->v[k] < b->v[k] ? -1 : 1;
+    return 0;
+}
+
+static tri_key *tri_keys(const erd_mesh *m)
+{
+    tri_key *k = malloc(sizeof *k * (m->ntris ? m->ntris : 1));
+    uint32_t t, i;
+    ck_assert(k != NULL);
+    for (t = 0; t < m->ntris; t++) {
+        const uint32_t *v = m->tri_v + 3 * (size_t)t;
+        uint32_t r = v[1] < v[0] ? (v[2] < v[1] ? 2 : 1) : (v[2] < v[0] ? 2 : 0);
+        k[t].cons = 0;
+        for (i = 0; i < 3; i++) {
+            uint32_t c = (r + i) % 3;
+            k[t].v[i] = v[c];
+            ck_assert_status(erd_mesh_corner_wedge(m, t, c, &k[t].w[i]), ERD_OK);
+            k[t].cons |= ((m->tri_cons[t] >> c) & 1u) << i;
+        }
+    }
+    qsort(k, m->ntris, sizeof *k, cmp_tri_key);
+    return k;
+}
+
+/* The two meshes are the same but for the triangles' ids: vertex ids and
+ * positions, triangles with their constrained edges, the wedges (their
+ * numbering, vertices and bounding edges, what each corner sees) and the
+ * render. */
+static void check_same_mesh(erd_mesh *a, erd_mesh *b, const char *what)
+{
+    uint32_t i;
+    erd_image *ia = NULL, *ib = NULL;
+    ck_assert_msg(a->width == b->width && a->height == b->height && a->bits == b->bits, "%s", what);
+    ck_assert_msg(a->nverts == b->nverts, "%s: %u and %u vertices", what, a->nverts, b->nverts);
+    ck_assert_msg(memcmp(a->vxy, b->vxy, 2 * sizeof *a->vxy * a->nverts) == 0,
+                  "%s: vertex ids differ", what);
+    ck_assert_msg(a->ntris == b->ntris && a->ncons == b->ncons && a->nfaces == b->nfaces,
+                  "%s: %u/%u triangles, %u/%u constrained edges", what, a->ntris, b->ntris,
+                  a->ncons, b->ncons);
+    ck_assert_msg(a->nwedges == b->nwedges, "%s: %u and %u wedges", what, a->nwedges, b->nwedges);
+    ck_assert_msg(memcmp(a->vert_wfirst, b->vert_wfirst, sizeof *a->vert_wfirst * (a->nverts + 1)) == 0 &&
+                      memcmp(a->wedge_vert, b->wedge_vert, sizeof *a->wedge_vert * a->nwedges) == 0,
+                  "%s: wedge numbering differs", what);
+    if (!a->one_d) {
+        tri_key *ka = tri_keys(a), *kb = tri_keys(b);
+        ck_assert_msg(memcmp(a->wedge_from, b->wedge_from, sizeof *a->wedge_from * a->nwedges) == 0 &&
+                          memcmp(a->wedge_to, b->wedge_to, sizeof *a->wedge_to * a->nwedges) == 0,
+                      "%s: wedge bounds differ", what);
+        for (i = 0; i < a->ntris; i++)
+            ck_assert_msg(memcmp(&ka[i], &kb[i], sizeof ka[i]) == 0, "%s: triangle (%u,%u,%u) differs",
+                          what, ka[i].v[0], ka[i].v[1], ka[i].v[2]);
+        free(ka);
+        free(kb);
+    }
+    {
+        uint64_t rng = 5;
+        tm_random_values(a, &rng);
+        ck_assert_status(erd_mesh_set_wedge_values(b, erd_mesh_wedge_values(a), a->nwedges), ERD_OK);
+    }
+    ck_assert_status(erd_mesh_render(a, &ia), ERD_OK);
+    ck_assert_status(erd_mesh_render(b, &ib), ERD_OK);
+    ck_assert_msg(memcmp(erd_image_cdata(ia), erd_image_cdata(ib),
+                         sizeof(uint16_t) * a->width * a->height) == 0,
+                  "%s: renders differ", what);
+    erd_image_destroy(ia);
+    erd_image_destroy(ib);
+}
+
+typedef struct site_idx {
+    int32_t x, y;
+    uint32_t i;
+} site_idx;
+
+static int cmp_raster_idx(const void *pa, const void *pb)
+{
+    const site_idx *a = pa, *b = pb;
+    if (a->y != b->y)
+        return a->y < b->y ? -1 : 1;
+    return (a->x > b->x) - (a->x < b->x);
+}
+
+/* The points of g sorted into raster order without duplicates (what the
+ * decoder gives erdp_mesh_create_sorted), the segments renumbered, those of
+ * length 0 after merging dropped. */
+static void sort_pslg(tm_pslg *g)
+{
+    site_idx *ord = malloc(sizeof *ord * (g->npoints ? g->npoints : 1));
+    uint32_t *map = malloc(sizeof *map * (g->npoints ? g->npoints : 1));
+    int32_t *xy = malloc(2 * sizeof *xy * (g->npoints ? g->npoints : 1));
+    uint32_t i, n = 0, ns = 0;
+    ck_assert(ord != NULL && map != NULL && xy != NULL);
+    for (i = 0; i < g->npoints; i++) {
+        ord[i].x = g->xy[2 * i];
+        ord[i].y = g->xy[2 * i + 1];
+        ord[i].i = i;
+    }
+    qsort(ord, g->npoints, sizeof *ord, cmp_raster_idx);
+    for (i = 0; i < g->npoints; i++) {
+        if (n == 0 || ord[i].x != xy[2 * (n - 1)] || ord[i].y != xy[2 * (n - 1) + 1]) {
+            xy[2 * n] = ord[i].x;
+            xy[2 * n + 1] = ord[i].y;
+            n++;
+        }
+        map[ord[i].i] = n - 1;
+    }
+    for (i = 0; i < g->nsegs; i++) {
+        uint32_t a = map[g->segs[2 * i]], b = map[g->segs[2 * i + 1]];
+        if (a != b) {
+            g->segs[2 * ns] = a;
+            g->segs[2 * ns + 1] = b;
+            ns++;
+        }
+    }
+    free(g->xy);
+    g->xy = xy;
+    g->npoints = n;
+    g->nsegs = ns;
+    free(ord);
+    free(map);
+}
+
+/* erdp_mesh_create_sorted (the decoder's construction) against
+ * erd_mesh_create on lattices of many shapes: 1x1, rows and columns, two
+ * rows or columns, widths on both sides of multiples of 8, points on the
+ * borders and corners, every site, polylines. */
+START_TEST(sorted_construction_is_erd_mesh_create)
+{
+    static const uint32_t dims[][2] = {{1, 1}, {9, 1}, {1, 13}, {2, 2}, {3, 2}, {2, 3},
+                                       {3, 7}, {7, 3}, {8, 8}, {9, 9}, {15, 2}, {2, 17},
+                                       {17, 13}, {33, 20}, {64, 48}, {100, 7}, {7, 100}};
+    uint64_t rng = 31337 + 1000 * (uint64_t)_i;
+    uint32_t d;
+    for (d = 0; d < sizeof dims / sizeof dims[0]; d++) {
+        uint32_t w = dims[d][0], h = dims[d][1], area = w * h, bits = 1 + tu_rand_below(&rng, 16);
+        uint32_t nrand = _i == 0 ? area : 1 + tu_rand_below(&rng, area / 3 + 1), extra, i;
+        uint32_t nchains = w > 2 && h > 2 ? tu_rand_below(&rng, 5) : 0;
+        tm_pslg g;
+        erd_mesh *a = NULL, *b = NULL;
+        erd_error e1, e2;
+        erd_status s1, s2;
+        char what[96];
+        tm_random_pslg(w, h, _i == 0 ? 0 : nrand, nchains, 6, (w < h ? w : h) / 3 + 1, &rng, &g);
+        if (_i == 0) { /* every site */
+            int32_t *xy = realloc(g.xy, 2 * sizeof *xy * (g.npoints + area));
+            ck_assert(xy != NULL);
+            g.xy = xy;
+            for (i = 0; i < area; i++) {
+                g.xy[2 * (g.npoints + i)] = (int32_t)(i % w);
+                g.xy[2 * (g.npoints + i) + 1] = (int32_t)(i / w);
+            }
+            g.npoints += area;
+        } else if (_i % 2 == 1) { /* points on the borders, corners among them */
+            extra = (w + h) / 2 + 2;
+            g.xy = realloc(g.xy, 2 * sizeof *g.xy * (g.npoints + extra));
+            ck_assert(g.xy != NULL);
+            for (i = 0; i < extra; i++) {
+                uint32_t side = tu_rand_below(&rng, 4);
+                g.xy[2 * (g.npoints + i)] =
+                    (int32_t)(side == 0 ? w - 1 : side == 1 ? 0 : tu_rand_below(&rng, w));
+                g.xy[2 * (g.npoints + i) + 1] =
+                    (int32_t)(side == 2 ? h - 1 : side == 3 ? 0 : tu_rand_below(&rng, h));
+            }
+            g.npoints += extra;
+        }
+        sort_pslg(&g);
+        snprintf(what, sizeof what, "%ux%u, %u bits, %u points, %u segments, case %d", w, h, bits,
+                 g.npoints, g.nsegs, _i);
+        s1 = tu_mesh_create(w, h, bits, g.npoints, g.xy, g.nsegs, g.segs, NULL, &a, &e1);
+        s2 = erdp_mesh_create_sorted(w, h, bits, g.npoints, g.xy, g.nsegs, g.segs, NULL, &b, &e2);
+        ck_assert_msg(s1 == ERD_OK, "%s: erd_mesh_create: %s", what, e1.message);
+        ck_assert_msg(s2 == ERD_OK, "%s: sorted: %s", what, e2.message);
+        check_same_mesh(a, b, what);
+        erd_mesh_destroy(a);
+        erd_mesh_destroy(b);
+        tm_pslg_free(&g);
+    }
+}
+END_TEST
+
+/* What the sorted construction refuses, it refuses as erd_mesh_create does
+ * (the decoder turns these into its own errors). */
+START_TEST(sorted_construction_refuses_what_create_refuses)
+{
+    /* two segments that properly cross; a segment with an index out of
+     * range; one of length 0 */
+    static const int32_t xy[] = {2, 1, 5, 1, 2, 4, 5, 4};
+    static const uint32_t cross[] = {0, 3, 1, 2}, out[] = {0, 4}, zero[] = {1, 1};
+    const uint32_t *segs[] = {cross, out, zero};
+    uint32_t k;
+    for (k = 0; k < 3; k++) {
+        erd_mesh *a = NULL, *b = NULL;
+        erd_status s1 = tu_mesh_create(8, 6, 8, 4, xy, k == 0 ? 2 : 1, segs[k], NULL, &a, NULL);
+        erd_status s2 = erdp_mesh_create_sorted(8, 6, 8, 4, xy, k == 0 ? 2 : 1, segs[k], NULL, &b,
+                                                NULL);
+        ck_assert_msg(s1 != ERD_OK && s1 == s2, "case %u: %s and %s", k, erd_status_name(s1),
+                      erd_status_name(s2));
+        ck_assert_ptr_null(b);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("model");
@@ -682,6 +900,8 @@ int main(void)
     tcase_add_test(tf, allocation_failures_are_clean);
     tcase_add_test(tf, paper_literal_rule_fixes_border_vertices_with_one_constraint);
     tcase_add_test(tc, inconsistent_triangles_are_rejected);
+    tcase_add_loop_test(tc, sorted_construction_is_erd_mesh_create, 0, 6);
+    tcase_add_test(tc, sorted_construction_refuses_what_create_refuses);
     suite_add_tcase(s, tc);
     suite_add_tcase(s, tf);
     return tu_run_suite(s);
