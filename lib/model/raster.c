@@ -19,8 +19,10 @@ typedef char erdp_chunk_table_is_8_wide[ERDP_CHUNK == 8 ? 1 : -1];
  * the run are thrown away (the image keeps its samples there), whatever
  * they hold. SSE2 (every x86-64): two doubles a register, truncation that
  * is defined for any double, and 16-bit samples packed with a bias of
- * 32768 (the signed pack saturates at 32767). Elsewhere, erdp_value_chunk. */
-#if defined(__SSE2__)
+ * 32768 (the signed pack saturates at 32767). Elsewhere, erdp_value_chunk;
+ * ERDP_RASTER_PORTABLE selects that path on x86-64 too, so that the unit
+ * tests (raster-portable) check the code other machines run. */
+#if defined(__SSE2__) && !defined(ERDP_RASTER_PORTABLE)
 #include <emmintrin.h>
 
 typedef struct run_face {

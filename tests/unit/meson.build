@@ -47,6 +47,16 @@ if check_dep.found()
       test(name + '-images', exe, env: images_env, suite: ['unit', 'images'], timeout: 900)
     endif
   endforeach
+  # The raster tests once more on the renderer's portable path (what a
+  # machine without SSE2 runs): raster.c compiled into the test with
+  # ERDP_RASTER_PORTABLE, so its symbols come from this copy and the
+  # archive's raster.o is never linked in.
+  exe = executable('test_raster_portable',
+    ['test_raster.c', 'model_testmesh.c', meson.project_source_root() / 'lib/model/raster.c'],
+    c_args: ['-D_POSIX_C_SOURCE=200809L', '-DERDP_RASTER_PORTABLE'],
+    link_with: testutil,
+    dependencies: [check_dep, liberd_internal_dep])
+  test('raster-portable', exe, env: test_env, suite: 'unit', timeout: 600)
   # Every allocation through the caller's allocator: the library's calls to
   # malloc, calloc and realloc are wrapped and counted (GNU ld and lld).
   wrap_args = ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc']

@@ -724,6 +724,73 @@ START_TEST(render_into_checks_the_image)
 }
 END_TEST
 
+/* The renderer's fast path (2-D meshes without a span cache: faces set up
+ * a block at a time, runs written in chunks of 8 samples and then 4/2/1
+ * stores) writes every pixel, once, with its exact value, and nothing
+ * else: render_into images full of 0 and of 0xFFFF give the same image,
+ * which follows the literal rule and equals the span path's. Widths on both
+ * sides of multiples of 8, two rows or columns, runs of hundreds of pixels
+ * (a lattice of corners alone), random and extreme (0 or maxval, 16-bit:
+ * the ends of the chunks' biased pack) values, constrained edges. */
+START_TEST(fast_render_writes_each_pixel_exactly)
+{
+    static const uint32_t dims[][2] = {{2, 2}, {3, 2}, {2, 5}, {7, 4},  {8, 3},   {9, 6},
+                                       {15, 9}, {16, 2}, {17, 11}, {23, 8}, {24, 24}, {25, 3},
+                                       {31, 2}, {33, 17}, {65, 9}, {250, 5}, {5, 250}, {513, 3}};
+    uint64_t rng = 4242 + (uint64_t)_i;
+    uint32_t d;
+    for (d = 0; d < sizeof dims / sizeof dims[0]; d++) {
+        uint32_t w = dims[d][0], h = dims[d][1], bits = (_i + d) % 2 ? 16 : 8, n, i;
+        size_t np = (size_t)w * h;
+        erd_mesh *m;
+        erd_image *a = NULL, *b = NULL, *c = NULL;
+        uint16_t *px;
+        int cons;
+        if (_i % 3 == 0) /* the corners alone: two faces, runs of the whole width */
+            m = tm_cdt_mesh(w, h, bits, 0, 0, &rng, &cons);
+        else
+            m = tm_cdt_mesh(w, h, bits, (uint32_t)(np / (_i % 3 == 1 ? 40 : 6)) + 1,
+                            w > 3 && h > 3 ? 3 : 0, &rng, &cons);
+        tm_random_values(m, &rng);
+        if (_i >= 3) {
+            /* every value 0 or maxval */
+            uint16_t *v = malloc(sizeof *v * m->nwedges);
+            ck_assert(v != NULL);
+            for (i = 0; i < m->nwedges; i++)
+                v[i] = (uint16_t)(tu_rand_below(&rng, 2) ? m->maxval : 0);
+            ck_assert_status(erd_mesh_set_wedge_values(m, v, m->nwedges), ERD_OK);
+            free(v);
+        }
+        ck_assert_ptr_null(m->span_first);
+        ck_assert_status(erd_image_create(w, h, 1, bits, NULL, &a), ERD_OK);
+        ck_assert_status(erd_image_create(w, h, 1, bits, NULL, &b), ERD_OK);
+        px = erd_image_data(a);
+        for (i = 0; i < np; i++)
+            px[i] = 0;
+        px = erd_image_data(b);
+        for (i = 0; i < np; i++)
+            px[i] = 0xFFFF;
+        ck_assert_status(erd_mesh_render_into(m, a), ERD_OK);
+        ck_assert_status(erd_mesh_render_into(m, b), ERD_OK);
+        ck_assert_msg(memcmp(erd_image_cdata(a), erd_image_cdata(b), np * sizeof(uint16_t)) == 0,
+                      "%ux%u: a pixel not written (or written from the image)", w, h);
+        check_values(m, a);
+        ck_assert_status(erdp_mesh_build_spans(m), ERD_OK);
+        ck_assert_status(erd_mesh_render(m, &c), ERD_OK);
+        ck_assert_msg(memcmp(erd_image_cdata(a), erd_image_cdata(c), np * sizeof(uint16_t)) == 0,
+                      "%ux%u: the fast path and the span path differ", w, h);
+        n = 0;
+        for (i = 0; i < np; i++)
+            n += erd_image_cdata(a)[i] > m->maxval;
+        ck_assert_uint_eq(n, 0);
+        erd_image_destroy(a);
+        erd_image_destroy(b);
+        erd_image_destroy(c);
+        erd_mesh_destroy(m);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("raster");
@@ -740,6 +807,7 @@ int main(void)
     tcase_add_test(tc, one_d_meshes_from_points);
     tcase_add_test(tc, wide_domain_values_are_exact);
     tcase_add_test(tc, render_into_checks_the_image);
+    tcase_add_loop_test(tc, fast_render_writes_each_pixel_exactly, 0, 6);
     tcase_add_loop_test(tc, scaled_render_follows_the_specification, 0, 4);
     tcase_add_loop_test(tc, scaled_render_at_the_mesh_size_is_the_render, 0, 4);
     tcase_add_test(tc, scaled_render_keeps_constrained_edges_sharp);
