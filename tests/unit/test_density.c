@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "codec/grid_dither.h"
 #include "analysis/errdiff.h"
 #include "generate/grid_search.h"
 #include "analysis/mmsodd.h"
@@ -515,6 +516,157 @@ START_TEST(grid_dither_conserves_mass_and_skips_taken)
 }
 END_TEST
 
+/* ------------------------------------- the grid dither, as specified */
+
+static int64_t spec_floor_div(int64_t a, int64_t b) /* b > 0 */
+{
+    int64_t q = a / b;
+    return q * b > a ? q - 1 : q;
+}
+
+static int64_t spec_level_density(uint32_t q)
+{
+    return q == 0 ? 0 : (int64_t)(4 + (q - 1) % 4) << ((q - 1) / 4);
+}
+
+/* The taps of coordinate i on an axis of n cells of b sites. */
+static void spec_taps(int64_t i, int64_t b, int64_t n, int64_t c[2], int64_t wt[2])
+{
+    int64_t t = 2 * i + 1 - b, cc = spec_floor_div(t, 2 * b), f = t - 2 * b * cc;
+    c[0] = cc < 0 ? 0 : cc > n - 1 ? n - 1 : cc;
+    c[1] = cc + 1 < 0 ? 0 : cc + 1 > n - 1 ? n - 1 : cc + 1;
+    wt[0] = 2 * b - f;
+    wt[1] = f;
+}
+
+/* formats/erd.md 5.3.2 DITHER, line by line (leak: format 1.1's last row). */
+static uint32_t spec_dither(const erdp_grid *g, uint32_t w, uint32_t h, uint8_t *map,
+                            uint8_t taken, uint8_t mark)
+{
+    int64_t b = (int64_t)1 << g->log2b, T = g->threshold;
+    int64_t *e = calloc((size_t)w * (h + 1), sizeof *e);
+    uint32_t x, y, count = 0;
+    ck_assert(e != NULL);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++)
+            map[(size_t)y * w + x] &= (uint8_t)~mark;
+    for (y = 0; y < h; y++) {
+        int dir = y % 2 ? -1 : 1;
+        uint32_t i;
+        for (i = 0; i < w; i++) {
+            int64_t X = dir > 0 ? i : w - 1 - i, cx[2], wx[2], cy[2], wy[2], d = 0, f, err;
+            int64_t tx[4], ty[4], tw[4], S = 0, given = 0;
+            int on, n = 0, k, j;
+            uint8_t *site = &map[(size_t)y * w + (size_t)X];
+            spec_taps(X, b, g->gw, cx, wx);
+            spec_taps(y, b, g->gh, cy, wy);
+            for (k = 0; k < 2; k++)
+                for (j = 0; j < 2; j++)
+                    d += wx[k] * wy[j] * spec_level_density(g->level[cy[j] * g->gw + cx[k]]);
+            f = d + e[(size_t)y * w + (size_t)X];
+            on = (*site & taken) != 0 || f >= T;
+            if (on && !(*site & taken)) {
+                *site |= mark;
+                count++;
+            }
+            err = on ? f - 2 * T : f;
+            if (X + dir >= 0 && X + dir < (int64_t)w) {
+                tx[n] = X + dir; ty[n] = y; tw[n++] = 7;
+            }
+            if (y + 1 < h) {
+                if (X - dir >= 0 && X - dir < (int64_t)w) {
+                    tx[n] = X - dir; ty[n] = y + 1; tw[n++] = 3;
+                }
+                tx[n] = X; ty[n] = y + 1; tw[n++] = 5;
+                if (X + dir >= 0 && X + dir < (int64_t)w) {
+                    tx[n] = X + dir; ty[n] = y + 1; tw[n++] = 1;
+                }
+            }
+            if (g->leak && y == h - 1) {
+                if (n > 0)
+                    e[(size_t)y * w + (size_t)tx[0]] += spec_floor_div(err * 7, 16);
+                continue;
+            }
+            for (k = 0; k < n; k++)
+                S += tw[k];
+            for (k = 0; k < n; k++) {
+                int64_t share = k + 1 < n ? spec_floor_div(err * tw[k], S) : err - given;
+                e[(size_t)ty[k] * w + (size_t)tx[k]] += share;
+                given += share;
+            }
+        }
+    }
+    free(e);
+    return count;
+}
+
+/* erdp_grid_dither (the decoder's, with its row fast path) against the
+ * specification's text on lattices of 1 to 70 sites a side, all block
+ * sizes, both variants, extreme levels and thresholds, taken sites. */
+START_TEST(grid_dither_is_the_specified_dither)
+{
+    static const uint32_t dims[][2] = {{1, 1}, {1, 7}, {9, 1}, {2, 2}, {2, 9}, {3, 3}, {3, 8},
+                                       {4, 5}, {7, 2}, {8, 8}, {9, 4}, {17, 3}, {31, 29},
+                                       {52, 37}, {64, 6}, {70, 41}};
+    erd_allocator a = std_alloc();
+    uint64_t rng = 515 + (uint64_t)_i, total = 0, sites = 0;
+    uint32_t d;
+    for (d = 0; d < sizeof dims / sizeof dims[0]; d++) {
+        uint32_t w = dims[d][0], h = dims[d][1], log2b, i;
+        for (log2b = 2; log2b <= 6; log2b++) {
+            erdp_grid g;
+            uint8_t *m1 = malloc((size_t)w * h), *m2 = malloc((size_t)w * h);
+            uint32_t c1 = 0, c2, ntaken = _i % 2 ? 0 : w * h / 13, small;
+            ck_assert(m1 != NULL && m2 != NULL);
+            ck_assert_status(erdp_grid_alloc(&g, w, h, log2b, &a), ERD_OK);
+            g.leak = (uint32_t)(_i / 2) % 2;
+            /* a third of the grids with levels 0 and 1 and thresholds below
+             * 200: errors of a few units, where a share rounded the other
+             * way changes the choice */
+            small = tu_rand_below(&rng, 3) == 0;
+            for (i = 0; i < g.gw * g.gh; i++) {
+                uint32_t r = tu_rand_below(&rng, 8);
+                g.level[i] = (uint8_t)(small ? tu_rand_below(&rng, 2)
+                                       : r == 0 ? 0 : r == 1 ? 48 : tu_rand_below(&rng, 49));
+            }
+            /* from every site (T = 1) to one site in 300: a site's density
+             * is about 4 B^2 D(level), a point takes 2 T of it */
+            {
+                uint64_t sumd = 0, t;
+                for (i = 0; i < g.gw * g.gh; i++)
+                    sumd += (uint64_t)spec_level_density(g.level[i]);
+                t = tu_rand_below(&rng, 4) == 0
+                        ? 1u
+                        : 2 * ((uint64_t)1 << (2 * log2b)) * (sumd / (g.gw * g.gh) + 1) *
+                              (1 + tu_rand_below(&rng, 300)) / 2;
+                if (small)
+                    t = 1 + tu_rand_below(&rng, 200);
+                g.threshold = (uint32_t)(t < UINT32_MAX - 1 ? t : UINT32_MAX - 1);
+            }
+            memset(m1, 0, (size_t)w * h);
+            for (i = 0; i < ntaken; i++)
+                m1[tu_rand_below(&rng, w * h)] = 1;
+            for (i = 0; i < w * h; i++)
+                m1[i] |= (uint8_t)(tu_rand_below(&rng, 5) == 0 ? 4 : 0); /* stale marks */
+            memcpy(m2, m1, (size_t)w * h);
+            ck_assert_status(erdp_grid_dither(&g, w, h, m1, 1, 4, &a, &c1), ERD_OK);
+            c2 = spec_dither(&g, w, h, m2, 1, 4);
+            total += c1;
+            ck_assert_msg(c1 == c2 && memcmp(m1, m2, (size_t)w * h) == 0,
+                          "%ux%u, B = %u, T = %u, leak %u: %u and %u sites", w, h, 1u << log2b,
+                          g.threshold, g.leak, c1, c2);
+            sites += (uint64_t)w * h;
+            erdp_grid_free(&g, &a);
+            free(m1);
+            free(m2);
+        }
+    }
+    /* neither empty nor full: the diffusion decided */
+    ck_assert_msg(total > sites / 50 && total < sites / 10 * 9, "%llu sites of %llu chosen",
+                  (unsigned long long)total, (unsigned long long)sites);
+}
+END_TEST
+
 START_TEST(grid_search_finds_the_target)
 {
     erd_allocator a = std_alloc();
@@ -602,6 +754,7 @@ static Suite *density_suite(void)
     tcase_add_test(tc, grid_levels_are_four_per_octave);
     tcase_add_test(tc, grid_site_density_is_bilinear);
     tcase_add_test(tc, grid_dither_conserves_mass_and_skips_taken);
+    tcase_add_loop_test(tc, grid_dither_is_the_specified_dither, 0, 4);
     tcase_add_test(tc, grid_search_finds_the_target);
     tcase_add_test(tc, grid_levels_from_density);
     suite_add_tcase(s, tc);
