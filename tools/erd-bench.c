@@ -20,6 +20,9 @@ static const bench_command commands[] = {
      "case n liberd_s cgal_s speedup bytes_per_vertex cgal_bytes_per_vertex liberd_rate triangles note"},
     {"decode", bench_decode, "Decode + rasterise CPU time of .erd files (best of RUNS)",
      "file width height vertices decode_ms render_ms total_ms runs"},
+    {"decoders", bench_decoders,
+     "erd-decode vs dwebp, opj_decompress, avifdec at matched file size: whole processes, paired",
+     "image codec output bytes runs wall_ms cpu_ms wall_vs_erd cpu_vs_erd"},
     {"encode", bench_encode, "Encode time and peak memory over image size, 1 and T threads",
      "image size pixels points file_bytes psnr peak_bytes bytes_per_pixel seconds_1 seconds_T "
      "threads speedup same"},
