@@ -60,7 +60,9 @@ static const cli_opt options[] = {
      "set a tuning option of the generator, e.g. edge_high=0.06 or\n"
      "ed_refine_passes=0; repeatable (see --list-options)"},
     {"list-options", 0, NULL, O_LIST, "list the tuning options with their defaults and ranges"},
-    {"grey", 0, NULL, O_GREY, "convert colour input to grey (BT.709 luma) instead of refusing it"},
+    {"grey", 0, NULL, O_GREY,
+     "encode the BT.709 luma of colour input (refused without it; alpha\n"
+     "is dropped)"},
     {"verbose", 'v', NULL, O_VERBOSE,
      "print points, wedges, bytes, bits per vertex, bpp, PSNR and time on\n"
      "stderr"},
@@ -72,11 +74,12 @@ static const cli_spec spec = {
     "encode grey images as ERD triangle-mesh models (.erd files)",
     "erd-encode [options] IN -o OUT.erd [-n N | -d % | -s BYTES | --psnr DB]\n"
     "erd-encode [options] IN... -O DIR",
-    "Generate the ERD triangle-mesh model of each grey image (PNG, TIFF or PGM,\n"
-    "found by content; \"-\" reads stdin) and write it as an .erd file. The mesh is\n"
-    "a constrained Delaunay triangulation of lattice points whose constrained edges\n"
-    "follow the image's edges, with one value per wedge; its size is set by -n or\n"
-    "-d, or by rate control: --size (a file size) or --psnr (a quality).\n"
+    "Generate the ERD triangle-mesh model of each grey image (PNG, TIFF, PGM, PPM or\n"
+    "PAM, found by content; \"-\" reads stdin; colour only with --grey) and write\n"
+    "it as an .erd file. The mesh is a constrained Delaunay triangulation of lattice\n"
+    "points whose constrained edges follow the image's edges, with one value per\n"
+    "wedge; its size is set by -n or -d, or by rate control: --size (a file size)\n"
+    "or --psnr (a quality).\n"
     "\n"
     "Outputs are written to a temporary file in the target's directory and renamed\n"
     "only on success, so an error, a signal or a full disk never leaves a partial\n"
@@ -238,6 +241,12 @@ static int encode_one(const args *a, const char *in, const char *out)
     free(data);
     if (st != ERD_OK)
         return cli_status_error(in, st, &err);
+    if (erd_image_channels(img) != 1) {
+        /* the mesh models one grey channel; --grey gives the reader's luma */
+        cli_error(in, "colour input: use --grey to encode its luma");
+        erd_image_destroy(img);
+        return 1;
+    }
     if ((rc = check_for_image(a, in, img)) != 0) {
         erd_image_destroy(img);
         return rc;

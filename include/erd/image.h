@@ -63,7 +63,8 @@ typedef enum erd_image_format {
     ERD_FORMAT_AUTO = 0, /**< path writers: by extension (.png, .tif/.tiff, .pgm) */
     ERD_FORMAT_PNG = 1,  /**< needs libpng (ERD_E_UNSUPPORTED without it) */
     ERD_FORMAT_TIFF = 2, /**< needs libtiff (ERD_E_UNSUPPORTED without it) */
-    ERD_FORMAT_PGM = 3   /**< binary PGM (P5) on write; P2 and P5 on read */
+    ERD_FORMAT_PGM = 3,  /**< binary PGM (P5) on write; P2 and P5 on read */
+    ERD_FORMAT_PPM = 4   /**< binary PPM (P6) or PAM (P7) on write; P3, P6 and P7 on read */
 } erd_image_format;
 
 /** Reader flag: convert colour input (RGB, RGBA, grey+alpha, colour

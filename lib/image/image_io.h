@@ -21,11 +21,11 @@ typedef struct erdp_read_ctx {
 erd_status erdp_read_check_size(const erdp_read_ctx *ctx, const char *what,
                                 uint64_t width, uint64_t height);
 
-/* Before a reader allocates a w x h image (2 bytes a sample, 1 channel)
+/* Before a reader allocates a w x h image of `channels` (2 bytes a sample)
  * and `work` bytes of its own buffers: that, plus ctx->held, must fit
  * ctx->max_bytes, else ERD_E_LIMIT. w and h passed erdp_read_check_size. */
 erd_status erdp_read_check_memory(const erdp_read_ctx *ctx, const char *what, uint64_t width,
-                                  uint64_t height, uint64_t work);
+                                  uint64_t height, uint32_t channels, uint64_t work);
 
 /* Before a reader allocates anything of the image's size: `coded` bytes of
  * image data that expand at most `ratio` times (deflate: 1032) must be able
@@ -39,14 +39,33 @@ erd_status erdp_read_check_data(const erdp_read_ctx *ctx, const char *what, uint
  * 1-bit length and a 1-bit distance code. */
 #define ERDP_DEFLATE_MAX_RATIO 1032u
 
-/* The colour-input rule: ERD_E_UNSUPPORTED with a message unless the caller
- * asked for ERD_READ_TO_GREY. `kind` describes the input, e.g. "RGB PNG". */
-erd_status erdp_read_need_grey_flag(const erdp_read_ctx *ctx, const char *kind);
-
 /* BT.709 luma, integer-exact (see ERD_READ_TO_GREY); inputs <= 65535. */
 static inline uint16_t erdp_luma709(uint32_t r, uint32_t g, uint32_t b)
 {
     return (uint16_t)((2126u * r + 7152u * g + 722u * b + 5000u) / 10000u);
+}
+
+/* Every reader meets the same four colour models, named by the channels a
+ * pixel has once palettes are expanded and unused samples dropped: 1 grey,
+ * 2 grey+alpha, 3 RGB, 4 RGBA. The image gets them all, or one grey
+ * channel under ERD_READ_TO_GREY. */
+static inline uint32_t erdp_read_channels(const erdp_read_ctx *ctx, uint32_t model)
+{
+    return (ctx->flags & ERD_READ_TO_GREY) ? 1u : model;
+}
+
+/* Store a pixel of `model` channels (s[0..model-1]) as `out` channels,
+ * out = erdp_read_channels(model): a copy, or the grey of one channel
+ * (luma of RGB; alpha dropped, never composited). */
+static inline void erdp_put_pixel(const uint32_t *s, uint32_t model, uint32_t out, uint16_t *dst)
+{
+    uint32_t c;
+    if (out == 1 && model >= 3) {
+        dst[0] = erdp_luma709(s[0], s[1], s[2]);
+        return;
+    }
+    for (c = 0; c < out; c++)
+        dst[c] = (uint16_t)s[c];
 }
 
 /* Smallest depth that holds 0..maxval: ceil(log2(maxval + 1)), maxval >= 1. */
@@ -70,10 +89,11 @@ erd_status erdp_read_png(const uint8_t *data, size_t size, const erdp_read_ctx *
                          erd_image **out);
 erd_status erdp_read_tiff(const uint8_t *data, size_t size, const erdp_read_ctx *ctx,
                           erd_image **out);
-erd_status erdp_read_pgm(const uint8_t *data, size_t size, const erdp_read_ctx *ctx,
+erd_status erdp_read_pnm(const uint8_t *data, size_t size, const erdp_read_ctx *ctx,
                          erd_image **out);
 erd_status erdp_write_png(const erd_image *img, erd_buffer *out, erd_error *err);
 erd_status erdp_write_tiff(const erd_image *img, erd_buffer *out, erd_error *err);
 erd_status erdp_write_pgm(const erd_image *img, erd_buffer *out, erd_error *err);
+erd_status erdp_write_ppm(const erd_image *img, erd_buffer *out, erd_error *err);
 
 #endif

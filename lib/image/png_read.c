@@ -21,8 +21,9 @@ typedef struct png_reader {
     uint8_t *raw;       /* one raw row, or every row of an interlaced image */
     png_bytep *rowptr;  /* row pointers into raw (interlaced only) */
     erd_image *img;
-    uint16_t lut[256];  /* palette index -> grey value */
-    int ctype, depth, spp;
+    uint16_t lut[256][4]; /* palette index -> the pixel of the colour model */
+    int ctype, depth, spp;  /* spp: samples a pixel has in the file */
+    uint32_t model, out;    /* channels of the colour model and of the image */
     uint32_t npalette;
 } png_reader;
 
@@ -67,7 +68,12 @@ static erd_status precheck_ihdr(const png_reader *r)
      * every row at once for an interlaced image */
     rowbytes = w * spp * (depth == 16 ? 2u : 1u);
     work = d[28] != 0 ? rowbytes * h + h * sizeof(void *) : rowbytes;
-    st = erdp_read_check_memory(r->ctx, "PNG", w, h, work);
+    /* a palette's channels are known once PLTE and tRNS are read: decode()
+     * checks again then */
+    st = erdp_read_check_memory(r->ctx, "PNG", w, h,
+                                d[25] == PNG_COLOR_TYPE_PALETTE ? 1u
+                                                                : erdp_read_channels(r->ctx, (uint32_t)spp),
+                                work);
     if (st != ERD_OK)
         return st;
     /* The IDAT chunks present (a truncated chunk counts what is there). */
@@ -83,58 +89,75 @@ static erd_status precheck_ihdr(const png_reader *r)
     return erdp_read_check_data(r->ctx, "PNG", w, h, need, idat, ERDP_DEFLATE_MAX_RATIO);
 }
 
-/* Palette: grey entries give grey values; colour entries need the flag. */
+/* A palette whose entries are all grey gives grey, else RGB; tRNS adds
+ * alpha (entries it does not cover are opaque). */
 static erd_status setup_palette(png_reader *r)
 {
     png_colorp pal = NULL;
-    int n = 0, i, grey = 1;
+    png_bytep trans = NULL;
+    int n = 0, ntrans = 0, i, grey = 1;
     if (png_get_PLTE(r->png, r->info, &pal, &n) != PNG_INFO_PLTE || n <= 0 || n > 256)
         return erdp_fail(r->ctx->err, ERD_E_FORMAT, "PNG: palette image without a palette");
+    if (png_get_tRNS(r->png, r->info, &trans, &ntrans, NULL) != PNG_INFO_tRNS || trans == NULL)
+        ntrans = 0;
     for (i = 0; i < n; i++)
         grey &= pal[i].red == pal[i].green && pal[i].green == pal[i].blue;
-    if (!grey && erdp_read_need_grey_flag(r->ctx, "palette colour PNG") != ERD_OK)
-        return ERD_E_UNSUPPORTED;
-    for (i = 0; i < n; i++)
-        r->lut[i] = grey ? pal[i].red : erdp_luma709(pal[i].red, pal[i].green, pal[i].blue);
+    r->model = (grey ? 1u : 3u) + (ntrans > 0 ? 1u : 0u);
+    for (i = 0; i < n; i++) {
+        uint16_t *e = r->lut[i];
+        uint16_t alpha = i < ntrans ? trans[i] : 255;
+        e[0] = pal[i].red;
+        if (grey) {
+            e[1] = alpha;
+        } else {
+            e[1] = pal[i].green;
+            e[2] = pal[i].blue;
+            e[3] = alpha;
+        }
+    }
     r->npalette = (uint32_t)n;
     return ERD_OK;
 }
 
-/* Samples per pixel for each colour type, or an error for colour input
- * without the flag. */
+/* Samples per pixel and the colour model of each colour type. A grey or
+ * RGB image's tRNS (one transparent colour) is not turned into alpha. */
 static erd_status setup_colour(png_reader *r)
 {
+    erd_status st = ERD_OK;
     switch (r->ctype) {
-    case PNG_COLOR_TYPE_GRAY: r->spp = 1; return ERD_OK;
-    case PNG_COLOR_TYPE_PALETTE: r->spp = 1; return setup_palette(r);
-    case PNG_COLOR_TYPE_GRAY_ALPHA: r->spp = 2; return erdp_read_need_grey_flag(r->ctx, "grey+alpha PNG");
-    case PNG_COLOR_TYPE_RGB: r->spp = 3; return erdp_read_need_grey_flag(r->ctx, "RGB PNG");
-    case PNG_COLOR_TYPE_RGB_ALPHA: r->spp = 4; return erdp_read_need_grey_flag(r->ctx, "RGBA PNG");
-    default: break;
+    case PNG_COLOR_TYPE_GRAY: r->spp = 1; break;
+    case PNG_COLOR_TYPE_PALETTE: r->spp = 1; st = setup_palette(r); break;
+    case PNG_COLOR_TYPE_GRAY_ALPHA: r->spp = 2; break;
+    case PNG_COLOR_TYPE_RGB: r->spp = 3; break;
+    case PNG_COLOR_TYPE_RGB_ALPHA: r->spp = 4; break;
+    default:
+        return erdp_fail(r->ctx->err, ERD_E_FORMAT, "PNG: colour type %d is invalid", r->ctype);
     }
-    return erdp_fail(r->ctx->err, ERD_E_FORMAT, "PNG: colour type %d is invalid", r->ctype);
+    if (r->ctype != PNG_COLOR_TYPE_PALETTE)
+        r->model = (uint32_t)r->spp;
+    r->out = erdp_read_channels(r->ctx, r->model);
+    return st;
 }
 
-/* One raw row (after libpng's packing transform) to grey samples. */
+/* One raw row (after libpng's packing transform) to the image's pixels. */
 static erd_status convert_row(png_reader *r, const uint8_t *raw, uint16_t *dst)
 {
-    uint32_t x, w = r->img->width, k, s[4];
+    uint32_t x, w = r->img->width, k, s[4], p[4];
     int wide = r->depth == 16;
     for (x = 0; x < w; x++) {
         for (k = 0; k < (uint32_t)r->spp; k++) {
             size_t i = (size_t)x * (size_t)r->spp + k;
             s[k] = wide ? ((uint32_t)raw[2 * i] << 8) | raw[2 * i + 1] : raw[i];
         }
-        switch (r->ctype) {
-        case PNG_COLOR_TYPE_PALETTE:
+        if (r->ctype == PNG_COLOR_TYPE_PALETTE) {
             if (s[0] >= r->npalette)
                 return erdp_fail(r->ctx->err, ERD_E_FORMAT,
                                  "PNG: palette index %u beyond the %u entries", s[0], r->npalette);
-            dst[x] = r->lut[s[0]];
-            break;
-        case PNG_COLOR_TYPE_RGB:
-        case PNG_COLOR_TYPE_RGB_ALPHA: dst[x] = erdp_luma709(s[0], s[1], s[2]); break;
-        default: dst[x] = (uint16_t)s[0]; break; /* grey, grey+alpha: alpha dropped */
+            for (k = 0; k < r->model; k++)
+                p[k] = r->lut[s[0]][k];
+            erdp_put_pixel(p, r->model, r->out, dst + (size_t)x * r->out);
+        } else {
+            erdp_put_pixel(s, r->model, r->out, dst + (size_t)x * r->out);
         }
     }
     return ERD_OK;
@@ -160,7 +183,25 @@ static int looks_scaled(uint32_t x, uint32_t s, uint32_t d)
  * all fit s bits and are not all of a scaled form hold the true values as
  * they are (liberd's writer before it scaled, and 12-in-16-bit medical
  * data): kept. A scaled file is always recognised (its samples are all of
- * the scaled form), so liberd's own files read back exactly. */
+ * the scaled form), so liberd's own files read back exactly.
+ * An erd_image has one depth for all its channels, so s is the largest
+ * sBIT of the channels the image keeps: shifting by d - s then keeps every
+ * channel's significant bits (under ERD_READ_TO_GREY alpha is dropped and
+ * does not count, as before colour was read). */
+static uint32_t sbit_depth(const png_reader *r, const png_color_8 *sig)
+{
+    uint32_t s;
+    if (r->ctype & PNG_COLOR_MASK_COLOR) {
+        s = sig->red > sig->green ? sig->red : sig->green;
+        s = sig->blue > s ? sig->blue : s;
+    } else {
+        s = sig->gray;
+    }
+    if ((r->ctype & PNG_COLOR_MASK_ALPHA) && r->out == r->model && sig->alpha > s)
+        s = sig->alpha;
+    return s;
+}
+
 static void apply_sbit(png_reader *r)
 {
     png_color_8p sig = NULL;
@@ -171,15 +212,10 @@ static void apply_sbit(png_reader *r)
     if (r->ctype == PNG_COLOR_TYPE_PALETTE ||
         png_get_sBIT(r->png, r->info, &sig) != PNG_INFO_sBIT || sig == NULL)
         return;
-    if (r->ctype & PNG_COLOR_MASK_COLOR) {
-        s = sig->red > sig->green ? sig->red : sig->green;
-        s = sig->blue > s ? sig->blue : s;
-    } else {
-        s = sig->gray;
-    }
+    s = sbit_depth(r, sig);
     if (s < 1 || s >= d)
         return;
-    n = (size_t)img->width * img->height;
+    n = (size_t)img->width * img->height * img->channels;
     if (erdp_image_max_sample(img) <= (1u << s) - 1u)
         for (i = 0; i < n && scaled; i++)
             scaled = looks_scaled(img->data[i], s, d);
@@ -221,8 +257,13 @@ static erd_status decode(png_reader *r)
     if (rowbytes != want)
         return erdp_fail(r->ctx->err, ERD_E_INTERNAL, "PNG: row is %zu bytes, expected %zu",
                          rowbytes, want);
+    st = erdp_read_check_memory(r->ctx, "PNG", w, h, r->out,
+                                passes > 1 ? (uint64_t)rowbytes * h + (uint64_t)h * sizeof(void *)
+                                           : rowbytes);
+    if (st != ERD_OK)
+        return st;
     bits = r->ctype == PNG_COLOR_TYPE_PALETTE ? 8 : r->depth;
-    st = erd_image_create(w, h, 1, (uint32_t)bits, &r->ctx->alloc, &r->img);
+    st = erd_image_create(w, h, r->out, (uint32_t)bits, &r->ctx->alloc, &r->img);
     if (st != ERD_OK)
         return erdp_fail(r->ctx->err, st, "PNG: cannot create a %ux%u image", (unsigned)w,
                          (unsigned)h);
@@ -237,14 +278,14 @@ static erd_status decode(png_reader *r)
             r->rowptr[y] = r->raw + (size_t)y * rowbytes;
         png_read_image(r->png, r->rowptr);
         for (y = 0; y < h && st == ERD_OK; y++)
-            st = convert_row(r, r->rowptr[y], r->img->data + (size_t)y * w);
+            st = convert_row(r, r->rowptr[y], r->img->data + (size_t)y * w * r->out);
     } else {
         r->raw = erdp_malloc(&r->ctx->alloc, rowbytes);
         if (r->raw == NULL)
             return erdp_fail(r->ctx->err, ERD_E_NOMEM, "PNG: no memory for a row");
         for (y = 0; y < h && st == ERD_OK; y++) {
             png_read_row(r->png, r->raw, NULL);
-            st = convert_row(r, r->raw, r->img->data + (size_t)y * w);
+            st = convert_row(r, r->raw, r->img->data + (size_t)y * w * r->out);
         }
     }
     if (st != ERD_OK)

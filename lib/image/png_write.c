@@ -1,8 +1,9 @@
-/* PNG writer through libpng: grey at the smallest PNG depth holding the
- * image's bits, with sBIT and the samples scaled to the full range of that
- * depth when the two differ (PNG specification 12.5: a viewer shows a
- * 12-bit image as it is, a reader that knows sBIT shifts the true values
- * back out). */
+/* PNG writer through libpng: grey, grey+alpha, RGB or RGBA at the smallest
+ * PNG depth holding the image's bits (grey has 1/2/4/8/16, the others 8 and
+ * 16), with sBIT and the samples scaled to the full range of that depth
+ * when the two differ (PNG specification 12.5: a viewer shows a 12-bit
+ * image as it is, a reader that knows sBIT shifts the true values back
+ * out). */
 #include "erd_config.h"
 #include "image/image_io.h"
 
@@ -37,9 +38,18 @@ static void flush_cb(png_structp png)
     (void)png; /* memory output: nothing to flush */
 }
 
-static int png_depth_for(uint32_t bits)
+static int png_depth_for(uint32_t bits, uint32_t channels)
 {
+    if (channels > 1)
+        return bits <= 8 ? 8 : 16;
     return bits <= 1 ? 1 : bits <= 2 ? 2 : bits <= 4 ? 4 : bits <= 8 ? 8 : 16;
+}
+
+static int png_colour_type(uint32_t channels)
+{
+    static const int types[5] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA,
+                                 PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA};
+    return types[channels];
 }
 
 /* The sample stored for value v of a `bits`-bit image at PNG depth d:
@@ -55,22 +65,23 @@ uint32_t erdp_png_scale(uint32_t v, uint32_t bits, uint32_t d)
     return (uint32_t)((2u * (uint64_t)v * top + in) / (2u * in));
 }
 
-/* Pack one image row MSB first (depth < 8), as bytes, or big-endian pairs,
- * each sample scaled to the depth. */
+/* Pack one image row MSB first (depth < 8, grey only), as bytes, or
+ * big-endian pairs, each sample scaled to the depth. */
 static void pack_row(const png_writer *w, const uint16_t *src, uint8_t *dst, size_t rowbytes)
 {
-    uint32_t x, width = w->img->width, bits = w->img->bits, d = (uint32_t)w->depth;
+    size_t i, n = (size_t)w->img->width * w->img->channels;
+    uint32_t bits = w->img->bits, d = (uint32_t)w->depth;
     memset(dst, 0, rowbytes);
-    for (x = 0; x < width; x++) {
-        uint32_t v = erdp_png_scale(src[x], bits, d);
+    for (i = 0; i < n; i++) {
+        uint32_t v = erdp_png_scale(src[i], bits, d);
         if (d == 16) {
-            dst[2 * (size_t)x] = (uint8_t)(v >> 8);
-            dst[2 * (size_t)x + 1] = (uint8_t)v;
+            dst[2 * i] = (uint8_t)(v >> 8);
+            dst[2 * i + 1] = (uint8_t)v;
         } else if (d == 8) {
-            dst[x] = (uint8_t)v;
+            dst[i] = (uint8_t)v;
         } else {
-            uint32_t per = 8u / d, slot = x % per;
-            dst[x / per] |= (uint8_t)(v << (8u - d * (slot + 1)));
+            uint32_t per = 8u / d, slot = (uint32_t)(i % per);
+            dst[i / per] |= (uint8_t)(v << (8u - d * (slot + 1)));
         }
     }
 }
@@ -85,11 +96,16 @@ static erd_status encode(png_writer *w)
     if (setjmp(png_jmpbuf(w->png)))
         return erdp_png_status(&w->base, ERD_E_INTERNAL);
     png_set_write_fn(w->png, w, write_cb, flush_cb);
-    png_set_IHDR(w->png, w->info, img->width, img->height, w->depth, PNG_COLOR_TYPE_GRAY,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(w->png, w->info, img->width, img->height, w->depth,
+                 png_colour_type(img->channels), PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     if ((uint32_t)w->depth != img->bits) {
+        /* every channel has the image's depth; libpng writes the fields
+         * the colour type has */
         memset(&sig, 0, sizeof sig);
-        sig.gray = (png_byte)img->bits;
+        sig.gray = sig.red = sig.green = sig.blue = (png_byte)img->bits;
+        if (img->channels == 2 || img->channels == 4)
+            sig.alpha = (png_byte)img->bits;
         png_set_sBIT(w->png, w->info, &sig);
     }
     png_write_info(w->png, w->info);
@@ -98,7 +114,7 @@ static erd_status encode(png_writer *w)
     if (w->row == NULL)
         return ERD_E_NOMEM;
     for (y = 0; y < img->height; y++) {
-        pack_row(w, img->data + (size_t)y * img->width, w->row, rowbytes);
+        pack_row(w, img->data + (size_t)y * img->width * img->channels, w->row, rowbytes);
         png_write_row(w->png, w->row);
     }
     png_write_end(w->png, NULL);
@@ -114,7 +130,7 @@ erd_status erdp_write_png(const erd_image *img, erd_buffer *out, erd_error *err)
     w.base.alloc = &img->alloc;
     w.img = img;
     w.out = out;
-    w.depth = png_depth_for(img->bits);
+    w.depth = png_depth_for(img->bits, img->channels);
     w.png = png_create_write_struct_2(PNG_LIBPNG_VER_STRING, &w.base, erdp_png_error_cb,
                                       erdp_png_warning_cb, &w.base, erdp_png_alloc_cb,
                                       erdp_png_free_cb);

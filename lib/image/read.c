@@ -34,10 +34,10 @@ erd_status erd_image_detect_format(const void *data, size_t size, erd_image_form
         *format = ERD_FORMAT_TIFF;
         return ERD_OK;
     }
-    /* Any Netpbm magic: the PGM reader refuses the kinds it does not read
-     * with ERD_E_UNSUPPORTED rather than "unknown format". */
+    /* Any Netpbm magic: the reader refuses the kinds it does not read
+     * (PBM) with ERD_E_UNSUPPORTED rather than "unknown format". */
     if (size >= 2 && d[0] == 'P' && d[1] >= '1' && d[1] <= '7') {
-        *format = ERD_FORMAT_PGM;
+        *format = d[1] == '3' || d[1] == '6' || d[1] == '7' ? ERD_FORMAT_PPM : ERD_FORMAT_PGM;
         return ERD_OK;
     }
     return ERD_E_FORMAT;
@@ -67,10 +67,10 @@ static uint64_t sat_add(uint64_t a, uint64_t b)
 }
 
 erd_status erdp_read_check_memory(const erdp_read_ctx *ctx, const char *what, uint64_t width,
-                                  uint64_t height, uint64_t work)
+                                  uint64_t height, uint32_t channels, uint64_t work)
 {
-    /* width, height <= 65535: the image's bytes fit 2^33 */
-    uint64_t need = sat_add(sat_add(width * height * 2u, work), ctx->held);
+    /* width, height <= 65535 and channels <= 4: the image's bytes fit 2^35 */
+    uint64_t need = sat_add(sat_add(width * height * channels * 2u, work), ctx->held);
     if (need > ctx->max_bytes)
         return erdp_fail(ctx->err, ERD_E_LIMIT,
                          "%s: %llux%llu needs %llu bytes, more than the limit of %llu "
@@ -94,14 +94,6 @@ erd_status erdp_read_check_data(const erdp_read_ctx *ctx, const char *what, uint
                          what, (unsigned long long)coded, (unsigned long long)need,
                          (unsigned long long)width, (unsigned long long)height);
     return ERD_OK;
-}
-
-erd_status erdp_read_need_grey_flag(const erdp_read_ctx *ctx, const char *kind)
-{
-    if (ctx->flags & ERD_READ_TO_GREY)
-        return ERD_OK;
-    return erdp_fail(ctx->err, ERD_E_UNSUPPORTED,
-                     "%s is colour; set ERD_READ_TO_GREY to convert it with BT.709 luma", kind);
 }
 
 uint32_t erdp_bits_for_max(uint32_t maxval)
@@ -147,7 +139,8 @@ static erd_status read_detected(erd_image_format fmt, const uint8_t *data, size_
     switch (fmt) {
     case ERD_FORMAT_PNG: return erdp_read_png(data, size, ctx, out);
     case ERD_FORMAT_TIFF: return erdp_read_tiff(data, size, ctx, out);
-    case ERD_FORMAT_PGM: return erdp_read_pgm(data, size, ctx, out);
+    case ERD_FORMAT_PGM:
+    case ERD_FORMAT_PPM: return erdp_read_pnm(data, size, ctx, out);
     case ERD_FORMAT_AUTO: break;
     }
     return erdp_fail(ctx->err, ERD_E_INTERNAL, "format detection returned AUTO");

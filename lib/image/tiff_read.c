@@ -1,5 +1,6 @@
-/* TIFF reader through libtiff: unsigned grey (and RGB with the grey flag)
- * at 1/2/4/8/16 bits, strips or tiles, first directory only. */
+/* TIFF reader through libtiff: unsigned grey, grey+alpha, RGB, RGBA and
+ * palette images at 1/2/4/8/16 bits, contiguous or separate planes, strips
+ * or tiles, first directory only. */
 #include "erd_config.h"
 #include "image/image_io.h"
 
@@ -12,10 +13,15 @@ typedef struct tiff_reader {
     erdp_tiff_stream *s;
     TIFF *tif;
     erd_image *img;
+    erd_image *stage;    /* separate RGB planes under ERD_READ_TO_GREY, before luma */
     uint8_t *buf;        /* one strip or one tile */
     uint64_t max_alloc;  /* bound on any one buffer */
     uint32_t w, h;
-    uint16_t bps, spp, photometric;
+    uint16_t bps, spp, photometric, planar;
+    uint32_t model, out; /* channels of the colour model and of the image */
+    uint32_t keep[4];    /* the file's sample for each channel of the model */
+    uint32_t lut_bits;   /* palette: depth of the colour map's entries */
+    uint16_t lut[256][3];
 } tiff_reader;
 
 static erd_status fail_lib(const tiff_reader *t, const char *what)
@@ -26,11 +32,10 @@ static erd_status fail_lib(const tiff_reader *t, const char *what)
                      t->s->msg[0] ? t->s->msg : "read failed");
 }
 
-/* Sample k of pixel x in a raw row (samples packed MSB first below 8 bits;
- * libtiff has already put 16-bit samples in host byte order). */
-static uint32_t sample_at(const tiff_reader *t, const uint8_t *row, uint32_t x, uint32_t k)
+/* Sample i of a raw row (samples packed MSB first below 8 bits; libtiff
+ * has already put 16-bit samples in host byte order). */
+static uint32_t sample_at(const tiff_reader *t, const uint8_t *row, size_t i)
 {
-    size_t i = (size_t)x * t->spp + k;
     if (t->bps == 16) {
         uint16_t v;
         memcpy(&v, row + 2 * i, 2);
@@ -45,20 +50,40 @@ static uint32_t sample_at(const tiff_reader *t, const uint8_t *row, uint32_t x, 
     }
 }
 
-/* Convert `count` pixels of a raw row starting at pixel 0 into dst. */
-static void convert_span(const tiff_reader *t, const uint8_t *row, uint32_t count, uint16_t *dst)
+/* MinIsWhite stores grey inverted; alpha is never inverted. */
+static uint32_t grey_sample(const tiff_reader *t, uint32_t v, uint32_t channel)
 {
-    uint32_t x, maxv = (1u << t->bps) - 1u;
+    if (t->photometric == PHOTOMETRIC_MINISWHITE && channel == 0)
+        return ((1u << t->bps) - 1u) - v;
+    return v;
+}
+
+/* Convert `count` pixels of a raw row into the image from pixel index
+ * `first` on. plane < 0: contiguous samples, every channel at once; else
+ * the row holds one sample a pixel, channel `plane` of the model, written
+ * to the staging image when there is one. */
+static void convert_span(const tiff_reader *t, const uint8_t *row, uint32_t count, size_t first,
+                         int plane)
+{
+    uint32_t x, c, s[4], p[4];
+    if (plane >= 0) {
+        erd_image *dst = t->stage != NULL ? t->stage : t->img;
+        uint16_t *d = dst->data + first * dst->channels + (uint32_t)plane;
+        for (x = 0; x < count; x++)
+            d[(size_t)x * dst->channels] = (uint16_t)grey_sample(t, sample_at(t, row, x), (uint32_t)plane);
+        return;
+    }
     for (x = 0; x < count; x++) {
-        uint32_t v;
-        if (t->photometric == PHOTOMETRIC_RGB)
-            v = erdp_luma709(sample_at(t, row, x, 0), sample_at(t, row, x, 1),
-                             sample_at(t, row, x, 2));
-        else
-            v = sample_at(t, row, x, 0); /* grey; extra samples (alpha) dropped */
-        if (t->photometric == PHOTOMETRIC_MINISWHITE)
-            v = maxv - v;
-        dst[x] = (uint16_t)v;
+        uint16_t *d = t->img->data + (first + x) * t->out;
+        for (c = 0; c < t->model; c++)
+            s[c] = grey_sample(t, sample_at(t, row, (size_t)x * t->spp + t->keep[c]), c);
+        if (t->photometric == PHOTOMETRIC_PALETTE) {
+            for (c = 0; c < t->model; c++)
+                p[c] = t->lut[s[0]][c];
+            erdp_put_pixel(p, t->model, t->out, d);
+        } else {
+            erdp_put_pixel(s, t->model, t->out, d);
+        }
     }
 }
 
@@ -73,9 +98,10 @@ static erd_status alloc_buf(tiff_reader *t, uint64_t n)
     return ERD_OK;
 }
 
-static erd_status read_strips(tiff_reader *t)
+/* Read the strips of every row; `plane` as for convert_span. */
+static erd_status read_strips(tiff_reader *t, int plane)
 {
-    uint32_t rps = 0, nstrips, s, r, rows;
+    uint32_t rps = 0, nstrips, s, r, rows, strip;
     uint64_t scan = TIFFScanlineSize64(t->tif);
     tmsize_t need;
     erd_status st;
@@ -84,29 +110,33 @@ static erd_status read_strips(tiff_reader *t)
         rps = t->h;
     if (scan == 0)
         return fail_lib(t, "scanline size");
-    st = alloc_buf(t, scan * rps); /* rps <= h, scan*h bounded by max_alloc check */
-    if (st != ERD_OK)
-        return st;
+    if (t->buf == NULL) {
+        st = alloc_buf(t, scan * rps); /* rps <= h, scan*h bounded by max_alloc check */
+        if (st != ERD_OK)
+            return st;
+    }
     nstrips = (uint32_t)((t->h + (uint64_t)rps - 1) / rps);
-    if (TIFFNumberOfStrips(t->tif) < nstrips)
-        return erdp_fail(t->ctx->err, ERD_E_FORMAT, "TIFF: %u strips, %u needed",
-                         (unsigned)TIFFNumberOfStrips(t->tif), nstrips);
     for (s = 0; s < nstrips; s++) {
+        strip = TIFFComputeStrip(t->tif, s * rps, (uint16_t)(plane < 0 ? 0 : t->keep[plane]));
+        if (strip >= TIFFNumberOfStrips(t->tif))
+            return erdp_fail(t->ctx->err, ERD_E_FORMAT, "TIFF: %u strips, strip %u needed",
+                             (unsigned)TIFFNumberOfStrips(t->tif), (unsigned)strip);
         rows = t->h - s * rps < rps ? t->h - s * rps : rps;
         need = (tmsize_t)(scan * rows);
-        if (TIFFReadEncodedStrip(t->tif, s, t->buf, need) != need)
+        if (TIFFReadEncodedStrip(t->tif, strip, t->buf, need) != need)
             return fail_lib(t, "strip");
         for (r = 0; r < rows; r++)
-            convert_span(t, t->buf + (size_t)(scan * r), t->w,
-                         t->img->data + ((size_t)s * rps + r) * t->w);
+            convert_span(t, t->buf + (size_t)(scan * r), t->w, ((size_t)s * rps + r) * t->w,
+                         plane);
     }
     return ERD_OK;
 }
 
-static erd_status read_tiles(tiff_reader *t)
+/* Read the tiles covering the image; `plane` as for convert_span. */
+static erd_status read_tiles(tiff_reader *t, int plane)
 {
     uint32_t tw = 0, th = 0, r, rows, cols;
-    uint64_t tx, ty, tsize = TIFFTileSize64(t->tif), trow = TIFFTileRowSize64(t->tif), ntiles;
+    uint64_t tx, ty, tsize = TIFFTileSize64(t->tif), trow = TIFFTileRowSize64(t->tif);
     erd_status st;
 
     if (!TIFFGetField(t->tif, TIFFTAG_TILEWIDTH, &tw) ||
@@ -114,33 +144,85 @@ static erd_status read_tiles(tiff_reader *t)
         return erdp_fail(t->ctx->err, ERD_E_FORMAT, "TIFF: tiled without tile size");
     if (tsize == 0 || trow == 0 || tsize / trow < th)
         return fail_lib(t, "tile size");
-    ntiles = ((t->w + (uint64_t)tw - 1) / tw) * ((t->h + (uint64_t)th - 1) / th);
-    if (TIFFNumberOfTiles(t->tif) < ntiles)
-        return erdp_fail(t->ctx->err, ERD_E_FORMAT, "TIFF: %u tiles, %llu needed",
-                         (unsigned)TIFFNumberOfTiles(t->tif), (unsigned long long)ntiles);
-    st = alloc_buf(t, tsize);
-    if (st != ERD_OK)
-        return st;
+    if (t->buf == NULL) {
+        st = alloc_buf(t, tsize);
+        if (st != ERD_OK)
+            return st;
+    }
     for (ty = 0; ty < t->h; ty += th) {
         for (tx = 0; tx < t->w; tx += tw) {
-            uint32_t tile = TIFFComputeTile(t->tif, (uint32_t)tx, (uint32_t)ty, 0, 0);
+            uint32_t tile = TIFFComputeTile(t->tif, (uint32_t)tx, (uint32_t)ty, 0,
+                                            (uint16_t)(plane < 0 ? 0 : t->keep[plane]));
+            if (tile >= TIFFNumberOfTiles(t->tif))
+                return erdp_fail(t->ctx->err, ERD_E_FORMAT, "TIFF: %u tiles, tile %u needed",
+                                 (unsigned)TIFFNumberOfTiles(t->tif), (unsigned)tile);
             if (TIFFReadEncodedTile(t->tif, tile, t->buf, (tmsize_t)tsize) != (tmsize_t)tsize)
                 return fail_lib(t, "tile");
             rows = t->h - ty < th ? (uint32_t)(t->h - ty) : th;
             cols = t->w - tx < tw ? (uint32_t)(t->w - tx) : tw;
             for (r = 0; r < rows; r++)
                 convert_span(t, t->buf + (size_t)(trow * r), cols,
-                             t->img->data + ((size_t)ty + r) * t->w + (size_t)tx);
+                             ((size_t)ty + r) * t->w + (size_t)tx, plane);
         }
     }
     return ERD_OK;
 }
 
+/* The colour map as 8-bit entries when they are all v * 257 (the usual
+ * scaling of 8-bit colours) or all below 256 (writers that store 8-bit
+ * values as they are), else as 16-bit entries. Whether all are grey picks
+ * the model. */
+static erd_status setup_palette(tiff_reader *t)
+{
+    uint16_t *rgb[3] = {NULL, NULL, NULL};
+    uint32_t i, c, n, scaled = 1, small = 1, grey = 1;
+    if (t->spp != 1 || t->bps > 8)
+        return erdp_fail(t->ctx->err, ERD_E_UNSUPPORTED,
+                         "TIFF: palette with %u samples of %u bits (1 sample of 1..8 bits is read)",
+                         t->spp, t->bps);
+    if (!TIFFGetField(t->tif, TIFFTAG_COLORMAP, &rgb[0], &rgb[1], &rgb[2]) || rgb[0] == NULL ||
+        rgb[1] == NULL || rgb[2] == NULL)
+        return erdp_fail(t->ctx->err, ERD_E_FORMAT, "TIFF: palette image without a colour map");
+    n = 1u << t->bps;
+    for (i = 0; i < n; i++) {
+        for (c = 0; c < 3; c++) {
+            scaled &= rgb[c][i] % 257u == 0;
+            small &= rgb[c][i] < 256u;
+        }
+        grey &= rgb[0][i] == rgb[1][i] && rgb[1][i] == rgb[2][i];
+    }
+    t->lut_bits = scaled || small ? 8 : 16;
+    for (i = 0; i < n; i++)
+        for (c = 0; c < 3; c++)
+            t->lut[i][c] = (uint16_t)(scaled ? rgb[c][i] / 257u : rgb[c][i]);
+    t->model = grey ? 1 : 3;
+    t->keep[0] = 0;
+    return ERD_OK;
+}
+
+/* The first extra sample is the model's alpha when ExtraSamples says it is
+ * alpha, associated (premultiplied: kept as stored) or not; extra samples
+ * of unspecified meaning, and any further ones, are dropped. */
+static void setup_model(tiff_reader *t, uint32_t base)
+{
+    uint16_t nextra = 0, *extra = NULL;
+    uint32_t c;
+    t->model = base;
+    for (c = 0; c < base; c++)
+        t->keep[c] = c;
+    if (t->spp > base && TIFFGetField(t->tif, TIFFTAG_EXTRASAMPLES, &nextra, &extra) &&
+        nextra >= 1 && extra != NULL &&
+        (extra[0] == EXTRASAMPLE_ASSOCALPHA || extra[0] == EXTRASAMPLE_UNASSALPHA)) {
+        t->keep[base] = base;
+        t->model = base + 1;
+    }
+}
+
 /* Validate the first directory and say whether liberd reads it. */
 static erd_status check_directory(tiff_reader *t)
 {
-    uint16_t fmt = SAMPLEFORMAT_UINT, planar = PLANARCONFIG_CONTIG;
-    erd_status st;
+    uint16_t fmt = SAMPLEFORMAT_UINT;
+    erd_status st = ERD_OK;
 
     if (!TIFFGetField(t->tif, TIFFTAG_IMAGEWIDTH, &t->w) ||
         !TIFFGetField(t->tif, TIFFTAG_IMAGELENGTH, &t->h))
@@ -151,7 +233,7 @@ static erd_status check_directory(tiff_reader *t)
     TIFFGetFieldDefaulted(t->tif, TIFFTAG_BITSPERSAMPLE, &t->bps);
     TIFFGetFieldDefaulted(t->tif, TIFFTAG_SAMPLESPERPIXEL, &t->spp);
     TIFFGetFieldDefaulted(t->tif, TIFFTAG_SAMPLEFORMAT, &fmt);
-    TIFFGetFieldDefaulted(t->tif, TIFFTAG_PLANARCONFIG, &planar);
+    TIFFGetFieldDefaulted(t->tif, TIFFTAG_PLANARCONFIG, &t->planar);
     if (!TIFFGetField(t->tif, TIFFTAG_PHOTOMETRIC, &t->photometric))
         t->photometric = PHOTOMETRIC_MINISBLACK;
     if (t->bps != 1 && t->bps != 2 && t->bps != 4 && t->bps != 8 && t->bps != 16)
@@ -161,29 +243,37 @@ static erd_status check_directory(tiff_reader *t)
                          "TIFF: sample format %u (only unsigned integers)", fmt);
     if (t->spp < 1 || t->spp > 8)
         return erdp_fail(t->ctx->err, ERD_E_UNSUPPORTED, "TIFF: %u samples per pixel", t->spp);
-    if (t->spp > 1 && planar != PLANARCONFIG_CONTIG)
-        return erdp_fail(t->ctx->err, ERD_E_UNSUPPORTED, "TIFF: separate colour planes");
+    if (t->spp == 1)
+        t->planar = PLANARCONFIG_CONTIG; /* one plane either way */
+    if (t->planar != PLANARCONFIG_CONTIG && t->planar != PLANARCONFIG_SEPARATE)
+        return erdp_fail(t->ctx->err, ERD_E_FORMAT, "TIFF: planar configuration %u", t->planar);
     switch (t->photometric) {
     case PHOTOMETRIC_MINISBLACK:
-    case PHOTOMETRIC_MINISWHITE:
-        return t->spp == 1 ? ERD_OK : erdp_read_need_grey_flag(t->ctx, "grey+alpha TIFF");
+    case PHOTOMETRIC_MINISWHITE: setup_model(t, 1); break;
     case PHOTOMETRIC_RGB:
         if (t->spp < 3)
             return erdp_fail(t->ctx->err, ERD_E_FORMAT, "TIFF: RGB with %u samples", t->spp);
-        return erdp_read_need_grey_flag(t->ctx, "RGB TIFF");
-    default: break;
+        setup_model(t, 3);
+        break;
+    case PHOTOMETRIC_PALETTE: st = setup_palette(t); break;
+    default:
+        return erdp_fail(t->ctx->err, ERD_E_UNSUPPORTED,
+                         "TIFF: photometric interpretation %u (YCbCr, CMYK, ... are not read)",
+                         t->photometric);
     }
-    return erdp_fail(t->ctx->err, ERD_E_UNSUPPORTED,
-                     "TIFF: photometric interpretation %u (palette, YCbCr, CMYK, ... are not read)",
-                     t->photometric);
+    t->out = erdp_read_channels(t->ctx, t->model);
+    return st;
 }
 
 /* MaxSampleValue below the container's maximum gives the true depth, when
- * every sample obeys it (liberd's writer records 12-bit data this way). */
+ * every sample obeys it (liberd's writer records 12-bit data this way).
+ * Not for palettes (the map has its own depth), nor for MinIsWhite or an
+ * image converted from several samples, as before colour was read. */
 static void apply_max_sample_value(tiff_reader *t)
 {
     uint16_t m = 0;
-    if (t->photometric != PHOTOMETRIC_MINISBLACK || t->spp != 1 ||
+    if (t->photometric == PHOTOMETRIC_PALETTE || t->photometric == PHOTOMETRIC_MINISWHITE ||
+        ((t->ctx->flags & ERD_READ_TO_GREY) && t->spp != 1) ||
         !TIFFGetField(t->tif, TIFFTAG_MAXSAMPLEVALUE, &m) || m == 0 ||
         m >= (1u << t->bps) - 1u)
         return;
@@ -207,9 +297,16 @@ static uint64_t codec_ratio(uint16_t compression)
     }
 }
 
+/* Separate RGB planes under ERD_READ_TO_GREY meet only in the luma: they
+ * are read into an RGB staging image first. */
+static int needs_stage(const tiff_reader *t)
+{
+    return t->planar == PLANARCONFIG_SEPARATE && t->out == 1 && t->model >= 3;
+}
+
 /* Before the image is allocated: the memory limit (image plus the strip or
- * tile buffer) and whether the strips or tiles the file holds can hold the
- * samples the directory declares. */
+ * tile buffer, and a staging image) and whether the strips or tiles the
+ * file holds can hold the samples the directory declares. */
 static erd_status precheck(tiff_reader *t)
 {
     uint64_t work, need, coded = 0, n, i;
@@ -225,7 +322,9 @@ static erd_status precheck(tiff_reader *t)
         work = TIFFScanlineSize64(t->tif) * rps; /* < 2^16 * 2^7 * 2^16 */
         n = TIFFNumberOfStrips(t->tif);
     }
-    st = erdp_read_check_memory(t->ctx, "TIFF", t->w, t->h, work);
+    if (needs_stage(t))
+        work += (uint64_t)t->w * t->h * 3u * 2u;
+    st = erdp_read_check_memory(t->ctx, "TIFF", t->w, t->h, t->out, work);
     if (st != ERD_OK)
         return st;
     TIFFGetFieldDefaulted(t->tif, TIFFTAG_COMPRESSION, &compression);
@@ -238,17 +337,45 @@ static erd_status precheck(tiff_reader *t)
                                 codec_ratio(compression));
 }
 
+/* Every plane the image needs, one at a time, or all samples at once. */
+static erd_status read_samples(tiff_reader *t)
+{
+    int tiled = TIFFIsTiled(t->tif), c, planes;
+    erd_status st = ERD_OK;
+    if (t->planar != PLANARCONFIG_SEPARATE)
+        return tiled ? read_tiles(t, -1) : read_strips(t, -1);
+    planes = (int)(t->stage != NULL ? t->stage->channels : t->out);
+    for (c = 0; c < planes && st == ERD_OK; c++)
+        st = tiled ? read_tiles(t, c) : read_strips(t, c);
+    if (st == ERD_OK && t->stage != NULL) {
+        size_t i, n = (size_t)t->w * t->h;
+        uint32_t s[3];
+        for (i = 0; i < n; i++) {
+            const uint16_t *p = t->stage->data + 3 * i;
+            s[0] = p[0];
+            s[1] = p[1];
+            s[2] = p[2];
+            erdp_put_pixel(s, 3, 1, t->img->data + i);
+        }
+    }
+    return st;
+}
+
 static erd_status decode(tiff_reader *t)
 {
+    uint32_t bits;
     erd_status st = check_directory(t);
     if (st == ERD_OK)
         st = precheck(t);
     if (st != ERD_OK)
         return st;
-    st = erd_image_create(t->w, t->h, 1, t->bps, &t->ctx->alloc, &t->img);
+    bits = t->photometric == PHOTOMETRIC_PALETTE ? t->lut_bits : t->bps;
+    st = erd_image_create(t->w, t->h, t->out, bits, &t->ctx->alloc, &t->img);
+    if (st == ERD_OK && needs_stage(t))
+        st = erd_image_create(t->w, t->h, 3, t->bps, &t->ctx->alloc, &t->stage);
     if (st != ERD_OK)
         return erdp_fail(t->ctx->err, st, "TIFF: cannot create a %ux%u image", t->w, t->h);
-    st = TIFFIsTiled(t->tif) ? read_tiles(t) : read_strips(t);
+    st = read_samples(t);
     if (st != ERD_OK)
         return st;
     apply_max_sample_value(t);
@@ -268,6 +395,7 @@ erd_status erdp_read_tiff(const uint8_t *data, size_t size, const erdp_read_ctx 
     s.rsize = size;
     t.ctx = ctx;
     t.s = &s;
+    t.planar = PLANARCONFIG_CONTIG;
     /* One strip or tile of the largest allowed image at 8 bytes a pixel. */
     t.max_alloc = ctx->max_pixels > (UINT64_C(1) << 40) ? (UINT64_C(1) << 43)
                                                         : ctx->max_pixels * 8;
@@ -281,6 +409,7 @@ erd_status erdp_read_tiff(const uint8_t *data, size_t size, const erdp_read_ctx 
     st = decode(&t);
     TIFFClose(t.tif);
     erdp_free(&ctx->alloc, t.buf);
+    erd_image_destroy(t.stage);
     if (st != ERD_OK) {
         erd_image_destroy(t.img);
         return st;

@@ -1,5 +1,7 @@
-/* TIFF writer through libtiff: grey MinIsBlack, BitsPerSample 1, 8 or 16,
- * MaxSampleValue recording other depths, deflate strips when available. */
+/* TIFF writer through libtiff: grey MinIsBlack (BitsPerSample 1, 8 or 16)
+ * or RGB (8 or 16), with an unassociated alpha ExtraSample for 2 and 4
+ * channels, contiguous samples, MaxSampleValue recording other depths,
+ * deflate strips when available. */
 #include "erd_config.h"
 #include "image/image_io.h"
 
@@ -7,27 +9,29 @@
 
 #include "image/tiff_common.h"
 
-static uint16_t tiff_bps_for(uint32_t bits)
+/* 1-bit samples only for grey, where bilevel TIFF is common. */
+static uint16_t tiff_bps_for(uint32_t bits, uint32_t channels)
 {
-    return bits == 1 ? 1 : bits <= 8 ? 8 : 16;
+    return bits == 1 && channels == 1 ? 1 : bits <= 8 ? 8 : 16;
 }
 
 /* Pack `rows` image rows into a strip of `scan`-byte rows. */
 static void pack_rows(const erd_image *img, uint16_t bps, uint32_t y0, uint32_t rows,
                       size_t scan, uint8_t *dst)
 {
-    uint32_t x, r;
+    size_t i, n = (size_t)img->width * img->channels;
+    uint32_t r;
     memset(dst, 0, scan * rows);
     for (r = 0; r < rows; r++) {
-        const uint16_t *src = img->data + ((size_t)y0 + r) * img->width;
+        const uint16_t *src = img->data + ((size_t)y0 + r) * n;
         uint8_t *d = dst + scan * r;
-        for (x = 0; x < img->width; x++) {
+        for (i = 0; i < n; i++) {
             if (bps == 16)
-                memcpy(d + 2 * (size_t)x, &src[x], 2); /* host order; libtiff records it */
+                memcpy(d + 2 * i, &src[i], 2); /* host order; libtiff records it */
             else if (bps == 8)
-                d[x] = (uint8_t)src[x];
-            else if (src[x])
-                d[x >> 3] |= (uint8_t)(0x80u >> (x & 7u));
+                d[i] = (uint8_t)src[i];
+            else if (src[i])
+                d[i >> 3] |= (uint8_t)(0x80u >> (i & 7u));
         }
     }
 }
@@ -38,13 +42,18 @@ static erd_status set_fields(TIFF *tif, const erd_image *img, uint16_t bps, uint
     int ok = TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, img->width) &&
              TIFFSetField(tif, TIFFTAG_IMAGELENGTH, img->height) &&
              TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, bps) &&
-             TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, 1) &&
+             TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, (uint16_t)img->channels) &&
              TIFFSetField(tif, TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_UINT) &&
-             TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK) &&
+             TIFFSetField(tif, TIFFTAG_PHOTOMETRIC,
+                          img->channels >= 3 ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK) &&
              TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG) &&
              TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, rps) &&
              TIFFSetField(tif, TIFFTAG_COMPRESSION,
                           deflate ? COMPRESSION_ADOBE_DEFLATE : COMPRESSION_NONE);
+    if (ok && (img->channels == 2 || img->channels == 4)) {
+        uint16_t alpha = EXTRASAMPLE_UNASSALPHA; /* as PNG's: colour not premultiplied */
+        ok = TIFFSetField(tif, TIFFTAG_EXTRASAMPLES, 1, &alpha);
+    }
     if (ok && deflate && bps >= 8)
         ok = TIFFSetField(tif, TIFFTAG_PREDICTOR, PREDICTOR_HORIZONTAL);
     if (ok && img->bits != bps)
@@ -54,8 +63,9 @@ static erd_status set_fields(TIFF *tif, const erd_image *img, uint16_t bps, uint
 
 static erd_status encode(TIFF *tif, const erd_image *img, uint8_t **bufp)
 {
-    uint16_t bps = tiff_bps_for(img->bits);
-    size_t scan = bps == 1 ? ((size_t)img->width + 7) / 8 : (size_t)img->width * (bps / 8u);
+    uint16_t bps = tiff_bps_for(img->bits, img->channels);
+    size_t scan = bps == 1 ? ((size_t)img->width + 7) / 8
+                           : (size_t)img->width * img->channels * (bps / 8u);
     uint32_t rps = (uint32_t)(65536 / scan), s, nstrips, rows;
     erd_status st;
 

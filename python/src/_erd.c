@@ -216,9 +216,10 @@ static PyObject *finish_read(erd_status st, erd_image *img, const erd_error *err
     PyObject *arr, *res;
     if (st != ERD_OK)
         return raise_err(st, err);
-    if (erd_image_channels(img) != 1) { /* never: the readers give 1 channel */
+    if (erd_image_channels(img) != 1) { /* the arrays are 2-D: colour only as luma */
         erd_image_destroy(img);
-        return raise_status(ERD_E_UNSUPPORTED, "more than one channel");
+        return raise_status(ERD_E_UNSUPPORTED,
+                            "colour image: pass grey=True to read its BT.709 luma");
     }
     arr = image_to_array(img, alloc);
     if (arr == NULL) {

@@ -55,12 +55,26 @@ static void assert_same_image(const erd_image *a, const erd_image *b, const char
                   erd_image_width(a), erd_image_height(a));
     ck_assert_msg(erd_image_bits(a) == erd_image_bits(b), "%s: %u bits, expected %u", what,
                   erd_image_bits(b), erd_image_bits(a));
-    ck_assert_uint_eq(erd_image_channels(b), 1);
-    n = (size_t)erd_image_width(a) * erd_image_height(a);
+    ck_assert_msg(erd_image_channels(a) == erd_image_channels(b), "%s: %u channels, expected %u",
+                  what, erd_image_channels(b), erd_image_channels(a));
+    n = (size_t)erd_image_width(a) * erd_image_height(a) * erd_image_channels(a);
     for (i = 0; i < n; i++)
         ck_assert_msg(erd_image_cdata(a)[i] == erd_image_cdata(b)[i],
                       "%s: sample %zu is %u, expected %u", what, i, erd_image_cdata(b)[i],
                       erd_image_cdata(a)[i]);
+}
+
+/* The image has `channels` channels, `bits` bits and these n samples. */
+static void assert_samples(const erd_image *img, uint32_t channels, uint32_t bits,
+                           const uint8_t *want, size_t n, const char *what)
+{
+    size_t i;
+    ck_assert_msg(erd_image_channels(img) == channels && erd_image_bits(img) == bits,
+                  "%s: %u channels of %u bits, expected %u of %u", what,
+                  erd_image_channels(img), erd_image_bits(img), channels, bits);
+    for (i = 0; i < n; i++)
+        ck_assert_msg(erd_image_cdata(img)[i] == want[i], "%s: sample %zu is %u, expected %u",
+                      what, i, erd_image_cdata(img)[i], want[i]);
 }
 
 static erd_status read_mem(const void *d, size_t n, uint32_t flags, erd_image **out,
@@ -91,11 +105,12 @@ static erd_status read_counted(const void *d, size_t n, uint32_t flags, erd_imag
         ck_assert_ptr_nonnull(img);
         ck_assert_int_eq(c.live, 2); /* the image and its samples */
         if (out != NULL) { /* a copy on malloc, so the count can reach 0 */
-            ck_assert_status(erd_image_create(erd_image_width(img), erd_image_height(img), 1,
+            uint32_t ch = erd_image_channels(img);
+            ck_assert_status(erd_image_create(erd_image_width(img), erd_image_height(img), ch,
                                               erd_image_bits(img), NULL, out),
                              ERD_OK);
             memcpy(erd_image_data(*out), erd_image_cdata(img),
-                   (size_t)erd_image_width(img) * erd_image_height(img) * sizeof(uint16_t));
+                   (size_t)erd_image_width(img) * erd_image_height(img) * ch * sizeof(uint16_t));
         }
         erd_image_destroy(img);
     } else {
@@ -336,8 +351,11 @@ START_TEST(writers_refuse_bad_images_and_keep_the_buffer)
         ck_assert_status(erd_image_write_buffer(img, all_formats[f], &b, &err),
                          ERD_E_INVALID_ARG);
         ck_assert_msg(strstr(err.message, "256") != NULL, "message: %s", err.message);
-        ck_assert_status(erd_image_write_buffer(rgb, all_formats[f], &b, &err),
-                         ERD_E_UNSUPPORTED);
+        if (all_formats[f] == ERD_FORMAT_PGM) { /* colour goes to ERD_FORMAT_PPM */
+            ck_assert_status(erd_image_write_buffer(rgb, all_formats[f], &b, &err),
+                             ERD_E_UNSUPPORTED);
+            ck_assert_msg(strstr(err.message, "ERD_FORMAT_PPM") != NULL, "%s", err.message);
+        }
         ck_assert_uint_eq(b.size, 2);
     }
     erd_image_data(img)[5] = 0;
@@ -515,12 +533,13 @@ START_TEST(shared_images_have_their_known_size_and_depth)
         const known_image *k = &shared_images[i];
         erd_image *img;
         if (k->colour) {
-            /* Refused without the flag, with a message naming the remedy. */
-            char path[1024];
-            erd_error err;
-            snprintf(path, sizeof path, "%s/%s", dir, k->file);
-            ck_assert_status(erd_image_read_file(path, NULL, &img, &err), ERD_E_UNSUPPORTED);
-            ck_assert_msg(strstr(err.message, "ERD_READ_TO_GREY") != NULL, "%s", err.message);
+            /* RGB without the flag, grey with it. */
+            img = read_shared(dir, k->file, 0, ERD_OK);
+            ck_assert_msg(erd_image_width(img) == k->w && erd_image_height(img) == k->h &&
+                              erd_image_bits(img) == k->bits && erd_image_channels(img) == 3,
+                          "%s: %ux%u %u-bit, %u channels", k->file, erd_image_width(img),
+                          erd_image_height(img), erd_image_bits(img), erd_image_channels(img));
+            erd_image_destroy(img);
         }
         img = read_shared(dir, k->file, k->colour ? ERD_READ_TO_GREY : 0, ERD_OK);
         ck_assert_msg(erd_image_width(img) == k->w && erd_image_height(img) == k->h &&
@@ -668,10 +687,9 @@ START_TEST(png_colour_is_refused_or_converted)
     int i;
 
     make_png(&s, 2, 2, rgb, 6, &b);
-    ck_assert_status(read_counted(b.data, b.size, 0, NULL), ERD_E_UNSUPPORTED);
-    ck_assert_status(read_mem(b.data, b.size, 0, &img, &err), ERD_E_UNSUPPORTED);
-    ck_assert_msg(strstr(err.message, "RGB") && strstr(err.message, "ERD_READ_TO_GREY"), "%s",
-                  err.message);
+    ck_assert_status(read_mem(b.data, b.size, 0, &img, &err), ERD_OK);
+    assert_samples(img, 3, 8, rgb, 12, "RGB PNG");
+    erd_image_destroy(img);
     ck_assert_status(read_counted(b.data, b.size, ERD_READ_TO_GREY, &img), ERD_OK);
     for (i = 0; i < 4; i++)
         ck_assert_uint_eq(erd_image_cdata(img)[i], luma[i]);
@@ -685,7 +703,9 @@ START_TEST(png_colour_is_refused_or_converted)
     }
     s.ctype = PNG_COLOR_TYPE_RGB_ALPHA;
     make_png(&s, 2, 2, rgba, 8, &b);
-    ck_assert_status(read_counted(b.data, b.size, 0, NULL), ERD_E_UNSUPPORTED);
+    ck_assert_status(read_counted(b.data, b.size, 0, &img), ERD_OK);
+    assert_samples(img, 4, 8, rgba, 16, "RGBA PNG");
+    erd_image_destroy(img);
     ck_assert_status(read_counted(b.data, b.size, ERD_READ_TO_GREY, &img), ERD_OK);
     for (i = 0; i < 4; i++)
         ck_assert_uint_eq(erd_image_cdata(img)[i], luma[i]);
@@ -698,7 +718,9 @@ START_TEST(png_colour_is_refused_or_converted)
     }
     s.ctype = PNG_COLOR_TYPE_GRAY_ALPHA;
     make_png(&s, 2, 2, ga, 4, &b);
-    ck_assert_status(read_counted(b.data, b.size, 0, NULL), ERD_E_UNSUPPORTED);
+    ck_assert_status(read_counted(b.data, b.size, 0, &img), ERD_OK);
+    assert_samples(img, 2, 8, ga, 8, "grey+alpha PNG");
+    erd_image_destroy(img);
     ck_assert_status(read_counted(b.data, b.size, ERD_READ_TO_GREY, &img), ERD_OK);
     for (i = 0; i < 4; i++)
         ck_assert_uint_eq(erd_image_cdata(img)[i], i * 60 + 7);
@@ -746,7 +768,12 @@ START_TEST(png_palettes)
     erd_buffer_free(&b);
 
     make_png(&colour, 4, 1, ok_idx, 1, &b);
-    ck_assert_status(read_counted(b.data, b.size, 0, NULL), ERD_E_UNSUPPORTED);
+    {
+        static const uint8_t want[] = {0, 0, 0, 255, 0, 0, 0, 0, 255, 0, 0, 0};
+        ck_assert_status(read_counted(b.data, b.size, 0, &img), ERD_OK);
+        assert_samples(img, 3, 8, want, 12, "palette PNG");
+        erd_image_destroy(img);
+    }
     ck_assert_status(read_counted(b.data, b.size, ERD_READ_TO_GREY, &img), ERD_OK);
     ck_assert_uint_eq(erd_image_cdata(img)[1], 54);
     ck_assert_uint_eq(erd_image_cdata(img)[2], 18);
@@ -1068,8 +1095,10 @@ START_TEST(tiff_photometric_and_colour)
     s.photometric = PHOTOMETRIC_RGB;
     s.spp = 3;
     make_tiff(&s, 2, 2, rgb, &b);
-    ck_assert_status(read_mem(b.data, b.size, 0, &img, &err), ERD_E_UNSUPPORTED);
-    ck_assert_msg(strstr(err.message, "ERD_READ_TO_GREY") != NULL, "%s", err.message);
+    ck_assert_status(read_mem(b.data, b.size, 0, &img, &err), ERD_OK);
+    ck_assert_uint_eq(erd_image_channels(img), 3);
+    ck_assert_int_eq(memcmp(erd_image_cdata(img), rgb, sizeof rgb), 0);
+    erd_image_destroy(img);
     ck_assert_status(read_counted(b.data, b.size, ERD_READ_TO_GREY, &img), ERD_OK);
     ck_assert_uint_eq(erd_image_cdata(img)[0], 54);
     ck_assert_uint_eq(erd_image_cdata(img)[1], 182);
@@ -1081,8 +1110,11 @@ START_TEST(tiff_photometric_and_colour)
 
     s.photometric = PHOTOMETRIC_MINISBLACK;
     s.spp = 2;
-    make_tiff(&s, 2, 2, ga, &b);
-    ck_assert_status(read_counted(b.data, b.size, 0, NULL), ERD_E_UNSUPPORTED);
+    make_tiff(&s, 2, 2, ga, &b); /* ExtraSamples: unassociated alpha */
+    ck_assert_status(read_counted(b.data, b.size, 0, &img), ERD_OK);
+    ck_assert_uint_eq(erd_image_channels(img), 2);
+    ck_assert_int_eq(memcmp(erd_image_cdata(img), ga, sizeof ga), 0);
+    erd_image_destroy(img);
     ck_assert_status(read_counted(b.data, b.size, ERD_READ_TO_GREY, &img), ERD_OK);
     ck_assert_uint_eq(erd_image_cdata(img)[3], 8);
     erd_image_destroy(img);
@@ -1297,11 +1329,9 @@ START_TEST(wrong_magic_is_a_format_error)
     ck_assert_status(read_mem("", 0, 0, &img, &err), ERD_E_FORMAT);
     ck_assert_status(read_mem(NULL, 5, 0, &img, &err), ERD_E_INVALID_ARG);
     ck_assert_status(read_mem("P5", 2, 0, NULL, &err), ERD_E_INVALID_ARG);
-    /* Other Netpbm kinds are recognised but not read. */
-    ck_assert_status(read_counted("P6\n1 1\n255\nabc", 14, ERD_READ_TO_GREY, NULL),
-                     ERD_E_UNSUPPORTED);
-    ck_assert_status(read_counted("P3\n1 1\n255\n1 2 3\n", 17, ERD_READ_TO_GREY, NULL),
-                     ERD_E_UNSUPPORTED);
+    /* PBM is recognised but not read. */
+    ck_assert_status(read_counted("P4\n8 1\n\xff", 8, 0, NULL), ERD_E_UNSUPPORTED);
+    ck_assert_status(read_counted("P1\n1 1\n1\n", 9, 0, NULL), ERD_E_UNSUPPORTED);
     ck_assert_status(erd_image_read_file(tmp_path("does-not-exist.png"), NULL, &img, &err),
                      ERD_E_IO);
     ck_assert_ptr_null(img);
