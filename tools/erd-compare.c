@@ -1,5 +1,6 @@
 /* erd-compare A B: PSNR, MSE and maximum absolute error between two images
- * (A is the reference; both must have the same size and bit depth). */
+ * (A is the reference; both must have the same size, channels and bit
+ * depth); for colour also the RGB and luma PSNR, with -v each channel's. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,23 +9,30 @@
 #include "cli.h"
 #include "cli_io.h"
 
-enum { O_GREY, O_MAXPX, O_MAXB };
+enum { O_GREY, O_VERBOSE, O_MAXPX, O_MAXB };
 
 static const cli_opt options[] = {
-    {"grey", 0, NULL, O_GREY, "convert colour input to grey (BT.709 luma) instead of refusing it"},
+    {"grey", 0, NULL, O_GREY, "convert colour input to grey (BT.709 luma) and compare that"},
+    {"verbose", 'v', NULL, O_VERBOSE, "also print each channel's PSNR, MSE and maximum error"},
     CLI_LIMIT_OPTIONS(O_MAXPX, O_MAXB),
     {NULL, 0, NULL, 0, NULL},
 };
 
 static const cli_spec spec = {
-    "compare two grey images: PSNR, MSE and maximum error",
+    "compare two images: PSNR, MSE and maximum error",
     "erd-compare [options] A B",
-    "Compare image B with the reference image A (PNG, TIFF or PGM, found by content;\n"
-    "\"-\" reads one of them from stdin). Both must have the same size and bit depth.\n"
-    "Prints one line each:\n"
-    "  psnr P dB       peak 2^bits-1; \"inf\" when the images are equal\n"
+    "Compare image B with the reference image A (PNG, TIFF, PGM, PPM or PAM, found\n"
+    "by content; \"-\" reads one of them from stdin). Both must have the same size,\n"
+    "channels and bit depth. Prints one line each:\n"
+    "  psnr P dB       over all samples of all channels (for RGB the mean of the\n"
+    "                  channels' MSE); peak 2^bits-1; \"inf\" when equal\n"
     "  mse M           mean squared error\n"
-    "  max_error E     largest absolute sample difference",
+    "  max_error E     largest absolute sample difference\n"
+    "and for RGB and RGBA images:\n"
+    "  rgb_psnr P dB   of the R, G and B channels (alpha left out)\n"
+    "  luma_psnr P dB  of the two images' BT.709 luma (as --grey makes it)\n"
+    "With -v, then one line a channel (grey, alpha or r, g, b, alpha):\n"
+    "  channel NAME psnr P dB mse M max_error E",
     options,
     NULL,
 };
@@ -33,6 +41,7 @@ typedef struct args {
     const char *files[2];
     int nfiles;
     uint32_t flags;
+    int verbose;
     cli_limits lim;
 } args;
 
@@ -48,6 +57,9 @@ static int on_option(void *ud, int id, const char *opt, const char *val, const c
         return 0;
     case O_GREY:
         a->flags |= ERD_READ_TO_GREY;
+        return 0;
+    case O_VERBOSE:
+        a->verbose = 1;
         return 0;
     case O_MAXPX:
         return cli_parse_limit(&a->lim, 0, opt, val);
@@ -70,22 +82,41 @@ static int read_image(const args *a, const char *path, erd_image **img)
         return 1;
     err.message[0] = '\0';
     st = erd_image_read_memory(data, size, &o, img, &err);
-    if (st == ERD_E_UNSUPPORTED && !(a->flags & ERD_READ_TO_GREY)) {
-        /* Name the option rather than the library flag when colour is
-         * the only obstacle. */
-        o.flags |= ERD_READ_TO_GREY;
-        if (erd_image_read_memory(data, size, &o, img, NULL) == ERD_OK) {
-            erd_image_destroy(*img);
-            *img = NULL;
-            free(data);
-            cli_error(path, "colour image (pass --grey to convert it with BT.709 luma)");
-            return 1;
-        }
-    }
     free(data);
     if (st != ERD_OK)
         return cli_status_error(path, st, &err);
     return 0;
+}
+
+static void print_psnr(const char *name, double psnr)
+{
+    if (isinf(psnr))
+        printf("%sinf dB", name);
+    else
+        printf("%s%.2f dB", name, psnr);
+}
+
+static void print_metrics(const erd_image_metrics *m, int verbose)
+{
+    static const char *const names[5][4] = {{"", "", "", ""},
+                                            {"grey", "", "", ""},
+                                            {"grey", "alpha", "", ""},
+                                            {"r", "g", "b", ""},
+                                            {"r", "g", "b", "alpha"}};
+    uint32_t c;
+    print_psnr("psnr ", m->psnr);
+    printf("\nmse %.6f\nmax_error %u\n", m->mse, (unsigned)m->max_abs_error);
+    if (m->channels >= 3) {
+        print_psnr("rgb_psnr ", m->colour_psnr);
+        print_psnr("\nluma_psnr ", m->luma_psnr);
+        printf("\n");
+    }
+    for (c = 0; verbose && c < m->channels && c < 4; c++) {
+        printf("channel %s ", names[m->channels][c]);
+        print_psnr("psnr ", m->channel_psnr[c]);
+        printf(" mse %.6f max_error %u\n", m->channel_mse[c],
+               (unsigned)m->channel_max_abs_error[c]);
+    }
 }
 
 int main(int argc, char **argv)
@@ -120,12 +151,7 @@ int main(int argc, char **argv)
         if (st != ERD_OK) {
             rc = cli_status_error(a.files[1], st, &err);
         } else {
-            if (isinf(m.psnr))
-                printf("psnr inf dB\n");
-            else
-                printf("psnr %.2f dB\n", m.psnr);
-            printf("mse %.6f\n", m.mse);
-            printf("max_error %u\n", (unsigned)m.max_abs_error);
+            print_metrics(&m, a.verbose);
             rc = fflush(stdout) == 0 ? 0 : 1;
         }
     }

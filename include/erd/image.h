@@ -213,18 +213,40 @@ ERD_API erd_status erd_image_write_file(const erd_image *image, const char *path
 
 /* ----------------------------------------------------------------- metrics */
 
+/** Most channels an erd_image has. */
+#define ERD_IMAGE_MAX_CHANNELS 4
+
 /**
  * Differences between a reference image and a test image. Initialise with
  * erd_image_metrics_init() (which sets `size`); fields may be added later.
+ * The first fields count every sample of every channel alike; for RGB
+ * that is the mean of the three channels' MSE (the usual colour PSNR).
  */
 typedef struct erd_image_metrics {
     size_t size;             /**< sizeof(erd_image_metrics), set by _init */
-    uint64_t samples;        /**< number of samples compared */
+    uint64_t samples;        /**< number of samples compared (all channels) */
     uint64_t squared_error;  /**< exact sum of (a - b)^2 over all samples */
     double mse;              /**< squared_error / samples */
     double psnr;             /**< 10 log10(peak^2 / mse) in dB, peak =
                                   2^bits - 1; +infinity when mse is 0 */
     uint32_t max_abs_error;  /**< largest |a - b| */
+    /* Since 0.2 (colour images); a caller built against 0.1 gets none. */
+    /** Per channel c < channels, in the image's order (grey, alpha or R, G,
+     *  B, alpha); 0 beyond `channels`. channel_psnr is +infinity for a
+     *  channel without error. */
+    double channel_mse[ERD_IMAGE_MAX_CHANNELS];
+    double channel_psnr[ERD_IMAGE_MAX_CHANNELS];
+    /** PSNR of the mean MSE of the colour channels, alpha left out: R, G
+     *  and B for 3 and 4 channels (equal to psnr for RGB), the grey
+     *  channel for 1 and 2. */
+    double colour_psnr;
+    /** MSE and PSNR between the two images' BT.709 luma, computed per pixel
+     *  exactly as ERD_READ_TO_GREY does (integer luma); for 1 and 2
+     *  channels the grey channel itself. */
+    double luma_mse;
+    double luma_psnr;
+    uint32_t channel_max_abs_error[ERD_IMAGE_MAX_CHANNELS]; /**< per channel */
+    uint32_t channels;       /**< channels compared, 1..ERD_IMAGE_MAX_CHANNELS */
 } erd_image_metrics;
 
 /** Fill `metrics` with zeros and set its size. NULL is a no-op. */

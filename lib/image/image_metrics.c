@@ -1,5 +1,7 @@
-/* Image metrics: exact integer squared error, then MSE and PSNR from it. */
+/* Image metrics: exact integer squared errors (all samples, each channel,
+ * the luma), then MSE and PSNR from them. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "image/image_io.h"
@@ -12,19 +14,44 @@ void erd_image_metrics_init(erd_image_metrics *metrics)
     metrics->size = sizeof *metrics;
 }
 
+/* Each term is below 2^32 and a count below 2^34, so only an image of tens
+ * of gigabytes at near-maximal error could overflow uint64: saturate. */
+static void add_square(uint64_t *se, uint32_t d)
+{
+    uint64_t sq = (uint64_t)d * d;
+    *se = *se > UINT64_MAX - sq ? UINT64_MAX : *se + sq;
+}
+
+static uint32_t abs_diff(uint32_t a, uint32_t b)
+{
+    return a > b ? a - b : b - a;
+}
+
+static double psnr_of(double mse, double peak)
+{
+    return mse == 0.0 ? (double)INFINITY : 10.0 * log10(peak * peak / mse);
+}
+
+/* The grey of pixel p: BT.709 luma of RGB, else the first channel. */
+static uint32_t luma_at(const erd_image *img, size_t p)
+{
+    const uint16_t *s = img->data + p * img->channels;
+    return img->channels >= 3 ? erdp_luma709(s[0], s[1], s[2]) : s[0];
+}
+
 erd_status erd_image_compare(const erd_image *reference, const erd_image *test,
                              erd_image_metrics *metrics, erd_error *err)
 {
     const erd_image *a = reference, *b = test;
     erd_image_metrics m;
-    uint64_t se = 0;
-    uint32_t maxerr = 0, d;
-    size_t i, n;
+    uint64_t se = 0, cse[ERD_IMAGE_MAX_CHANNELS] = {0, 0, 0, 0}, lse = 0, colour_se = 0;
+    uint32_t maxerr = 0, d, c, ncolour;
+    size_t i, p, n, npix;
     double peak;
 
     if (a == NULL || b == NULL || metrics == NULL)
         return erdp_fail(err, ERD_E_INVALID_ARG, "NULL image or metrics");
-    if (metrics->size < sizeof *metrics) /* the 0.1 layout is the smallest */
+    if (metrics->size < offsetof(erd_image_metrics, channel_mse)) /* the 0.1 layout */
         return erdp_fail(err, ERD_E_INVALID_ARG,
                          "erd_image_metrics.size is %zu; call erd_image_metrics_init()",
                          metrics->size);
@@ -37,29 +64,42 @@ erd_status erd_image_compare(const erd_image *reference, const erd_image *test,
     if (a->bits != b->bits)
         return erdp_fail(err, ERD_E_INVALID_ARG, "bit depths differ: %u and %u", a->bits,
                          b->bits);
-    /* Each term is below 2^32 and n below 2^34, so only an image of tens of
-     * gigabytes at near-maximal error could overflow uint64: saturate. */
-    n = (size_t)a->width * a->height * a->channels;
-    for (i = 0; i < n; i++) {
-        d = a->data[i] > b->data[i] ? (uint32_t)(a->data[i] - b->data[i])
-                                    : (uint32_t)(b->data[i] - a->data[i]);
-        if (d > maxerr)
-            maxerr = d;
-        if (se > UINT64_MAX - (uint64_t)d * d)
-            se = UINT64_MAX;
-        else
-            se += (uint64_t)d * d;
+    erd_image_metrics_init(&m);
+    npix = (size_t)a->width * a->height;
+    n = npix * a->channels;
+    for (p = 0, i = 0; p < npix; p++) {
+        for (c = 0; c < a->channels; c++, i++) {
+            d = abs_diff(a->data[i], b->data[i]);
+            if (d > m.channel_max_abs_error[c])
+                m.channel_max_abs_error[c] = d;
+            add_square(&cse[c], d);
+        }
+        add_square(&lse, abs_diff(luma_at(a, p), luma_at(b, p)));
     }
     peak = (double)((1u << a->bits) - 1u);
-    erd_image_metrics_init(&m);
+    ncolour = a->channels >= 3 ? 3 : 1;
+    for (c = 0; c < a->channels; c++) {
+        se = se > UINT64_MAX - cse[c] ? UINT64_MAX : se + cse[c];
+        if (c < ncolour)
+            colour_se = colour_se > UINT64_MAX - cse[c] ? UINT64_MAX : colour_se + cse[c];
+        if (m.channel_max_abs_error[c] > maxerr)
+            maxerr = m.channel_max_abs_error[c];
+        m.channel_mse[c] = (double)cse[c] / (double)npix;
+        m.channel_psnr[c] = psnr_of(m.channel_mse[c], peak);
+    }
     m.samples = n;
     m.squared_error = se;
     m.max_abs_error = maxerr;
     m.mse = (double)se / (double)n;
     m.psnr = se == 0 ? (double)INFINITY : 10.0 * log10(peak * peak / m.mse);
-    /* A caller built against a newer header passes a larger struct: fill
-     * what this version knows and leave the rest to the caller. */
-    return erdp_output_write(metrics, &m, sizeof m, sizeof m);
+    m.channels = a->channels;
+    m.colour_psnr = psnr_of((double)colour_se / ((double)npix * ncolour), peak);
+    m.luma_mse = (double)lse / (double)npix;
+    m.luma_psnr = psnr_of(m.luma_mse, peak);
+    /* A caller built against an older header passes a smaller struct and
+     * gets the fields it knows; one built against a newer header a larger
+     * struct, whose extra fields this version leaves to the caller. */
+    return erdp_output_write(metrics, &m, sizeof m, offsetof(erd_image_metrics, channel_mse));
 }
 
 erd_status erd_image_error_map(const erd_image *a, const erd_image *b, double scale, erd_image **out)

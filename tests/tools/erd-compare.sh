@@ -51,6 +51,26 @@ max_error 10" "$tmp/a.pgm" "$tmp/b.pgm"
 expect "files after --" 0 "psnr inf dB
 mse 0.000000
 max_error 0" -- "$tmp/a.pgm" "$tmp/a.pgm"
+printf 'P3\n2 1\n255\n10 20 30 40 50 60\n' >"$tmp/a.ppm"
+printf 'P3\n2 1\n255\n13 20 30 40 54 60\n' >"$tmp/b.ppm"  # channel se 9, 16, 0; luma 19 19, 49 51
+expect "hand-computed RGB" 0 "psnr 41.93 dB
+mse 4.166667
+max_error 4
+rgb_psnr 41.93 dB
+luma_psnr 45.12 dB" "$tmp/a.ppm" "$tmp/b.ppm"
+expect "RGB per channel" 0 "psnr 41.93 dB
+mse 4.166667
+max_error 4
+rgb_psnr 41.93 dB
+luma_psnr 45.12 dB
+channel r psnr 41.60 dB mse 4.500000 max_error 3
+channel g psnr 39.10 dB mse 8.000000 max_error 4
+channel b psnr inf dB mse 0.000000 max_error 0" -v "$tmp/a.ppm" "$tmp/b.ppm"
+expect "RGB as grey" 0 "psnr 45.12 dB
+mse 2.000000
+max_error 2" --grey "$tmp/a.ppm" "$tmp/b.ppm"
+printf 'P2\n2 1\n255\n1 2\n' >"$tmp/line.pgm"
+expect_error "colour against grey" "$tmp/b.ppm" "$tmp/line.pgm" "$tmp/b.ppm"
 expect_error "missing file" "$tmp/missing.png" "$sample" "$tmp/missing.png"
 expect_error "not an image" "$tmp/junk.png" "$tmp/junk.png" "$sample"
 expect_error "different size" "$tmp/wide.pgm" "$tmp/a.pgm" "$tmp/wide.pgm"
