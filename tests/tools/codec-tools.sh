@@ -65,6 +65,13 @@ expect_rc "encode no -o" 2 "$enc" "$sample"
 expect_rc "encode -n and -d" 2 "$enc" "$sample" -o "$tmp/x.erd" -n 10 -d 2
 expect_rc "encode bad method" 2 "$enc" "$sample" -o "$tmp/x.erd" --method nope
 expect_rc "decode bad extension" 2 "$dec" "$tmp/cam.erd" -o "$tmp/x.jpg"
+# Colour: refused with the option to type, encoded as its luma with --grey.
+awk 'BEGIN{w=24;h=16;print "P3";print w" "h;print 255;
+  for(y=0;y<h;y++)for(x=0;x<w;x++)print (x<12?200:10)" "(y<8?30:220)" "90}' >"$tmp/colour.ppm"
+expect_rc "encode colour" 1 "$enc" "$tmp/colour.ppm" -o "$tmp/x.erd"
+[ "$(cat "$tmp/err")" = "erd-encode: $tmp/colour.ppm: colour input: use --grey to encode its luma" ] &&
+  ok "colour message" || bad "colour message: $(cat "$tmp/err")"
+run "encode colour --grey" "$enc" "$tmp/colour.ppm" -o "$tmp/colour.erd" --grey -d 5
 for t in "$enc" "$dec" "$info"; do
   "$t" --help | grep -q '^usage:' && ok "$(basename "$t") --help" || bad "$(basename "$t") --help"
   "$t" --version | grep -q 'liberd' && ok "$(basename "$t") --version" || bad "$(basename "$t") --version"

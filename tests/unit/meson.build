@@ -5,6 +5,7 @@ check_dep = dependency('check', version: '>=0.15', required: get_option('tests')
 unit_tests = [
   'util',
   'image',
+  'image_colour',
   'coder',
   'codec',
   'frozen',
