@@ -4,6 +4,19 @@
  * An erd_image is width x height x channels samples of 1..16 bits, stored as
  * uint16_t in row-major order with channels interleaved. Values are the true
  * sample values (a 12-bit image holds 0..4095), never rescaled.
+ *
+ * The channels are one of four colour models, the same for every reader
+ * and writer:
+ *   1  grey
+ *   2  grey, alpha
+ *   3  red, green, blue
+ *   4  red, green, blue, alpha
+ * All channels share the image's bit depth. Alpha is stored as the file
+ * holds it: 0 transparent, 2^bits - 1 opaque, the colour not premultiplied
+ * (PNG, PAM and liberd's TIFF writer), except that a TIFF whose alpha is
+ * declared associated keeps its premultiplied colour as stored. The mesh
+ * functions (erd_generate() and the others that take an image) model grey
+ * only and refuse more than one channel with ERD_E_UNSUPPORTED.
  */
 #ifndef ERD_IMAGE_H
 #define ERD_IMAGE_H
@@ -50,7 +63,8 @@ ERD_API uint32_t erd_image_max_value(const erd_image *image);
 
 /**
  * Sample storage: width*height*channels values, row-major, channels
- * interleaved; sample (x, y, c) is data[(y*width + x)*channels + c].
+ * interleaved; sample (x, y, c) is data[(y*width + x)*channels + c]. Rows
+ * are packed: row y starts at data + y*width*channels, with no padding.
  * Writers must keep every value <= erd_image_max_value(). NULL if image is NULL.
  */
 ERD_API uint16_t *erd_image_data(erd_image *image);
@@ -60,19 +74,25 @@ ERD_API const uint16_t *erd_image_cdata(const erd_image *image);
 
 /** Image file formats. Readers always choose by content; writers take one. */
 typedef enum erd_image_format {
-    ERD_FORMAT_AUTO = 0, /**< path writers: by extension (.png, .tif/.tiff, .pgm) */
+    ERD_FORMAT_AUTO = 0, /**< path writers: by extension (.png, .tif/.tiff, .pgm,
+                              .ppm/.pam) */
     ERD_FORMAT_PNG = 1,  /**< needs libpng (ERD_E_UNSUPPORTED without it) */
     ERD_FORMAT_TIFF = 2, /**< needs libtiff (ERD_E_UNSUPPORTED without it) */
     ERD_FORMAT_PGM = 3,  /**< binary PGM (P5) on write; P2 and P5 on read */
-    ERD_FORMAT_PPM = 4   /**< binary PPM (P6) or PAM (P7) on write; P3, P6 and P7 on read */
+    ERD_FORMAT_PPM = 4   /**< binary PPM (P6) or PAM (P7) on write; P3, P6 and
+                              P7 on read (since 0.2) */
 } erd_image_format;
 
 /** Reader flag: convert colour input (RGB, RGBA, grey+alpha, colour
- *  palettes) to one grey channel with BT.709 luma instead of refusing it.
- *  The conversion is integer-exact:
+ *  palettes) to one grey channel with BT.709 luma instead of returning its
+ *  channels. The conversion is integer-exact:
  *      Y = floor((2126*R + 7152*G + 722*B + 5000) / 10000),
  *  i.e. round(0.2126R + 0.7152G + 0.0722B) with halves rounded up, so that
- *  R = G = B = v gives Y = v. Alpha is dropped (no compositing). */
+ *  R = G = B = v gives Y = v. Alpha is dropped (no compositing). The luma
+ *  is of the samples as the file stores them: a PNG's sBIT rule and a
+ *  TIFF's MaxSampleValue then apply as for the grey image (the latter only
+ *  when the TIFF has one sample a pixel), exactly as before colour was
+ *  read. */
 #define ERD_READ_TO_GREY 0x1u
 
 /** Default largest width*height a reader accepts (2^28 pixels). */
@@ -94,7 +114,8 @@ typedef struct erd_read_options {
                                       temporary memory (NULL: malloc); also
                                       used by libpng. libtiff uses its own. */
     /** Largest memory in bytes the reader may allocate: the image (2 bytes
-     *  a pixel), its decoding buffers and, for erd_image_read_file(), the
+     *  a sample, so 6 a pixel for RGB; 2 under ERD_READ_TO_GREY), its
+     *  decoding buffers and, for erd_image_read_file(), the
      *  copy of the file. Checked from the header, before any allocation of
      *  the image's size; more gives ERD_E_LIMIT. Default
      *  ERD_READ_DEFAULT_MAX_BYTES; raise it for larger images. */
@@ -105,24 +126,42 @@ typedef struct erd_read_options {
 ERD_API void erd_read_options_init(erd_read_options *options);
 
 /**
- * Decode an image held in memory. The format (PNG, TIFF or PGM) is found
- * from the content, never from a name. The result has 1 channel and the
- * true depth of the data:
- *  - PNG: grey 1/2/4/8/16-bit; an sBIT chunk with s bits below the PNG depth
- *    d gives depth s. Samples scaled to the full range as the PNG
- *    specification says (liberd's writer, and a left shift or bit
- *    replication) are shifted right by d - s, which gives liberd's values
- *    back exactly. A file whose samples all fit s bits and are not all of
- *    such a scaled form holds the true values as stored (older liberd
- *    files, 12-in-16-bit medical data): kept. A palette whose entries are
- *    all grey gives an 8-bit grey image.
+ * Decode an image held in memory. The format (PNG, TIFF, PGM, PPM or PAM)
+ * is found from the content, never from a name. The result has the file's
+ * colour model (1 grey, 2 grey+alpha, 3 RGB, 4 RGBA channels; see the top
+ * of this header), or 1 grey channel with ERD_READ_TO_GREY, and the true
+ * depth of the data:
+ *  - PNG: every colour type; grey 1/2/4/8/16-bit, the others 8/16-bit. An
+ *    sBIT chunk with s bits below the PNG depth d gives depth s, where s is
+ *    the largest sBIT of the channels the image keeps (one depth serves
+ *    all channels, and shifting by d - s keeps every channel's significant
+ *    bits). Samples scaled to the full range as the PNG specification says
+ *    (liberd's writer, and a left shift or bit replication) are shifted
+ *    right by d - s, which gives liberd's values back exactly. A file whose
+ *    samples all fit s bits and are not all of such a scaled form holds the
+ *    true values as stored (older liberd files, 12-in-16-bit medical
+ *    data): kept. A palette gives an 8-bit image: grey when every entry is
+ *    grey, else RGB, with alpha when it has tRNS (entries past tRNS are
+ *    opaque). The tRNS of a grey or RGB image (one transparent colour) is
+ *    not turned into alpha.
  *  - TIFF: 1/2/4/8/16-bit unsigned grey (MinIsBlack or MinIsWhite, which is
- *    inverted), strips or tiles, any compression libtiff was built with. A
- *    MaxSampleValue tag m below 2^BitsPerSample-1 that every sample obeys
- *    gives depth ceil(log2(m+1)).
- *  - PGM: P2 or P5; maxval m gives depth ceil(log2(m+1)); values are kept
- *    (not rescaled) and must not exceed m. 16-bit P5 is big-endian.
- * Colour input is converted only with ERD_READ_TO_GREY, else refused.
+ *    inverted) and RGB, contiguous or separate planes, strips or tiles, any
+ *    compression libtiff was built with. An extra sample is the alpha
+ *    channel when ExtraSamples declares it alpha (associated: the colour
+ *    stays premultiplied, as stored; unassociated); extra samples of
+ *    unspecified meaning, and any after the first, are dropped. Palette
+ *    images (1..8-bit indices) give RGB, or grey when every entry is grey:
+ *    8-bit when every colour-map entry is v * 257 (then v) or below 256,
+ *    else 16-bit. A MaxSampleValue tag m below 2^BitsPerSample-1 that every
+ *    sample obeys gives depth ceil(log2(m+1)) (not for palettes or
+ *    MinIsWhite).
+ *  - PGM (P2, P5), PPM (P3, P6) and PAM (P7 with TUPLTYPE GRAYSCALE,
+ *    GRAYSCALE_ALPHA, RGB, RGB_ALPHA or BLACKANDWHITE[_ALPHA], or without
+ *    TUPLTYPE DEPTH 1..4 as those models): maxval m gives depth
+ *    ceil(log2(m+1)); values are kept (not rescaled) and must not exceed
+ *    m. Samples above 8 bits are big-endian.
+ * Colour never needs a flag since 0.2; ERD_READ_TO_GREY converts it.
+ * Grey files read exactly as before.
  *
  * @param data, size the file content (not retained)
  * @param options NULL for the defaults
@@ -131,15 +170,15 @@ ERD_API void erd_read_options_init(erd_read_options *options);
  * @param err optional detail message
  * @return ERD_OK; ERD_E_INVALID_ARG (NULL data with size > 0, NULL out, bad
  *         options); ERD_E_FORMAT (unknown signature, malformed or truncated
- *         data, zero width or height); ERD_E_UNSUPPORTED (colour without
- *         ERD_READ_TO_GREY, a feature liberd does not read, or a format left
- *         out of this build); ERD_E_LIMIT (width or height above
+ *         data, zero width or height); ERD_E_UNSUPPORTED (a feature liberd
+ *         does not read, such as CMYK or YCbCr TIFF, PBM or an unknown PAM
+ *         tuple type, or a format left out of this build); ERD_E_LIMIT (width or height above
  *         ERD_MAX_DIMENSION, more than max_pixels pixels or more than
  *         max_bytes of memory: refused before any allocation of that size);
  *         ERD_E_NOMEM.
  * A header that declares more samples than the file's image data can hold
  * (a PNG's IDAT chunks expand at most 1032 times; an uncompressed, deflate,
- * LZW or PackBits TIFF strip by its codec's largest ratio; a PGM raster
+ * LZW or PackBits TIFF strip by its codec's largest ratio; a Netpbm raster
  * needs its bytes) is ERD_E_FORMAT, also found before allocating.
  */
 ERD_API erd_status erd_image_read_memory(const void *data, size_t size,
@@ -167,29 +206,42 @@ ERD_API erd_status erd_image_detect_format(const void *data, size_t size,
 
 /**
  * The format a path writer would choose for `path` from its extension
- * (case-insensitive .png, .tif, .tiff, .pgm).
+ * (case-insensitive .png, .tif, .tiff, .pgm; .ppm and .pam give
+ * ERD_FORMAT_PPM).
  * @return ERD_OK, or ERD_E_INVALID_ARG for NULL or an unknown extension.
  */
 ERD_API erd_status erd_image_format_from_path(const char *path,
                                               erd_image_format *format);
 
 /**
- * Encode a 1-channel image and append the file to `out`, which must have
- * been initialised with erd_buffer_init(). On error out->size is unchanged.
- *  - PNG: grey at the smallest PNG depth d (1/2/4/8/16) that holds the
- *    image's bits b. When the two differ, the samples are scaled to the full
- *    range as the PNG specification requires, v -> round(v (2^d - 1) /
- *    (2^b - 1)) (halves up), with an sBIT chunk of b: viewers show the
- *    image as it is, and erd_image_read_* (or any reader that shifts right
- *    by d - sBIT) gets v back exactly.
+ * Encode an image of 1..4 channels and append the file to `out`, which must
+ * have been initialised with erd_buffer_init(). On error out->size is
+ * unchanged. Every layout and depth reads back with erd_image_read_*
+ * exactly (same channels, bits and samples).
+ *  - PNG: grey, grey+alpha, RGB or RGBA by the channel count, at the
+ *    smallest PNG depth d that holds the image's bits b: 1/2/4/8/16 for
+ *    grey, 8/16 for the others. When the two differ, the samples are
+ *    scaled to the full range as the PNG specification requires,
+ *    v -> round(v (2^d - 1) / (2^b - 1)) (halves up), with an sBIT chunk of
+ *    b for every channel: viewers show the image as it is, and
+ *    erd_image_read_* (or any reader that shifts right by d - sBIT) gets v
+ *    back exactly.
  *  - TIFF: deflate-compressed strips when libtiff has deflate, else
- *    uncompressed; BitsPerSample 1 (1-bit images), 8 (2..8 bits) or 16
- *    (9..16 bits), with MaxSampleValue = 2^bits-1 when bits is not 1, 8, 16.
- *  - PGM: P5 with maxval 2^bits-1 (two big-endian bytes per sample above 8 bits).
- * @param format ERD_FORMAT_PNG, _TIFF or _PGM (AUTO is ERD_E_INVALID_ARG here)
+ *    uncompressed; MinIsBlack for 1 and 2 channels, RGB for 3 and 4,
+ *    contiguous samples, the alpha of 2 and 4 channels as an unassociated
+ *    alpha ExtraSample; BitsPerSample 1 (1-bit grey), 8 (up to 8 bits) or
+ *    16 (9..16 bits), with MaxSampleValue = 2^bits-1 when that differs.
+ *  - PGM: 1 channel only; P5 with maxval 2^bits-1 (two big-endian bytes per
+ *    sample above 8 bits).
+ *  - PPM: RGB as P6, the other models as PAM (P7, TUPLTYPE GRAYSCALE,
+ *    GRAYSCALE_ALPHA or RGB_ALPHA), maxval 2^bits-1, samples as they are
+ *    (big-endian above 8 bits).
+ * @param format ERD_FORMAT_PNG, _TIFF, _PGM or _PPM (AUTO is
+ *        ERD_E_INVALID_ARG here)
  * @return ERD_OK; ERD_E_INVALID_ARG (NULL, uninitialised buffer, bad format,
- *         a sample above 2^bits-1); ERD_E_UNSUPPORTED (more than one channel,
- *         or a format left out of this build); ERD_E_NOMEM; ERD_E_LIMIT.
+ *         a sample above 2^bits-1); ERD_E_UNSUPPORTED (PGM of more than one
+ *         channel, or a format left out of this build); ERD_E_NOMEM;
+ *         ERD_E_LIMIT.
  */
 ERD_API erd_status erd_image_write_buffer(const erd_image *image,
                                           erd_image_format format,
@@ -255,7 +307,9 @@ ERD_API void erd_image_metrics_init(erd_image_metrics *metrics);
 /**
  * Compare two images sample by sample. Both must have the same width,
  * height, channels and bits (the common bits give the PSNR peak); images
- * that differ in any of these are refused.
+ * that differ in any of these are refused. The fields added in 0.2 are
+ * filled when metrics->size holds them; a struct of the 0.1 layout (up to
+ * max_abs_error) gets the first fields only.
  * @param reference, test the images (unchanged)
  * @param metrics filled on success (its size must be set by _init)
  * @param err optional detail message
