@@ -51,6 +51,7 @@ static erd_status precheck_ihdr(const png_reader *r)
     static const uint8_t channels[7] = {1, 0, 3, 1, 2, 0, 4}; /* by colour type; 0: invalid */
     const uint8_t *d = r->data;
     uint64_t w, h, depth, spp, idat = 0, need, work, rowbytes;
+    uint32_t kept;
     size_t pos;
     erd_status st;
     if (r->size < 33 || memcmp(d + 12, "IHDR", 4) != 0)
@@ -70,10 +71,8 @@ static erd_status precheck_ihdr(const png_reader *r)
     work = d[28] != 0 ? rowbytes * h + h * sizeof(void *) : rowbytes;
     /* a palette's channels are known once PLTE and tRNS are read: decode()
      * checks again then */
-    st = erdp_read_check_memory(r->ctx, "PNG", w, h,
-                                d[25] == PNG_COLOR_TYPE_PALETTE ? 1u
-                                                                : erdp_read_channels(r->ctx, (uint32_t)spp),
-                                work);
+    kept = d[25] == PNG_COLOR_TYPE_PALETTE ? 1u : erdp_read_channels(r->ctx, (uint32_t)spp);
+    st = erdp_read_check_memory(r->ctx, "PNG", w, h, kept, work);
     if (st != ERD_OK)
         return st;
     /* The IDAT chunks present (a truncated chunk counts what is there). */

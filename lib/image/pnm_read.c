@@ -114,8 +114,8 @@ static erd_status read_pam_header(pnm_cursor *c, const erdp_read_ctx *ctx, pnm_h
         if (c->pos - k == 6 && memcmp(c->d + k, "ENDHDR", 6) == 0) {
             while (c->pos < c->n && c->d[c->pos] != '\n' && is_space(c->d[c->pos]))
                 c->pos++;
-            if (c->pos >= c->n)
-                return erdp_fail(ctx->err, ERD_E_FORMAT, "PAM: header truncated after ENDHDR");
+            if (c->pos >= c->n || c->d[c->pos] != '\n')
+                return erdp_fail(ctx->err, ERD_E_FORMAT, "PAM: no newline after ENDHDR");
             c->pos++; /* the raster follows the newline */
             break;
         }

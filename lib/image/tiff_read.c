@@ -70,7 +70,8 @@ static void convert_span(const tiff_reader *t, const uint8_t *row, uint32_t coun
         erd_image *dst = t->stage != NULL ? t->stage : t->img;
         uint16_t *d = dst->data + first * dst->channels + (uint32_t)plane;
         for (x = 0; x < count; x++)
-            d[(size_t)x * dst->channels] = (uint16_t)grey_sample(t, sample_at(t, row, x), (uint32_t)plane);
+            d[(size_t)x * dst->channels] =
+                (uint16_t)grey_sample(t, sample_at(t, row, x), (uint32_t)plane);
         return;
     }
     for (x = 0; x < count; x++) {

@@ -97,8 +97,8 @@ erd_status erd_image_write_file(const erd_image *image, const char *path,
         return erdp_fail(err, ERD_E_INVALID_ARG, "NULL image or path");
     if (format == ERD_FORMAT_AUTO && erd_image_format_from_path(path, &format) != ERD_OK)
         return erdp_fail(err, ERD_E_INVALID_ARG,
-                         "cannot choose a format from the file name (use .png, .tif, .tiff, .pgm, .ppm "
-                         "or .pam)");
+                         "cannot choose a format from the file name (use .png, .tif, .tiff, "
+                         ".pgm, .ppm or .pam)");
     st = erd_buffer_init(&b, &image->alloc);
     if (st != ERD_OK)
         return erdp_fail(err, st, "bad allocator");

@@ -348,6 +348,7 @@ START_TEST(malformed_ppm_and_pam_are_refused)
         {"P7\nWIDTH 1\nHEIGHT 1\nDEPTH 1\nMAXVAL 255\nCOLOUR 3\nENDHDR\n\1", ERD_E_FORMAT},
         {"P7\nWIDTH x\nHEIGHT 1\nDEPTH 1\nMAXVAL 255\nENDHDR\n\1", ERD_E_FORMAT},
         {"P7 WIDTH 1\nHEIGHT 1\nDEPTH 1\nMAXVAL 255\nENDHDR\n\1", ERD_E_FORMAT},
+        {"P7\nWIDTH 1\nHEIGHT 1\nDEPTH 1\nMAXVAL 255\nENDHDR x\n\1", ERD_E_FORMAT},
         {"P7\nWIDTH 2\nHEIGHT 2\nDEPTH 3\nMAXVAL 65535\nTUPLTYPE RGB\nENDHDR\n\1\2", ERD_E_FORMAT},
     };
     size_t i;
@@ -748,7 +749,8 @@ START_TEST(colour_metrics)
         la[i] = erdp_luma709(a[3 * i], a[3 * i + 1], a[3 * i + 2]);
         lb[i] = erdp_luma709(b[3 * i], b[3 * i + 1], b[3 * i + 2]);
     }
-    lmse = ((double)(la[0] - lb[0]) * (la[0] - lb[0]) + (double)(la[1] - lb[1]) * (la[1] - lb[1])) / 2;
+    lmse = ((double)(la[0] - lb[0]) * (la[0] - lb[0]) +
+            (double)(la[1] - lb[1]) * (la[1] - lb[1])) / 2;
     ck_assert_double_eq_tol(m.luma_mse, lmse, 1e-12);
     erd_image_destroy(x);
     erd_image_destroy(y);
