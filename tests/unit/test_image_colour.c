@@ -812,6 +812,16 @@ START_TEST(grey_only_functions_refuse_colour)
     ck_assert_status(erd_generate(img, &go, &mesh, &err), ERD_E_UNSUPPORTED);
     ck_assert_msg(strstr(err.message, "channels") != NULL, "%s", err.message);
     ck_assert_ptr_null(mesh);
+    {
+        erd_buffer b;
+        ck_assert_status(erd_buffer_init(&b, NULL), ERD_OK);
+        err.message[0] = '\0';
+        ck_assert_status(erd_encode_image(img, NULL, NULL, &b, NULL, NULL, &err),
+                         ERD_E_UNSUPPORTED);
+        ck_assert_msg(strstr(err.message, "channels") != NULL, "%s", err.message);
+        ck_assert_uint_eq(b.size, 0);
+        erd_buffer_free(&b);
+    }
     erd_image_destroy(img);
 }
 END_TEST
