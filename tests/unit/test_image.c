@@ -533,12 +533,36 @@ START_TEST(shared_images_have_their_known_size_and_depth)
         const known_image *k = &shared_images[i];
         erd_image *img;
         if (k->colour) {
-            /* RGB without the flag, grey with it. */
+            /* RGB without the flag, grey with it: the grey is the luma of
+             * the RGB, and the RGB survives every writer. */
+            erd_image *grey = read_shared(dir, k->file, ERD_READ_TO_GREY, ERD_OK);
+            erd_image_metrics m;
+            size_t f;
             img = read_shared(dir, k->file, 0, ERD_OK);
             ck_assert_msg(erd_image_width(img) == k->w && erd_image_height(img) == k->h &&
                               erd_image_bits(img) == k->bits && erd_image_channels(img) == 3,
                           "%s: %ux%u %u-bit, %u channels", k->file, erd_image_width(img),
                           erd_image_height(img), erd_image_bits(img), erd_image_channels(img));
+            for (f = 0; f < (size_t)k->w * k->h; f++) {
+                const uint16_t *p = erd_image_cdata(img) + 3 * f;
+                ck_assert_uint_eq(erd_image_cdata(grey)[f], erdp_luma709(p[0], p[1], p[2]));
+            }
+            for (f = 0; f < NFORMATS + 1; f++) {
+                erd_image_format fmt = f < NFORMATS ? all_formats[f] : ERD_FORMAT_PPM;
+                erd_image *back = NULL;
+                erd_buffer b;
+                if (fmt == ERD_FORMAT_PGM)
+                    continue;
+                encode(img, fmt, &b);
+                ck_assert_status(read_counted(b.data, b.size, 0, &back), ERD_OK);
+                erd_image_metrics_init(&m);
+                ck_assert_status(erd_image_compare(img, back, &m, NULL), ERD_OK);
+                ck_assert_msg(m.squared_error == 0 && m.channels == 3, "%s: format %d", k->file,
+                              (int)fmt);
+                erd_image_destroy(back);
+                erd_buffer_free(&b);
+            }
+            erd_image_destroy(grey);
             erd_image_destroy(img);
         }
         img = read_shared(dir, k->file, k->colour ? ERD_READ_TO_GREY : 0, ERD_OK);
