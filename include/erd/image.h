@@ -79,8 +79,8 @@ typedef enum erd_image_format {
     ERD_FORMAT_PNG = 1,  /**< needs libpng (ERD_E_UNSUPPORTED without it) */
     ERD_FORMAT_TIFF = 2, /**< needs libtiff (ERD_E_UNSUPPORTED without it) */
     ERD_FORMAT_PGM = 3,  /**< binary PGM (P5) on write; P2 and P5 on read */
-    ERD_FORMAT_PPM = 4   /**< binary PPM (P6) or PAM (P7) on write; P3, P6 and
-                              P7 on read (since 0.2) */
+    ERD_FORMAT_PPM = 4   /**< binary PPM (P6; P5 for grey) or PAM (P7, alpha) on
+                              write; P3, P6 and P7 on read (since 0.2) */
 } erd_image_format;
 
 /** Reader flag: convert colour input (RGB, RGBA, grey+alpha, colour
@@ -233,9 +233,9 @@ ERD_API erd_status erd_image_format_from_path(const char *path,
  *    16 (9..16 bits), with MaxSampleValue = 2^bits-1 when that differs.
  *  - PGM: 1 channel only; P5 with maxval 2^bits-1 (two big-endian bytes per
  *    sample above 8 bits).
- *  - PPM: RGB as P6, the other models as PAM (P7, TUPLTYPE GRAYSCALE,
- *    GRAYSCALE_ALPHA or RGB_ALPHA), maxval 2^bits-1, samples as they are
- *    (big-endian above 8 bits).
+ *  - PPM: RGB as P6, grey as PGM (P5, which PPM readers accept), grey+alpha
+ *    and RGBA as PAM (P7, TUPLTYPE GRAYSCALE_ALPHA or RGB_ALPHA); maxval
+ *    2^bits-1, samples as they are (big-endian above 8 bits).
  * @param format ERD_FORMAT_PNG, _TIFF, _PGM or _PPM (AUTO is
  *        ERD_E_INVALID_ARG here)
  * @return ERD_OK; ERD_E_INVALID_ARG (NULL, uninitialised buffer, bad format,

@@ -1,6 +1,7 @@
 /* Netpbm writers: PGM (binary P5) for grey, PPM (binary P6) for RGB and
  * PAM (P7) for grey+alpha and RGBA; maxval 2^bits - 1, so the samples are
- * stored as they are, big-endian above 8 bits. */
+ * stored as they are, big-endian above 8 bits. ERD_FORMAT_PPM takes every
+ * model and writes grey as PGM. */
 #include <stdio.h>
 
 #include "image/image_io.h"
@@ -52,7 +53,10 @@ erd_status erdp_write_ppm(const erd_image *img, erd_buffer *out, erd_error *err)
     char header[160];
     uint32_t maxval = (1u << img->bits) - 1u;
     int n;
-    /* P6 is the form every Netpbm reader knows; only PAM holds the rest. */
+    /* P6 and P5 are the forms every PPM reader knows (Netpbm's read PGM as
+     * PPM); only PAM holds alpha. */
+    if (img->channels == 1)
+        return erdp_write_pgm(img, out, err);
     if (img->channels == 3)
         n = snprintf(header, sizeof header, "P6\n%u %u\n%u\n", img->width, img->height, maxval);
     else

@@ -245,7 +245,7 @@ START_TEST(larger_images_round_trip_through_files)
 }
 END_TEST
 
-START_TEST(netpbm_writers_choose_p6_or_p7)
+START_TEST(netpbm_writers_choose_p5_p6_or_p7)
 {
     erd_image *rgb = random_image(2, 1, 3, 8, 1), *rgba = random_image(2, 1, 4, 12, 2);
     erd_image *ga = random_image(2, 1, 2, 8, 3), *g = random_image(2, 1, 1, 8, 4);
@@ -265,8 +265,8 @@ START_TEST(netpbm_writers_choose_p6_or_p7)
     encode(ga, ERD_FORMAT_PPM, &b);
     ck_assert_ptr_nonnull(strstr((const char *)b.data, "TUPLTYPE GRAYSCALE_ALPHA\n"));
     erd_buffer_free(&b);
-    encode(g, ERD_FORMAT_PPM, &b);
-    ck_assert_ptr_nonnull(strstr((const char *)b.data, "TUPLTYPE GRAYSCALE\n"));
+    encode(g, ERD_FORMAT_PPM, &b); /* grey: PGM, which PPM readers take */
+    ck_assert_int_eq(memcmp(b.data, "P5\n2 1\n255\n", 11), 0);
     erd_buffer_free(&b);
     erd_image_destroy(rgb);
     erd_image_destroy(rgba);
@@ -832,7 +832,7 @@ int main(void)
     TCase *io = tcase_create("io"), *rd = tcase_create("readers"), *met = tcase_create("metrics");
     tcase_add_test(io, every_layout_and_depth_round_trips);
     tcase_add_test(io, larger_images_round_trip_through_files);
-    tcase_add_test(io, netpbm_writers_choose_p6_or_p7);
+    tcase_add_test(io, netpbm_writers_choose_p5_p6_or_p7);
     tcase_add_test(rd, ppm_and_pam_readers);
     tcase_add_test(rd, malformed_ppm_and_pam_are_refused);
     tcase_add_test(rd, limits_count_every_channel);
