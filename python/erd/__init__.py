@@ -191,7 +191,7 @@ def _is_bytes_like(obj) -> bool:
 
 
 def read_image(source, *, grey: bool = False, max_pixels: int | None = None):
-    """Read a PNG, TIFF or PGM image (chosen by content) with liberd's own rules.
+    """Read a PNG, TIFF, PGM, PPM or PAM image (chosen by content) with liberd's own rules.
 
     ``source`` is a path (str or os.PathLike) or the file's content
     (bytes, bytearray or memoryview). Returns ``(array, bits)``: a 2-D uint8
