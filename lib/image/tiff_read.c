@@ -76,7 +76,9 @@ static void convert_span(const tiff_reader *t, const uint8_t *row, uint32_t coun
     }
     for (x = 0; x < count; x++) {
         uint16_t *d = t->img->data + (first + x) * t->out;
-        for (c = 0; c < t->model; c++)
+        /* a palette pixel is one index, whatever the model */
+        uint32_t n = t->photometric == PHOTOMETRIC_PALETTE ? 1 : t->model;
+        for (c = 0; c < n; c++)
             s[c] = grey_sample(t, sample_at(t, row, (size_t)x * t->spp + t->keep[c]), c);
         if (t->photometric == PHOTOMETRIC_PALETTE) {
             for (c = 0; c < t->model; c++)
