@@ -219,7 +219,8 @@ static void damage(const erd_buffer *file, const char *what)
                 (uint8_t)(1 + tu_rand_below(&seed, 255));
         if (it % 2)
             png_fix_crcs(copy, file->size);
-        st = read_counted(copy, file->size, ERD_READ_TO_GREY, &out);
+        /* as the file is (colour kept) on odd rounds of two, as grey otherwise */
+        st = read_counted(copy, file->size, (it / 2) % 2 ? 0 : ERD_READ_TO_GREY, &out);
         ck_assert_msg(st == ERD_OK || st == ERD_E_FORMAT || st == ERD_E_UNSUPPORTED ||
                           st == ERD_E_LIMIT,
                       "damaged %s: %s", what, erd_status_name(st));
@@ -1280,12 +1281,28 @@ END_TEST
 
 START_TEST(corrupted_files_are_handled)
 {
-    size_t f;
+    size_t f, i;
+    uint64_t seed = 11;
     for (f = 0; f < NFORMATS; f++) {
         erd_image *img = random_image(33, 21, 12, f);
         erd_buffer buf;
         encode(img, all_formats[f], &buf);
         damage(&buf, ext_of[all_formats[f]]);
+        erd_buffer_free(&buf);
+        erd_image_destroy(img);
+    }
+    /* RGBA in every colour writer's layout (PGM takes grey only: PAM) */
+    for (f = 0; f < NFORMATS; f++) {
+        erd_image_format fmt = all_formats[f] == ERD_FORMAT_PGM ? ERD_FORMAT_PPM : all_formats[f];
+        erd_image *img = NULL;
+        erd_buffer buf;
+        char what[32];
+        ck_assert_status(erd_image_create(19, 13, 4, 10, NULL, &img), ERD_OK);
+        for (i = 0; i < 19u * 13u * 4u; i++)
+            erd_image_data(img)[i] = (uint16_t)(tu_rand(&seed) & 1023u);
+        encode(img, fmt, &buf);
+        snprintf(what, sizeof what, "RGBA %s", fmt == ERD_FORMAT_PPM ? "pam" : ext_of[fmt]);
+        damage(&buf, what);
         erd_buffer_free(&buf);
         erd_image_destroy(img);
     }
