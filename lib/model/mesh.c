@@ -116,6 +116,26 @@ static erd_status build_line_faces(erd_mesh *m)
     return ERD_OK;
 }
 
+/* The mesh takes the wedge arrays of w; its faces are the ntris triangles
+ * (2-D) or the segments between consecutive vertices (1-D). */
+static erd_status take_wedges(erd_mesh *m, erdp_wedges *w, uint32_t ntris)
+{
+    m->nwedges = w->nwedges;
+    m->nmulti = w->nmulti;
+    m->vert_wfirst = w->vert_wfirst;
+    m->wedge_vert = w->wedge_vert;
+    m->wedge_from = w->wedge_from;
+    m->wedge_to = w->wedge_to;
+    if (m->one_d) {
+        erdp_free(&m->alloc, w->corner_w);
+        return build_line_faces(m);
+    }
+    m->nfaces = ntris;
+    m->face_v = m->tri_v;
+    m->face_w = w->corner_w;
+    return ERD_OK;
+}
+
 erd_status erdp_mesh_build(uint32_t width, uint32_t height, uint32_t bits,
                            uint32_t nverts, const int32_t *xy, uint32_t ntris,
                            const uint32_t *tri_v, const uint32_t *tri_nbr,
@@ -211,22 +231,9 @@ erd_status erdp_mesh_build(uint32_t width, uint32_t height, uint32_t bits,
     st = erdp_wedges_build(nverts, xy, ntris, tri_v, tri_nbr, m->tri_cons, &a, &w);
     if (st != ERD_OK)
         goto fail;
-    m->nwedges = w.nwedges;
-    m->nmulti = w.nmulti;
-    m->vert_wfirst = w.vert_wfirst;
-    m->wedge_vert = w.wedge_vert;
-    m->wedge_from = w.wedge_from;
-    m->wedge_to = w.wedge_to;
-    if (m->one_d) {
-        erdp_free(&a, w.corner_w);
-        st = build_line_faces(m);
-        if (st != ERD_OK)
-            goto fail;
-    } else {
-        m->nfaces = ntris;
-        m->face_v = m->tri_v;
-        m->face_w = w.corner_w;
-    }
+    st = take_wedges(m, &w, ntris);
+    if (st != ERD_OK)
+        goto fail;
     m->values = erdp_calloc(&a, m->nwedges, sizeof(uint16_t));
     if (m->values == NULL) {
         st = ERD_E_NOMEM;
@@ -304,22 +311,9 @@ erd_status erd_mesh_adopt_cdt(erd_cdt *cdt, uint32_t bits, const erd_allocator *
     st = erdp_wedges_from_cdt(cdt, m->vxy, &a, &w);
     if (st != ERD_OK)
         goto fail;
-    m->nwedges = w.nwedges;
-    m->nmulti = w.nmulti;
-    m->vert_wfirst = w.vert_wfirst;
-    m->wedge_vert = w.wedge_vert;
-    m->wedge_from = w.wedge_from;
-    m->wedge_to = w.wedge_to;
-    if (m->one_d) {
-        erdp_free(&a, w.corner_w);
-        st = build_line_faces(m);
-        if (st != ERD_OK)
-            goto fail;
-    } else {
-        m->nfaces = nt;
-        m->face_v = m->tri_v;
-        m->face_w = w.corner_w;
-    }
+    st = take_wedges(m, &w, nt);
+    if (st != ERD_OK)
+        goto fail;
     m->values = erdp_calloc(&a, m->nwedges ? m->nwedges : 1, sizeof(uint16_t));
     if (m->values == NULL) {
         st = ERD_E_NOMEM;
