@@ -327,6 +327,42 @@ static erd_status fan_grow(fan *f, uint32_t *cap, uint32_t k, const erd_allocato
     return ERD_OK;
 }
 
+/* The fan of a CDT vertex from half-edge h0 counter-clockwise into f
+ * (f->corner, edge_end and bound of each), until the hull (*hull = 1;
+ * *last is the last corner's half-edge) or h0 again. ERD_E_INTERNAL when
+ * the links do not close within nt steps, ERD_E_NOMEM. */
+static erd_status cdt_fan(const erd_cdt *c, fan *f, uint32_t *cap, uint32_t h0, uint32_t nt,
+                          const erd_allocator *a, uint32_t *deg, uint32_t *last, int *hull)
+{
+    uint32_t h = h0, guard;
+    erd_status st;
+    *deg = 0;
+    *hull = 0;
+    for (guard = 0; guard <= nt; guard++) {
+        uint32_t nx;
+        if (*deg + 2u > *cap && (st = fan_grow(f, cap, *deg, a)) != ERD_OK)
+            return st;
+        f->corner[*deg] = h;
+        f->edge_end[*deg] = CDTP_HV(c, erdp_cdt_next(h));
+        f->bound[*deg] = (uint8_t)((CDTP_TW(c, h) & CDTP_CFLAG) != 0 ||
+                                   (CDTP_TW(c, h) & CDTP_HMASK) == CDTP_HNONE);
+        (*deg)++;
+        nx = CDTP_TW(c, erdp_cdt_prev(h)) & CDTP_HMASK;
+        if (nx == CDTP_HNONE) {
+            *hull = 1;
+            *last = h;
+            return ERD_OK;
+        }
+        h = nx;
+        if (h == h0) {
+            *last = h;
+            return ERD_OK;
+        }
+    }
+    return ERD_E_INTERNAL;
+}
+
+
 erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_allocator *a,
                                 erdp_wedges *w)
 {
@@ -364,29 +400,9 @@ erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_a
         }
         /* counter-clockwise from the outgoing half-edge; a hull vertex
          * starts again from the hull edge leaving it */
-        h = h0 = c->vedge[v];
-        for (guard = 0; guard <= nt; guard++) {
-            uint32_t nx;
-            if (deg + 2u > cap && (st = fan_grow(&f, &cap, deg, a)) != ERD_OK)
-                goto done;
-            f.corner[deg] = h;
-            f.edge_end[deg] = CDTP_HV(c, erdp_cdt_next(h));
-            f.bound[deg] = (uint8_t)((CDTP_TW(c, h) & CDTP_CFLAG) != 0 ||
-                                     (CDTP_TW(c, h) & CDTP_HMASK) == CDTP_HNONE);
-            deg++;
-            nx = CDTP_TW(c, erdp_cdt_prev(h)) & CDTP_HMASK;
-            if (nx == CDTP_HNONE) {
-                hull = 1;
-                break;
-            }
-            h = nx;
-            if (h == h0)
-                break;
-        }
-        if (guard > nt) {
-            st = ERD_E_INTERNAL;
+        h0 = c->vedge[v];
+        if ((st = cdt_fan(c, &f, &cap, h0, nt, a, &deg, &h, &hull)) != ERD_OK)
             goto done;
-        }
         if (hull && (CDTP_TW(c, h0) & CDTP_HMASK) != CDTP_HNONE) {
             /* rotate clockwise to the hull edge leaving v, then collect */
             for (guard = 0; guard <= nt; guard++) {
@@ -395,22 +411,9 @@ erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_a
                     break;
                 h0 = erdp_cdt_next(in);
             }
-            deg = 0;
-            for (h = h0, guard = 0; guard <= nt; guard++) {
-                uint32_t nx;
-                if (deg + 2u > cap && (st = fan_grow(&f, &cap, deg, a)) != ERD_OK)
-                    goto done;
-                f.corner[deg] = h;
-                f.edge_end[deg] = CDTP_HV(c, erdp_cdt_next(h));
-                f.bound[deg] = (uint8_t)((CDTP_TW(c, h) & CDTP_CFLAG) != 0 ||
-                                         (CDTP_TW(c, h) & CDTP_HMASK) == CDTP_HNONE);
-                deg++;
-                nx = CDTP_TW(c, erdp_cdt_prev(h)) & CDTP_HMASK;
-                if (nx == CDTP_HNONE)
-                    break;
-                h = nx;
-            }
-            if (guard > nt) {
+            if ((st = cdt_fan(c, &f, &cap, h0, nt, a, &deg, &h, &hull)) != ERD_OK)
+                goto done;
+            if (!hull) { /* began on the hull edge: must end on the hull */
                 st = ERD_E_INTERNAL;
                 goto done;
             }
