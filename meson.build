@@ -64,12 +64,12 @@ liberd = both_libraries('erd', lib_sources,
   install: true)
 
 # The decoder alone (liberd-decoder): decode, mesh queries, rendering, image
-# writing. The same header; the encoder's functions are simply absent.
+# writing. The same header; the encoder's functions are simply absent. It is
+# linked from liberd's own objects of those sources (compiled once).
 have_decoder_library = get_option('decoder_library')
 if have_decoder_library
-  liberd_decoder = both_libraries('erd-decoder', decoder_sources,
-    c_args: lib_c_args,
-    include_directories: [public_inc, private_inc],
+  liberd_decoder = both_libraries('erd-decoder',
+    objects: liberd.get_shared_lib().extract_objects(decoder_sources),
     dependencies: [m_dep, png_dep, tiff_dep],
     gnu_symbol_visibility: 'hidden',
     link_args: lib_link_args + cc.get_supported_link_arguments(['-Wl,--no-undefined']),

@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """The decoder stands alone.
 
-usage: check_decoder.py NINJA BUILD_DIR SOURCE_ROOT NM DECODER_SO FULL_SO
+usage: check_decoder.py NINJA BUILD_DIR SOURCE_ROOT NM DECODER_SO FULL_SO DECODER_SOURCE...
 
 1. No object of liberd-decoder includes an encoder-side header: the
-   compiler's own dependency lists (ninja -t deps) of every object of the
-   decoder library name no header under lib/analysis, lib/fit, lib/generate
-   or lib/encode, and no image reader.
+   compiler's own dependency lists (ninja -t deps) of the object of every
+   decoder source (liberd-decoder is linked from liberd's objects of those
+   sources) name no header under lib/analysis, lib/fit, lib/generate or
+   lib/encode, and no image reader.
 2. The decoder library exports a subset of the full library's symbols and
    none of the encoder's (erd_generate*, erd_encode*, erd_mesh_fit*,
    erd_image_read*, erd_payload_encode, erd_fit_*).
@@ -19,7 +20,7 @@ import sys
 
 ENCODER_DIRS = ("lib/analysis/", "lib/fit/", "lib/generate/", "lib/encode/")
 ENCODER_FILES = ("lib/image/read.c", "lib/image/png_read.c", "lib/image/tiff_read.c",
-                 "lib/image/pgm_read.c", "lib/image/image_metrics.c")
+                 "lib/image/pnm_read.c", "lib/image/image_metrics.c")
 ENCODER_SYMBOLS = re.compile(r"^erd_(generate|encode|mesh_fit|image_read|payload_encode|"
                              r"fit_|image_compare|image_error_map|image_metrics|"
                              r"image_detect_format)")
@@ -40,20 +41,26 @@ def main():
     ninja, build, root, nm, dec_so, full_so = sys.argv[1:7]
     root = os.path.realpath(root)
     failures = []
+    # the object of source lib/x/y.c is <full library>.p/lib_x_y.c.o
+    full_dir = os.path.basename(os.path.realpath(full_so)) + ".p/"
+    wanted = {full_dir + os.path.relpath(os.path.realpath(src), root).replace(os.sep, "_") + ".o"
+              for src in sys.argv[7:]}
+    if not wanted:
+        failures.append("no decoder source given")
 
     deps = subprocess.run([ninja, "-C", build, "-t", "deps"], check=True,
                           capture_output=True, text=True).stdout
     # Blocks: "<object>: #deps N, deps mtime ..." then indented header paths.
     dec_target = os.path.basename(os.path.realpath(dec_so))
-    prefix = None
     objects = 0
     current = None
     for line in deps.splitlines():
         if line and not line.startswith(" "):
             obj = line.split(":")[0]
-            current = obj if "erd-decoder" in obj and obj.endswith(".o") else None
+            current = obj if obj in wanted else None
             if current is not None:
                 objects += 1
+                wanted.discard(obj)
             continue
         if current is None or not line.strip():
             continue
@@ -61,8 +68,9 @@ def main():
         rel = os.path.relpath(dep, root)
         if rel.startswith(ENCODER_DIRS) or rel in ENCODER_FILES:
             failures.append(f"{current} includes the encoder-side {rel}")
-    if objects == 0:
-        failures.append(f"ninja -t deps lists no object of {dec_target} (build it first)")
+    if objects == 0 or wanted:
+        failures.append(f"ninja -t deps lists no dependencies for {len(wanted)} object(s) of "
+                        f"{dec_target}, e.g. {sorted(wanted)[:1]} (build it first)")
 
     dec = exported(nm, dec_so)
     full = exported(nm, full_so)

@@ -12,7 +12,8 @@ if have_decoder_library
   if ninja_prog.found() and nm_dec.found()
     test('decoder-closure', find_program('check_decoder.py'),
       args: [ninja_prog.full_path(), meson.project_build_root(), meson.project_source_root(),
-             nm_dec.full_path(), liberd_decoder.get_shared_lib(), liberd.get_shared_lib()],
+             nm_dec.full_path(), liberd_decoder.get_shared_lib(), liberd.get_shared_lib()]
+            + decoder_sources,
       depends: [liberd_decoder.get_shared_lib(), liberd.get_shared_lib()], suite: 'decoder')
   endif
 endif
