@@ -3,6 +3,7 @@
 # encoder-side header.
 if have_decoder_library
   decoder_exe = executable('decode_vectors', 'decode_vectors.c', '../unit/sha256.c',
+    override_options: test_build_options,
     include_directories: [public_inc, include_directories('../unit')],
     link_with: liberd_decoder.get_shared_lib())
   test('decoder-vectors', decoder_exe,

@@ -7,6 +7,7 @@ corpus_root = meson.current_source_dir() / 'corpus'
 
 foreach h : fuzz_harnesses
   replay = executable('replay_' + h, ['fuzz_' + h + '.c', 'replay.c'],
+    override_options: test_build_options,
     c_args: ['-D_POSIX_C_SOURCE=200809L'],
     dependencies: liberd_internal_dep)
   test('replay-' + h, replay, args: [corpus_root / h], suite: 'fuzz', timeout: 300)

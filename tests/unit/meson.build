@@ -32,7 +32,7 @@ image_suites = ['image', 'codec', 'edges', 'generate', 'rate', 'points']
 
 if check_dep.found()
   testutil = static_library('testutil', 'testutil.c',
-    dependencies: [check_dep, liberd_internal_dep])
+    dependencies: [check_dep, liberd_internal_dep], override_options: test_build_options)
   test_vars = {'ERD_SHARED_IMAGES': shared_images,
                'ERD_SOURCE_ROOT': meson.project_source_root(),
                'CK_DEFAULT_TIMEOUT': '120'}
@@ -42,7 +42,8 @@ if check_dep.found()
     exe = executable('test_' + name, ['test_' + name + '.c'] + unit_extra.get(name, []),
       c_args: ['-D_POSIX_C_SOURCE=200809L'],
       link_with: testutil,
-      dependencies: [check_dep, liberd_internal_dep] + unit_deps.get(name, []))
+      dependencies: [check_dep, liberd_internal_dep] + unit_deps.get(name, []),
+      override_options: test_build_options)
     test(name, exe, env: test_env, suite: 'unit', timeout: 600)
     if name in image_suites
       test(name + '-images', exe, env: images_env, suite: ['unit', 'images'], timeout: 900)
@@ -56,7 +57,7 @@ if check_dep.found()
     ['test_raster.c', 'model_testmesh.c', meson.project_source_root() / 'lib/model/raster.c'],
     c_args: ['-D_POSIX_C_SOURCE=200809L', '-DERDP_RASTER_PORTABLE'],
     link_with: testutil,
-    dependencies: [check_dep, liberd_internal_dep])
+    dependencies: [check_dep, liberd_internal_dep], override_options: test_build_options)
   test('raster-portable', exe, env: test_env, suite: 'unit', timeout: 600)
   # Every allocation through the caller's allocator: the library's calls to
   # malloc, calloc and realloc are wrapped and counted (GNU ld and lld).
@@ -66,7 +67,7 @@ if check_dep.found()
       c_args: ['-D_POSIX_C_SOURCE=200809L'],
       link_args: wrap_args,
       link_with: testutil,
-      dependencies: [check_dep, liberd_internal_dep])
+      dependencies: [check_dep, liberd_internal_dep], override_options: test_build_options)
     test('alloc', exe, env: test_env, suite: 'unit', timeout: 600)
   endif
 endif
