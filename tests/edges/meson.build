@@ -3,8 +3,8 @@
 if png_dep.found()
   executable('edges-probe', 'edges_probe.c',
     c_args: ['-D_POSIX_C_SOURCE=200809L'],
-    dependencies: [liberd_internal_dep])
+    dependencies: [liberd_internal_dep], override_options: test_build_options)
 endif
 executable('edges-mesh', 'edges_mesh.c',
   c_args: ['-D_POSIX_C_SOURCE=200809L'],
-  dependencies: [liberd_internal_dep])
+  dependencies: [liberd_internal_dep], override_options: test_build_options)
