@@ -330,6 +330,25 @@ fail:
                                                      : "mesh: invalid triangles");
 }
 
+/* The constraints of a mesh description: segment s joins points
+ * segments[2s] and segments[2s + 1] (of n), whose CDT vertices are ids[]. */
+static erd_status insert_segments(erd_cdt *cdt, const uint32_t *ids, uint32_t n,
+                                  const uint32_t *segments, uint32_t nsegments, erd_error *err)
+{
+    uint32_t s;
+    for (s = 0; s < nsegments; s++) {
+        uint32_t i0 = segments[2 * (size_t)s], i1 = segments[2 * (size_t)s + 1];
+        erd_status st;
+        if (i0 >= n || i1 >= n || ids[i0] == ids[i1])
+            return erdp_fail(err, ERD_E_INVALID_ARG,
+                             "mesh: segment %u has a bad or zero-length index pair", s);
+        st = erd_cdt_insert_constraint(cdt, ids[i0], ids[i1]);
+        if (st != ERD_OK)
+            return erdp_fail(err, st, "mesh: segment %u: %s", s, erd_cdt_last_error(cdt));
+    }
+    return ERD_OK;
+}
+
 void erd_mesh_desc_init(erd_mesh_desc *d)
 {
     if (d == NULL)
@@ -346,7 +365,7 @@ erd_status erd_mesh_create(const erd_mesh_desc *desc, const erd_allocator *alloc
     erd_allocator a;
     erd_cdt *cdt = NULL;
     erd_mesh *m = NULL;
-    uint32_t *ids = NULL, s, width, height, bits, npoints, nsegments;
+    uint32_t *ids = NULL, width, height, bits, npoints, nsegments;
     const int32_t *xy;
     const uint32_t *segments;
     erd_status st;
@@ -386,18 +405,8 @@ erd_status erd_mesh_create(const erd_mesh_desc *desc, const erd_allocator *alloc
             goto fail;
         }
     }
-    for (s = 0; s < nsegments; s++) {
-        uint32_t i0 = segments[2 * s], i1 = segments[2 * s + 1];
-        if (i0 >= npoints || i1 >= npoints || ids[i0] == ids[i1]) {
-            st = erdp_fail(err, ERD_E_INVALID_ARG, "mesh: segment %u has a bad or zero-length index pair", s);
-            goto fail;
-        }
-        st = erd_cdt_insert_constraint(cdt, ids[i0], ids[i1]);
-        if (st != ERD_OK) {
-            st = erdp_fail(err, st, "mesh: segment %u: %s", s, erd_cdt_last_error(cdt));
-            goto fail;
-        }
-    }
+    if ((st = insert_segments(cdt, ids, npoints, segments, nsegments, err)) != ERD_OK)
+        goto fail;
     erdp_free(&a, ids);
     ids = NULL;
     st = erd_mesh_adopt_cdt(cdt, bits, &a, &m, err);
@@ -423,7 +432,7 @@ erd_status erdp_mesh_create_sorted(uint32_t width, uint32_t height, uint32_t bit
     erd_allocator a;
     erd_cdt *cdt = NULL;
     erd_mesh *m = NULL;
-    uint32_t *ids = NULL, i, ncorner = 0, s;
+    uint32_t *ids = NULL, i, ncorner = 0;
     erd_status st;
     if (width == 1 || height == 1) {
         erd_mesh_desc d;
@@ -470,18 +479,8 @@ erd_status erdp_mesh_create_sorted(uint32_t width, uint32_t height, uint32_t bit
                 ids[i] = 4u + i - ncorner;
         }
     }
-    for (s = 0; s < nsegments; s++) {
-        uint32_t i0 = segments[2 * (size_t)s], i1 = segments[2 * (size_t)s + 1];
-        if (i0 >= n || i1 >= n || ids[i0] == ids[i1]) {
-            st = erdp_fail(err, ERD_E_INVALID_ARG, "mesh: segment %u has a bad or zero-length index pair", s);
-            goto fail;
-        }
-        st = erd_cdt_insert_constraint(cdt, ids[i0], ids[i1]);
-        if (st != ERD_OK) {
-            st = erdp_fail(err, st, "mesh: segment %u: %s", s, erd_cdt_last_error(cdt));
-            goto fail;
-        }
-    }
+    if ((st = insert_segments(cdt, ids, n, segments, nsegments, err)) != ERD_OK)
+        goto fail;
     erdp_free(&a, ids);
     ids = NULL;
     st = erd_mesh_adopt_cdt(cdt, bits, &a, &m, err);
