@@ -11,10 +11,10 @@
  * at N scaled by the ratio of the sizes extrapolated badly where error
  * diffusion's bytes grow slowly with N (bull 1 %: 10 % more bytes for 61 %
  * more points, extrapolated to 47 dB at the greedy file's size). A fixed
- * slope (2 dB per
- * doubling, the mean of the tuning images' curves) chose wrongly for camera
- * and barbara (BD-PSNR +0.05 / +0.01 dB against +0.28 / +0.16 with a slope
- * of 1) and a smaller one for man and boat (-0.47 / -0.36).
+ * slope (2 dB per doubling, the mean of the tuning images' curves) chose
+ * wrongly for camera and barbara (BD-PSNR +0.05 / +0.01 dB against
+ * +0.28 / +0.16 with a slope of 1) and a smaller one for man and boat
+ * (-0.47 / -0.36).
  */
 #include <math.h>
 #include <string.h>
@@ -22,7 +22,6 @@
 #include "generate/choose.h"
 #include "generate/options.h"
 #include "util/threads.h"
-
 
 /* Generate with point_selection `ps` and `n` points (0: as `use` says);
  * *bytes and *psnr of its file. */
