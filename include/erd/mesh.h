@@ -20,8 +20,20 @@
  * linearly between consecutive vertices along the line, rounded the same
  * way. Constraints are rejected there (ERD_E_UNSUPPORTED).
  *
+ * Channels: a mesh has 1 to 4 value channels on the one triangulation, so
+ * the geometry serves every channel. Their meaning follows the channel count,
+ * as for erd_image: 1 grey; 2 grey and alpha; 3 Y, Co, Cg, rendered as RGB;
+ * 4 Y, Co, Cg and alpha, rendered as RGBA. Each channel is a grey model of
+ * its own (the same wedges, values 0..2^bits - 1); a colour mesh renders
+ * its Y, Co and Cg planes and turns every pixel into R, G, B with the
+ * integer inverse of formats/raster.md ("Channels"). Alpha is not
+ * premultiplied. The values of channel c are one contiguous plane of K
+ * wedge values (erd_mesh_channel_values()); the calls that speak of "the
+ * wedge values" without a channel mean channel 0 (grey or Y).
+ *
  * A mesh is one value-type object: its topology is fixed at creation; its
- * wedge values change through erd_mesh_set_wedge_values() and erd_mesh_fit().
+ * wedge values change through erd_mesh_set_wedge_values(),
+ * erd_mesh_set_channel_values(), erd_mesh_set_channels() and erd_mesh_fit().
  */
 #ifndef ERD_MESH_H
 #define ERD_MESH_H
@@ -55,15 +67,19 @@ typedef struct erd_mesh_desc {
     /** Constrained segments: 2*nsegments indices into the points. */
     uint32_t nsegments;
     const uint32_t *segments;
-    /** Wedge values, or NULL for all 0: when set, nvalues must equal the
-     *  mesh's wedge count and every value be <= 2^bits - 1 (what a decoder
+    /** Wedge values, or NULL for every channel's neutral value (see
+     *  erd_mesh_set_channels): when set, nvalues must equal the mesh's wedge
+     *  count K and `values` hold channels * K values, channel by channel
+     *  (channel c at values + c * K), each <= 2^bits - 1 (what a decoder
      *  does after reading points, constraints and values). */
     uint32_t nvalues;
     const uint16_t *values;
+    /** Value channels, 1..4 (see the top of this header); init: 1. */
+    uint32_t channels;
 } erd_mesh_desc;
 
-/** Fill `d` with an empty description (size set, bits 8, no points or
- *  values). NULL is a no-op. */
+/** Fill `d` with an empty description (size set, bits 8, 1 channel, no
+ *  points or values). NULL is a no-op. */
 ERD_API void erd_mesh_desc_init(erd_mesh_desc *d);
 
 /**
@@ -150,18 +166,42 @@ ERD_API erd_status erd_mesh_wedge_vertex(const erd_mesh *mesh, uint32_t wedge,
 ERD_API erd_status erd_mesh_corner_wedge(const erd_mesh *mesh, uint32_t triangle,
                                          uint32_t corner, uint32_t *wedge);
 
-/** Copy the K wedge values into values[0..K). ERD_E_BUFFER_TOO_SMALL when
- *  cap < K (nothing written). */
+/** Copy the K wedge values of channel 0 into values[0..K).
+ *  ERD_E_BUFFER_TOO_SMALL when cap < K (nothing written). */
 ERD_API erd_status erd_mesh_get_wedge_values(const erd_mesh *mesh, uint16_t *values,
                                              uint32_t cap);
 
-/** Read-only view of the K wedge values (valid until the next mutating call). */
+/** Read-only view of the K wedge values of channel 0 (valid until the next
+ *  mutating call). */
 ERD_API const uint16_t *erd_mesh_wedge_values(const erd_mesh *mesh);
 
-/** Replace all wedge values. count must equal K and every value be
- *  <= 2^bits - 1; otherwise ERD_E_INVALID_ARG and nothing changes. */
+/** Replace the wedge values of channel 0. count must equal K and every
+ *  value be <= 2^bits - 1; otherwise ERD_E_INVALID_ARG and nothing changes. */
 ERD_API erd_status erd_mesh_set_wedge_values(erd_mesh *mesh, const uint16_t *values,
                                              uint32_t count);
+
+/** Number of value channels, 1..4 (0 if NULL). */
+ERD_API uint32_t erd_mesh_channels(const erd_mesh *mesh);
+
+/** Read-only view of the K wedge values of channel `channel` (NULL when the
+ *  mesh has no such channel; valid until the next mutating call). */
+ERD_API const uint16_t *erd_mesh_channel_values(const erd_mesh *mesh, uint32_t channel);
+
+/** Replace the wedge values of one channel, as erd_mesh_set_wedge_values().
+ *  ERD_E_INVALID_ARG (no such channel, wrong count, a value out of range:
+ *  nothing changes). */
+ERD_API erd_status erd_mesh_set_channel_values(erd_mesh *mesh, uint32_t channel,
+                                               const uint16_t *values, uint32_t count);
+
+/**
+ * Change the number of value channels to `channels` (1..4). The channels
+ * both counts have keep their values; a new channel starts at its neutral
+ * value: 2^(bits-1) for Co and Cg (no colour), 2^bits - 1 for alpha
+ * (opaque), 0 for the others. So 1 -> 3 turns a grey mesh into the colour
+ * mesh that renders the same grey in R, G and B, and 3 -> 1 keeps luma
+ * alone. ERD_E_INVALID_ARG, ERD_E_NOMEM (nothing changes).
+ */
+ERD_API erd_status erd_mesh_set_channels(erd_mesh *mesh, uint32_t channels);
 
 /* ------------------------------------------------------ wedge values */
 
@@ -213,6 +253,9 @@ typedef struct erd_fit_options {
      *  JOINT_LS rounds to the nearest grid value and refines on the grid.
      *  1 (default): every integer; at most 2^bits. */
     uint32_t value_step;
+    /** The grid step of the chroma channels (Co, Cg) of a colour mesh; 0
+     *  (default): value_step. Luma and alpha use value_step. */
+    uint32_t chroma_value_step;
 } erd_fit_options;
 
 /** Fill `o` with the defaults above. */
@@ -236,10 +279,15 @@ typedef struct erd_fit_report {
 ERD_API void erd_fit_report_init(erd_fit_report *r);
 
 /**
- * Compute and store every wedge value for `image` (same width and height as
- * the mesh, 1 channel, same bit depth). @param o options, NULL for defaults.
- * On error the wedge values are unchanged. ERD_OK, ERD_E_INVALID_ARG,
- * ERD_E_NOMEM.
+ * Compute and store every wedge value for `image` (same width, height,
+ * channel count and bit depth as the mesh). A colour image (RGB, RGBA) is
+ * taken to Y, Co, Cg first (formats/raster.md, "Channels", the forward
+ * transform), and every channel is fitted on its own plane: the
+ * least-squares problem has one matrix for all channels, so the real
+ * solution is the same as fitting R, G and B and transforming it. The
+ * report sums the channels' squared errors (each in its own plane) and
+ * their counts. @param o options, NULL for defaults. On error the wedge
+ * values are unchanged. ERD_OK, ERD_E_INVALID_ARG, ERD_E_NOMEM.
  */
 ERD_API erd_status erd_mesh_fit(erd_mesh *mesh, const erd_image *image,
                                 const erd_fit_options *o);
@@ -253,20 +301,23 @@ ERD_API erd_status erd_mesh_fit_report(erd_mesh *mesh, const erd_image *image,
 /* --------------------------------------------------------- rendering */
 
 /**
- * Rasterise the model bit-exactly (formats/raster.md): a new width x height,
- * 1-channel image of the mesh's bit depth, allocated with the mesh's
- * allocator. ERD_OK, ERD_E_INVALID_ARG, ERD_E_NOMEM.
+ * Rasterise the model bit-exactly (formats/raster.md): a new width x height
+ * image of the mesh's bit depth and channel count (grey, grey+alpha, RGB
+ * or RGBA), allocated with the mesh's allocator. ERD_OK,
+ * ERD_E_INVALID_ARG, ERD_E_NOMEM.
  */
 ERD_API erd_status erd_mesh_render(const erd_mesh *mesh, erd_image **out);
 
-/** Rasterise into an existing image of the mesh's width, height and bit
- *  depth with 1 channel (else ERD_E_INVALID_ARG). Every pixel is written. */
+/** Rasterise into an existing image of the mesh's width, height, bit
+ *  depth and channel count (else ERD_E_INVALID_ARG). Every sample is
+ *  written. */
 ERD_API erd_status erd_mesh_render_into(const erd_mesh *mesh, erd_image *dst);
 
 /**
  * Rasterise the model at another resolution, bit-exactly
- * (formats/resample.md): a new width x height, 1-channel image of the
- * mesh's bit depth, allocated with the mesh's allocator. Output sample
+ * (formats/resample.md): a new width x height image of the mesh's bit
+ * depth and channels (each channel resampled, then colour converted as by
+ * erd_mesh_render()), allocated with the mesh's allocator. Output sample
  * (i, j) takes the model's value at the source position
  * ((i + 1/2) W / width - 1/2, (j + 1/2) H / height - 1/2) (pixel centres
  * aligned, as image scalers do), rounded to 1/65536 of a pixel and clamped
@@ -295,15 +346,19 @@ ERD_API erd_status erd_mesh_render_continuous(const erd_mesh *mesh,
 /* ----------------------------------------------------------- metrics */
 
 /**
- * Exact squared error sum_p (render(p) - image(p))^2 without materialising
- * the raster. image: the mesh's width and height, 1 channel (any bit depth).
- * ERD_OK or ERD_E_INVALID_ARG.
+ * Exact squared error sum over every sample (render - image)^2, over all
+ * channels (RGB after the colour conversion, alpha included); 1-channel
+ * meshes without materialising the raster. image: the mesh's width, height
+ * and channel count (any bit depth). ERD_OK, ERD_E_INVALID_ARG,
+ * ERD_E_NOMEM (colour: the raster is made).
  */
 ERD_API erd_status erd_mesh_squared_error(const erd_mesh *mesh, const erd_image *image,
                                           uint64_t *se);
 
-/** PSNR in dB = 10 log10(peak^2 * W*H / SE), peak = 2^bits - 1 of the mesh;
- *  +infinity when SE == 0. ERD_OK or ERD_E_INVALID_ARG. */
+/** PSNR in dB = 10 log10(peak^2 * W*H*channels / SE), peak = 2^bits - 1 of
+ *  the mesh (for RGB the mean of the three channels' MSE, as the Kodak
+ *  benchmarks; erd_image_compare() gives the per-channel figures);
+ *  +infinity when SE == 0. ERD_OK, ERD_E_INVALID_ARG, ERD_E_NOMEM. */
 ERD_API erd_status erd_mesh_psnr(const erd_mesh *mesh, const erd_image *image,
                                  double *psnr);
 

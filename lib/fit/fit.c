@@ -6,6 +6,7 @@
 #include "image/image_impl.h"
 #include "fit/fit.h"
 #include "fit/fit_sparse.h"
+#include "model/colour.h"
 #include "model/raster.h"
 #include "model/span.h"
 
@@ -67,7 +68,7 @@ void erdp_fit_cache_free(erdp_fit_cache *cache, const erd_allocator *a)
     cache->mesh = NULL;
 }
 
-erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
+erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t channel,
                               const erd_fit_options *opts, erd_fit_report *report,
                               double *u_out, unsigned flags, erdp_fit_cache *cache)
 {
@@ -85,12 +86,14 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
     if (report != NULL && report->size < sizeof *report) /* 0.1 is the smallest layout */
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
                               "fit: report not initialised (call erd_fit_report_init)");
-    if (!erdp_mesh_image_ok(mesh, image) || image->bits != mesh->bits)
+    if (!erdp_mesh_plane_ok(mesh, image) || image->bits != mesh->bits || channel >= mesh->channels)
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
-                              "fit: the image must be %ux%u, 1 channel, %u bits", mesh->width,
-                              mesh->height, mesh->bits);
+                              "fit: the image must be %ux%u, %u channel%s, %u bits", mesh->width,
+                              mesh->height, mesh->channels, mesh->channels > 1 ? "s" : "",
+                              mesh->bits);
     erd_fit_options_init(&o);
-    if (opts != NULL && erdp_options_read(&o, sizeof o, opts, sizeof o) != ERD_OK)
+    if (opts != NULL && erdp_options_read(&o, sizeof o, opts,
+                                          offsetof(erd_fit_options, chroma_value_step)) != ERD_OK)
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
                               "fit: options not initialised (erd_fit_options_init) or unknown "
                               "fields set");
@@ -160,7 +163,7 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
         if (!(flags & ERDP_FIT_VALUES_ONLY))
             rep.se_rounded = rep.se_final = erdp_squared_error(mesh, vals, c.img, NULL);
     }
-    memcpy(mesh->values, vals, (size_t)mesh->nwedges * sizeof(uint16_t));
+    memcpy(erdp_mesh_plane(mesh, channel), vals, (size_t)mesh->nwedges * sizeof(uint16_t));
     if (u_out != NULL)
         memcpy(u_out, u, (size_t)mesh->nwedges * sizeof(double));
     if (report != NULL)
@@ -177,13 +180,90 @@ done:
     return st;
 }
 
+erd_status erdp_mesh_fit_channels(erd_mesh *mesh, const erd_image *image,
+                                  const erd_fit_options *opts, erd_fit_report *report,
+                                  unsigned flags, erdp_fit_cache *cache)
+{
+    erdp_fit_cache local = {NULL, NULL};
+    erd_fit_options o;
+    erd_fit_report sum, one;
+    erd_image plane;
+    uint16_t *planes, *saved;
+    size_t npix, nv;
+    uint32_t c;
+    erd_status st = ERD_OK;
+
+    if (mesh == NULL)
+        return ERD_E_INVALID_ARG;
+    if (mesh->channels == 1)
+        return erdp_mesh_fit_core(mesh, image, 0, opts, report, NULL, flags, cache);
+    if (!erdp_mesh_image_ok(mesh, image) || image->bits != mesh->bits)
+        return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
+                              "fit: the image must be %ux%u, %u channels, %u bits", mesh->width,
+                              mesh->height, mesh->channels, mesh->bits);
+    if (report != NULL && report->size < sizeof *report)
+        return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
+                              "fit: report not initialised (call erd_fit_report_init)");
+    erd_fit_options_init(&o);
+    if (opts != NULL && erdp_options_read(&o, sizeof o, opts,
+                                          offsetof(erd_fit_options, chroma_value_step)) != ERD_OK)
+        return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
+                              "fit: options not initialised (erd_fit_options_init) or unknown "
+                              "fields set");
+    if (o.chroma_value_step > (1u << mesh->bits))
+        return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "fit: chroma_value_step %u is not in 0..%u",
+                              o.chroma_value_step, 1u << mesh->bits);
+    npix = (size_t)mesh->width * mesh->height;
+    nv = (size_t)mesh->nwedges * mesh->channels;
+    planes = erdp_malloc_array(&mesh->alloc, npix, (size_t)mesh->channels * sizeof *planes);
+    saved = erdp_malloc_array(&mesh->alloc, nv + 1, sizeof *saved);
+    if (planes == NULL || saved == NULL) {
+        erdp_free(&mesh->alloc, planes);
+        erdp_free(&mesh->alloc, saved);
+        return erdp_mesh_fail(mesh, ERD_E_NOMEM, "fit: out of memory");
+    }
+    memcpy(saved, mesh->values, nv * sizeof *saved); /* a failed channel restores all */
+    erdp_colour_forward(image->data, npix, mesh->channels, mesh->bits, planes);
+    plane = *image;
+    plane.channels = 1;
+    erd_fit_report_init(&sum);
+    sum.se_unrounded = 0.0;
+    for (c = 0; st == ERD_OK && c < mesh->channels; c++) {
+        erd_fit_options oc = o;
+        int chroma = mesh->channels >= 3 && (c == 1 || c == 2);
+        if (chroma && o.chroma_value_step != 0)
+            oc.value_step = o.chroma_value_step;
+        if (c != 0)
+            oc.mmsodd = NULL; /* the caller's map is of luma */
+        plane.data = planes + c * npix;
+        erd_fit_report_init(&one);
+        st = erdp_mesh_fit_core(mesh, &plane, c, &oc, &one, NULL, flags,
+                                cache != NULL ? cache : &local);
+        sum.se_unrounded = one.se_unrounded < 0.0 || sum.se_unrounded < 0.0
+                               ? -1.0 : sum.se_unrounded + one.se_unrounded;
+        sum.se_rounded += one.se_rounded;
+        sum.se_final += one.se_final;
+        sum.iterations += one.iterations;
+        sum.empty_wedges = c == 0 ? one.empty_wedges : sum.empty_wedges;
+        sum.refined += one.refined;
+    }
+    if (st != ERD_OK)
+        memcpy(mesh->values, saved, nv * sizeof *saved);
+    else if (report != NULL)
+        (void)erdp_output_write(report, &sum, sizeof sum, sizeof sum);
+    erdp_fit_cache_free(&local, &mesh->alloc);
+    erdp_free(&mesh->alloc, planes);
+    erdp_free(&mesh->alloc, saved);
+    return st;
+}
+
 erd_status erd_mesh_fit_report(erd_mesh *mesh, const erd_image *image,
                                const erd_fit_options *o, erd_fit_report *report)
 {
-    return erdp_mesh_fit_core(mesh, image, o, report, NULL, 0, NULL);
+    return erdp_mesh_fit_channels(mesh, image, o, report, 0, NULL);
 }
 
 erd_status erd_mesh_fit(erd_mesh *mesh, const erd_image *image, const erd_fit_options *o)
 {
-    return erdp_mesh_fit_core(mesh, image, o, NULL, NULL, 0, NULL);
+    return erdp_mesh_fit_channels(mesh, image, o, NULL, 0, NULL);
 }

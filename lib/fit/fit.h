@@ -123,11 +123,21 @@ erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty);
 erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
                              uint16_t *vals, erd_fit_report *rep);
 
-/* erd_mesh_fit_report() that also copies the real-valued wedge values
- * before rounding into u_out[0..K) (may be NULL; LINE_SEARCH: the values
- * themselves), with ERDP_FIT_* flags and an optional cache for this mesh. */
-erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image,
+/* The fit of one channel: `image` is that channel's plane (1 channel, the
+ * mesh's lattice and bits), the values go to channel `channel` of the mesh
+ * with opts->value_step. Like erd_mesh_fit_report(), and it also copies the
+ * real-valued wedge values before rounding into u_out[0..K) (may be NULL;
+ * LINE_SEARCH: the values themselves), with ERDP_FIT_* flags and an
+ * optional cache for this mesh (its geometry serves every channel). */
+erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t channel,
                               const erd_fit_options *opts, erd_fit_report *report,
                               double *u_out, unsigned flags, erdp_fit_cache *cache);
+
+/* Every channel of a mesh from an image of the same channels (the colour
+ * transform first): the fit of erd_mesh_fit_report(), with ERDP_FIT_*
+ * flags and an optional cache. */
+erd_status erdp_mesh_fit_channels(erd_mesh *mesh, const erd_image *image,
+                                  const erd_fit_options *opts, erd_fit_report *report,
+                                  unsigned flags, erdp_fit_cache *cache);
 
 #endif

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "geometry/cdt_impl.h"
+#include "model/colour.h"
 #include "model/mesh_impl.h"
 #include "model/wedges.h"
 
@@ -17,10 +18,16 @@ erd_status erdp_mesh_fail(erd_mesh *m, erd_status st, const char *fmt, ...)
     return st;
 }
 
-int erdp_mesh_image_ok(const erd_mesh *m, const erd_image *image)
+int erdp_mesh_plane_ok(const erd_mesh *m, const erd_image *image)
 {
     return image != NULL && erd_image_width(image) == m->width &&
            erd_image_height(image) == m->height && erd_image_channels(image) == 1;
+}
+
+int erdp_mesh_image_ok(const erd_mesh *m, const erd_image *image)
+{
+    return image != NULL && erd_image_width(image) == m->width &&
+           erd_image_height(image) == m->height && erd_image_channels(image) == m->channels;
 }
 
 static void mesh_free_arrays(erd_mesh *m)
@@ -234,6 +241,7 @@ erd_status erdp_mesh_build(uint32_t width, uint32_t height, uint32_t bits,
     st = take_wedges(m, &w, ntris);
     if (st != ERD_OK)
         goto fail;
+    m->channels = 1;
     m->values = erdp_calloc(&a, m->nwedges, sizeof(uint16_t));
     if (m->values == NULL) {
         st = ERD_E_NOMEM;
@@ -314,6 +322,7 @@ erd_status erd_mesh_adopt_cdt(erd_cdt *cdt, uint32_t bits, const erd_allocator *
     st = take_wedges(m, &w, nt);
     if (st != ERD_OK)
         goto fail;
+    m->channels = 1;
     m->values = erdp_calloc(&a, m->nwedges ? m->nwedges : 1, sizeof(uint16_t));
     if (m->values == NULL) {
         st = ERD_E_NOMEM;
@@ -356,6 +365,7 @@ void erd_mesh_desc_init(erd_mesh_desc *d)
     memset(d, 0, sizeof *d);
     d->size = sizeof *d;
     d->bits = 8;
+    d->channels = 1;
 }
 
 erd_status erd_mesh_create(const erd_mesh_desc *desc, const erd_allocator *alloc,
@@ -371,7 +381,8 @@ erd_status erd_mesh_create(const erd_mesh_desc *desc, const erd_allocator *alloc
     erd_status st;
 
     erd_mesh_desc_init(&d);
-    if (desc == NULL || out == NULL || erdp_options_read(&d, sizeof d, desc, sizeof d) != ERD_OK)
+    if (desc == NULL || out == NULL ||
+        erdp_options_read(&d, sizeof d, desc, offsetof(erd_mesh_desc, channels)) != ERD_OK)
         return erdp_fail(err, ERD_E_INVALID_ARG,
                          "mesh: NULL description or output, or a description not set up by "
                          "erd_mesh_desc_init");
@@ -385,6 +396,8 @@ erd_status erd_mesh_create(const erd_mesh_desc *desc, const erd_allocator *alloc
     if (bits < 1 || bits > 16 || (npoints > 0 && xy == NULL) ||
         (nsegments > 0 && segments == NULL))
         return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: NULL array or bad bit depth");
+    if (d.channels < 1 || d.channels > ERD_IMAGE_MAX_CHANNELS)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: %u channels (1..4)", d.channels);
     if (nsegments > 0 && (width == 1 || height == 1))
         return erdp_fail(err, ERD_E_UNSUPPORTED, "mesh: constraints on a 1-D domain");
     st = erdp_allocator_resolve(alloc, &a);
@@ -412,7 +425,17 @@ erd_status erd_mesh_create(const erd_mesh_desc *desc, const erd_allocator *alloc
     st = erd_mesh_adopt_cdt(cdt, bits, &a, &m, err);
     if (st != ERD_OK)
         goto fail;
-    if (d.values != NULL && (st = erd_mesh_set_wedge_values(m, d.values, d.nvalues)) != ERD_OK) {
+    st = erd_mesh_set_channels(m, d.channels);
+    if (st == ERD_OK && d.values != NULL) {
+        uint32_t c;
+        if (d.nvalues != m->nwedges)
+            st = erdp_mesh_fail(m, ERD_E_INVALID_ARG,
+                                "mesh: %u wedge values given, the mesh has %u", d.nvalues,
+                                m->nwedges);
+        for (c = 0; st == ERD_OK && c < d.channels; c++)
+            st = erd_mesh_set_channel_values(m, c, d.values + (size_t)c * m->nwedges, d.nvalues);
+    }
+    if (st != ERD_OK) {
         erdp_fail(err, st, "%s", m->last_error);
         erd_mesh_destroy(m);
         return st;
@@ -540,7 +563,8 @@ erd_status erd_mesh_clone(const erd_mesh *mesh, erd_mesh **out)
     m->wedge_vert = dup_array(a, mesh->wedge_vert, mesh->nwedges, sizeof(uint32_t), &fail);
     m->wedge_from = dup_array(a, mesh->wedge_from, mesh->nwedges, sizeof(uint32_t), &fail);
     m->wedge_to = dup_array(a, mesh->wedge_to, mesh->nwedges, sizeof(uint32_t), &fail);
-    m->values = dup_array(a, mesh->values, mesh->nwedges, sizeof(uint16_t), &fail);
+    m->values = dup_array(a, mesh->values, (size_t)mesh->nwedges * mesh->channels,
+                          sizeof(uint16_t), &fail);
     if (!fail && mesh->cdt != NULL && erd_cdt_clone(mesh->cdt, &m->cdt) != ERD_OK)
         fail = 1;
     if (fail) {
@@ -640,9 +664,64 @@ const uint16_t *erd_mesh_wedge_values(const erd_mesh *mesh)
 
 erd_status erd_mesh_set_wedge_values(erd_mesh *mesh, const uint16_t *values, uint32_t count)
 {
+    return erd_mesh_set_channel_values(mesh, 0, values, count);
+}
+
+uint32_t erd_mesh_channels(const erd_mesh *mesh) { return mesh ? mesh->channels : 0; }
+
+const uint16_t *erd_mesh_channel_values(const erd_mesh *mesh, uint32_t channel)
+{
+    return mesh != NULL && channel < mesh->channels ? erdp_mesh_plane(mesh, channel) : NULL;
+}
+
+erd_status erd_mesh_set_channels(erd_mesh *mesh, uint32_t channels)
+{
+    uint16_t *nv;
+    uint32_t c, k, keep;
+    if (mesh == NULL)
+        return ERD_E_INVALID_ARG;
+    if (channels < 1 || channels > ERD_IMAGE_MAX_CHANNELS)
+        return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "mesh: %u channels (1..4)", channels);
+    if (channels == mesh->channels)
+        return ERD_OK;
+    nv = erdp_malloc_array(&mesh->alloc, (size_t)mesh->nwedges * channels + 1, sizeof *nv);
+    if (nv == NULL)
+        return erdp_mesh_fail(mesh, ERD_E_NOMEM, "mesh: out of memory");
+    /* grey and luma are channel 0 in every model; alpha is the last channel */
+    keep = channels < mesh->channels ? channels : mesh->channels;
+    for (c = 0; c < channels; c++) {
+        uint16_t *dst = nv + (size_t)c * mesh->nwedges;
+        uint32_t from = ERD_NONE;
+        if (c == 0)
+            from = 0;
+        else if (c == channels - 1 && (channels == 2 || channels == 4) &&
+                 (mesh->channels == 2 || mesh->channels == 4))
+            from = mesh->channels - 1;              /* alpha to alpha */
+        else if (c < keep && c <= 2 && channels >= 3 && mesh->channels >= 3)
+            from = c;                               /* Co, Cg */
+        if (from != ERD_NONE) {
+            memcpy(dst, erdp_mesh_plane(mesh, from), (size_t)mesh->nwedges * sizeof *dst);
+        } else {
+            uint16_t n = erdp_colour_neutral(channels, c, mesh->bits);
+            for (k = 0; k < mesh->nwedges; k++)
+                dst[k] = n;
+        }
+    }
+    erdp_free(&mesh->alloc, mesh->values);
+    mesh->values = nv;
+    mesh->channels = channels;
+    return ERD_OK;
+}
+
+erd_status erd_mesh_set_channel_values(erd_mesh *mesh, uint32_t channel, const uint16_t *values,
+                                       uint32_t count)
+{
     uint32_t k;
     if (mesh == NULL || values == NULL)
         return ERD_E_INVALID_ARG;
+    if (channel >= mesh->channels)
+        return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "mesh: channel %u of %u", channel,
+                              mesh->channels);
     if (count != mesh->nwedges)
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "mesh: %u wedge values given, the mesh has %u",
                               count, mesh->nwedges);
@@ -651,6 +730,6 @@ erd_status erd_mesh_set_wedge_values(erd_mesh *mesh, const uint16_t *values, uin
             return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
                                   "mesh: wedge value %u (= %u) exceeds 2^%u - 1", k,
                                   (unsigned)values[k], mesh->bits);
-    memcpy(mesh->values, values, (size_t)count * sizeof(uint16_t));
+    memcpy(erdp_mesh_plane(mesh, channel), values, (size_t)count * sizeof(uint16_t));
     return ERD_OK;
 }

@@ -42,7 +42,8 @@ struct erd_mesh {
     uint32_t *wedge_from, *wedge_to;
     uint32_t nmulti;       /* vertices with >= 2 wedges */
 
-    uint16_t *values;      /* nwedges */
+    uint32_t channels;     /* value channels, 1..4 (mesh.h) */
+    uint16_t *values;      /* channels * nwedges: channel c at values + c * nwedges */
 
     /* Span cache (span.h), built lazily by the fits: runs of face f are
      * spans[span_first[f] .. span_first[f+1]). NULL when absent. */
@@ -88,8 +89,15 @@ erd_status erdp_mesh_set_grid(erd_mesh *m, const erdp_grid *g);
 /* The mesh's grid, or NULL. */
 const erdp_grid *erdp_mesh_grid(const erd_mesh *m);
 
-/* Check that `image` matches the mesh's lattice (1 channel). */
+/* Check that `image` matches the mesh's lattice and channel count. */
 int erdp_mesh_image_ok(const erd_mesh *m, const erd_image *image);
+/* Check that `image` is one plane of the mesh's lattice (1 channel). */
+int erdp_mesh_plane_ok(const erd_mesh *m, const erd_image *image);
+/* The values of channel c (c < m->channels). */
+static inline uint16_t *erdp_mesh_plane(const erd_mesh *m, uint32_t c)
+{
+    return m->values + (size_t)c * m->nwedges;
+}
 
 /* Set the last-error message; returns st. Only calls that take a non-const
  * mesh report this way: a const mesh may be shared between threads. */

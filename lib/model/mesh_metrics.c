@@ -46,10 +46,30 @@ uint64_t erdp_squared_error(const erd_mesh *m, const uint16_t *wedge_values,
 
 erd_status erd_mesh_squared_error(const erd_mesh *mesh, const erd_image *image, uint64_t *se)
 {
+    uint16_t *raster;
+    size_t n, i;
+    uint64_t sum = 0;
+    erd_status st;
     if (mesh == NULL || se == NULL || !erdp_mesh_image_ok(mesh, image))
         return ERD_E_INVALID_ARG;
-    *se = erdp_squared_error(mesh, mesh->values, image->data, NULL);
-    return ERD_OK;
+    if (mesh->channels == 1) {
+        *se = erdp_squared_error(mesh, mesh->values, image->data, NULL);
+        return ERD_OK;
+    }
+    /* colour: the inverse transform mixes the planes, so compare samples */
+    n = (size_t)mesh->width * mesh->height * mesh->channels;
+    raster = erdp_malloc_array(&mesh->alloc, n, sizeof *raster);
+    if (raster == NULL)
+        return ERD_E_NOMEM;
+    st = erdp_render_channels(mesh, raster);
+    for (i = 0; st == ERD_OK && i < n; i++) {
+        int64_t d = (int64_t)raster[i] - image->data[i];
+        sum += (uint64_t)(d * d);
+    }
+    erdp_free(&mesh->alloc, raster);
+    if (st == ERD_OK)
+        *se = sum;
+    return st;
 }
 
 erd_status erd_mesh_psnr(const erd_mesh *mesh, const erd_image *image, double *psnr)
@@ -64,6 +84,7 @@ erd_status erd_mesh_psnr(const erd_mesh *mesh, const erd_image *image, double *p
         return st;
     peak = (double)mesh->maxval;
     *psnr = se == 0 ? INFINITY
-                    : 10.0 * log10(peak * peak * (double)mesh->width * (double)mesh->height / (double)se);
+                    : 10.0 * log10(peak * peak * (double)mesh->width * (double)mesh->height *
+                                   (double)mesh->channels / (double)se);
     return ERD_OK;
 }

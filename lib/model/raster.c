@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "image/image_impl.h"
+#include "model/colour.h"
 #include "model/raster.h"
 
 typedef char erdp_chunk_table_is_8_wide[ERDP_CHUNK == 8 ? 1 : -1];
@@ -345,12 +346,33 @@ void erdp_raster_faces(const erd_mesh *m, const uint16_t *wedge_values,
     }
 }
 
+/* Every channel into dst (the mesh's lattice, channels and bits): a
+ * 1-channel mesh straight into it, others plane by plane into scratch, then
+ * the colour inverse (formats/raster.md, "Channels"). */
+erd_status erdp_render_channels(const erd_mesh *m, uint16_t *dst)
+{
+    size_t npix = (size_t)m->width * m->height;
+    uint16_t *planes;
+    uint32_t c;
+    if (m->channels == 1) {
+        erdp_raster_faces(m, m->values, NULL, dst);
+        return ERD_OK;
+    }
+    planes = erdp_malloc_array(&m->alloc, npix, (size_t)m->channels * sizeof *planes);
+    if (planes == NULL)
+        return ERD_E_NOMEM;
+    for (c = 0; c < m->channels; c++)
+        erdp_raster_faces(m, erdp_mesh_plane(m, c), NULL, planes + c * npix);
+    erdp_colour_inverse(planes, npix, m->channels, m->bits, dst);
+    erdp_free(&m->alloc, planes);
+    return ERD_OK;
+}
+
 erd_status erd_mesh_render_into(const erd_mesh *mesh, erd_image *dst)
 {
     if (mesh == NULL || dst == NULL || !erdp_mesh_image_ok(mesh, dst) || dst->bits != mesh->bits)
         return ERD_E_INVALID_ARG;
-    erdp_raster_faces(mesh, mesh->values, NULL, dst->data);
-    return ERD_OK;
+    return erdp_render_channels(mesh, dst->data);
 }
 
 erd_status erd_mesh_render(const erd_mesh *mesh, erd_image **out)
@@ -359,10 +381,15 @@ erd_status erd_mesh_render(const erd_mesh *mesh, erd_image **out)
     erd_status st;
     if (mesh == NULL || out == NULL)
         return ERD_E_INVALID_ARG;
-    st = erd_image_create(mesh->width, mesh->height, 1, mesh->bits, &mesh->alloc, &img);
+    st = erd_image_create(mesh->width, mesh->height, mesh->channels, mesh->bits, &mesh->alloc,
+                          &img);
     if (st != ERD_OK)
         return st;
-    erdp_raster_faces(mesh, mesh->values, NULL, img->data);
+    st = erdp_render_channels(mesh, img->data);
+    if (st != ERD_OK) {
+        erd_image_destroy(img);
+        return st;
+    }
     *out = img;
     return ERD_OK;
 }
@@ -376,6 +403,8 @@ erd_status erd_mesh_render_continuous(const erd_mesh *mesh, const uint16_t *vert
     erd_status st;
     if (mesh == NULL || out == NULL)
         return ERD_E_INVALID_ARG;
+    if (mesh->channels != 1)
+        return ERD_E_UNSUPPORTED;
     vv = erdp_malloc_array(&mesh->alloc, mesh->nverts, sizeof *vv);
     if (vv == NULL)
         return ERD_E_NOMEM;

@@ -87,6 +87,10 @@ static inline void erdp_face_values(const erd_mesh *m, uint32_t f, const uint16_
 void erdp_raster_faces(const erd_mesh *m, const uint16_t *wedge_values,
                        const uint16_t *vertex_values, uint16_t *out);
 
+/* Render every channel of m into dst (W*H*channels samples, interleaved,
+ * after the colour inverse). ERD_OK or ERD_E_NOMEM (colour scratch). */
+erd_status erdp_render_channels(const erd_mesh *m, uint16_t *dst);
+
 /* Exact squared error of the model with these wedge values against img
  * (W*H samples), without a raster. Per-face errors go to face_se when it is
  * not NULL. */

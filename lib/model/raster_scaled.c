@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "image/image_impl.h"
+#include "model/colour.h"
 #include "model/mesh_impl.h"
 
 #define FRAC 16
@@ -59,8 +60,8 @@ static int sign64(int64_t v)
     return (v > 0) - (v < 0);
 }
 
-static void render_2d(const erd_mesh *m, const int64_t *xs, const int64_t *ys, uint32_t ow,
-                      uint32_t oh, uint16_t *out)
+static void render_2d(const erd_mesh *m, const uint16_t *values, const int64_t *xs,
+                      const int64_t *ys, uint32_t ow, uint32_t oh, uint16_t *out)
 {
     const int64_t xlast = ((int64_t)m->width - 1) * ONE, ylast = ((int64_t)m->height - 1) * ONE;
     uint32_t f;
@@ -74,7 +75,7 @@ static void render_2d(const erd_mesh *m, const int64_t *xs, const int64_t *ys, u
         for (k = 0; k < 3; k++) {
             px[k] = m->vxy[2 * (size_t)fv[k]];
             py[k] = m->vxy[2 * (size_t)fv[k] + 1];
-            z[k] = m->values[m->face_w[3 * (size_t)f + k]];
+            z[k] = values[m->face_w[3 * (size_t)f + k]];
         }
         d = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
         for (k = 0; k < 3; k++) {
@@ -131,14 +132,15 @@ static void render_2d(const erd_mesh *m, const int64_t *xs, const int64_t *ys, u
  * the segment that contains each (at a vertex both neighbours give that
  * vertex's value). Every output row (or column) across the line is the
  * same. */
-static void render_1d(const erd_mesh *m, const int64_t *ts, uint32_t n, uint16_t *line)
+static void render_1d(const erd_mesh *m, const uint16_t *values, const int64_t *ts, uint32_t n,
+                      uint16_t *line)
 {
     uint32_t f, i;
     for (f = 0; f < m->nfaces; f++) {
         int64_t ta = (int64_t)m->face_t[2 * (size_t)f] * ONE;
         int64_t tb = (int64_t)m->face_t[2 * (size_t)f + 1] * ONE;
-        uint64_t za = m->values[m->face_w[3 * (size_t)f]];
-        uint64_t zb = m->values[m->face_w[3 * (size_t)f + 1]];
+        uint64_t za = values[m->face_w[3 * (size_t)f]];
+        uint64_t zb = values[m->face_w[3 * (size_t)f + 1]];
         uint32_t i0 = lower_bound(ts, n, ta), i1 = lower_bound(ts, n, tb + 1);
         for (i = i0; i < i1; i++) {
             if (ta == tb) {
@@ -151,12 +153,38 @@ static void render_1d(const erd_mesh *m, const int64_t *ts, uint32_t n, uint16_t
     }
 }
 
+/* One channel's plane, width x height, into out. */
+static erd_status render_plane(const erd_mesh *mesh, const uint16_t *values, const int64_t *xs,
+                               const int64_t *ys, uint32_t width, uint32_t height, uint16_t *out)
+{
+    uint32_t i, j;
+    if (!mesh->one_d) {
+        render_2d(mesh, values, xs, ys, width, height, out);
+    } else if (mesh->height == 1) { /* along x; every row the same */
+        render_1d(mesh, values, xs, width, out);
+        for (j = 1; j < height; j++)
+            memcpy(out + (size_t)j * width, out, (size_t)width * sizeof *out);
+    } else { /* along y (width 1); every column the same */
+        uint16_t *line = erdp_malloc_array(&mesh->alloc, height, sizeof *line);
+        if (line == NULL)
+            return ERD_E_NOMEM;
+        render_1d(mesh, values, ys, height, line);
+        for (j = 0; j < height; j++)
+            for (i = 0; i < width; i++)
+                out[(size_t)j * width + i] = line[j];
+        erdp_free(&mesh->alloc, line);
+    }
+    return ERD_OK;
+}
+
 erd_status erd_mesh_render_scaled(const erd_mesh *mesh, uint32_t width, uint32_t height,
                                   erd_image **out)
 {
     erd_image *img = NULL;
     int64_t *xs, *ys;
-    uint32_t i, j;
+    uint16_t *planes = NULL;
+    size_t npix = (size_t)width * height;
+    uint32_t i, j, c;
     erd_status st;
     if (mesh == NULL || out == NULL || width == 0 || height == 0 ||
         width > ERD_MAX_DIMENSION || height > ERD_MAX_DIMENSION)
@@ -165,35 +193,28 @@ erd_status erd_mesh_render_scaled(const erd_mesh *mesh, uint32_t width, uint32_t
     ys = erdp_malloc_array(&mesh->alloc, height, sizeof *ys);
     st = xs == NULL || ys == NULL ? ERD_E_NOMEM : ERD_OK;
     if (st == ERD_OK)
-        st = erd_image_create(width, height, 1, mesh->bits, &mesh->alloc, &img);
+        st = erd_image_create(width, height, mesh->channels, mesh->bits, &mesh->alloc, &img);
+    if (st == ERD_OK && mesh->channels > 1) {
+        planes = erdp_malloc_array(&mesh->alloc, npix, (size_t)mesh->channels * sizeof *planes);
+        if (planes == NULL)
+            st = ERD_E_NOMEM;
+    }
     if (st == ERD_OK) {
         for (i = 0; i < width; i++)
             xs[i] = source_position(i, mesh->width, width);
         for (j = 0; j < height; j++)
             ys[j] = source_position(j, mesh->height, height);
-        if (!mesh->one_d) {
-            render_2d(mesh, xs, ys, width, height, img->data);
-        } else if (mesh->height == 1) { /* along x; every row the same */
-            render_1d(mesh, xs, width, img->data);
-            for (j = 1; j < height; j++)
-                memcpy(img->data + (size_t)j * width, img->data, (size_t)width * sizeof *img->data);
-        } else { /* along y (width 1); every column the same */
-            uint16_t *line = erdp_malloc_array(&mesh->alloc, height, sizeof *line);
-            if (line == NULL) {
-                st = ERD_E_NOMEM;
-            } else {
-                render_1d(mesh, ys, height, line);
-                for (j = 0; j < height; j++)
-                    for (i = 0; i < width; i++)
-                        img->data[(size_t)j * width + i] = line[j];
-                erdp_free(&mesh->alloc, line);
-            }
-        }
+        for (c = 0; st == ERD_OK && c < mesh->channels; c++)
+            st = render_plane(mesh, erdp_mesh_plane(mesh, c), xs, ys, width, height,
+                              planes != NULL ? planes + c * npix : img->data);
+        if (st == ERD_OK && planes != NULL)
+            erdp_colour_inverse(planes, npix, mesh->channels, mesh->bits, img->data);
     }
     if (st == ERD_OK)
         *out = img;
     else
         erd_image_destroy(img);
+    erdp_free(&mesh->alloc, planes);
     erdp_free(&mesh->alloc, xs);
     erdp_free(&mesh->alloc, ys);
     return st;

@@ -308,7 +308,7 @@ START_TEST(joint_ls_gradient_vanishes)
     uint32_t k;
     erd_fit_options_init(&o);
     erd_fit_report_init(&r);
-    ck_assert_status(erdp_mesh_fit_core(m, img, &o, &r, u, 0, NULL), ERD_OK);
+    ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &r, u, 0, NULL), ERD_OK);
     brute_gradient(m, img, u, g);
     /* N_kk from the moments: wedges with N_kk < 0.25 carry the ridge
      * (docs/algorithms.md 8.6) by design and are left out */
