@@ -20,6 +20,7 @@
 #include "fit/fit.h"
 #include "generate/border.h"
 #include "generate/choose.h"
+#include "generate/colour.h"
 #include "generate/decimate.h"
 #include "generate/generate_impl.h"
 #include "generate/greedy.h"
@@ -532,8 +533,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         return erdp_fail(err, ERD_E_INVALID_ARG,
                          "report not initialised (call erd_generate_report_init)");
     if (erd_image_channels(image) != 1)
-        return erdp_fail(err, ERD_E_UNSUPPORTED, "image has %u channels; only grey is modelled",
-                         erd_image_channels(image));
+        return erdp_generate_colour(image, o, out, report, err);
     st = erdp_gen_config_resolve(o, &cfg, err);
     if (st != ERD_OK)
         return st;

@@ -99,6 +99,10 @@ static const knob knobs[] = {
     {"greedy_sweeps", ERD_OPTION_INTEGER, 0.0, 8.0, 0, RULE_RANGE, 1.0, 1.0,
      CFG(greedy_sweeps),
      "greedy insertion: sweeps of the local value update after each insertion or removal"},
+    {"chroma_step_ratio", ERD_OPTION_REAL, 0.25, 16.0, 0, RULE_RANGE, 1.0, 2.0,
+     CFG(chroma_step_ratio),
+     "colour images: the chroma (Co, Cg) value grid step is the largest power of two at "
+     "most this times the luma step (powers of two keep neutral chroma on the grid)"},
     {"threads", ERD_OPTION_INTEGER, 0.0, 64.0, 0, RULE_RANGE, 1.0, 1.0, CFG(threads),
      "threads for the parts that run in parallel, 0: every core (the mesh is the same for "
      "every count; with more than 1 the allocator is called from several threads at once)"},

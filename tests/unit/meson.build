@@ -20,6 +20,7 @@ unit_tests = [
   'threads',
   'points',
   'rate',
+  'colour',
 ]
 unit_extra = {}
 unit_extra += {'codec': ['meshgen.c', 'sha256.c', 'vectors.c'], 'frozen': ['sha256.c']}
