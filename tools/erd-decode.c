@@ -26,14 +26,17 @@ enum {
 
 static const cli_opt options[] = {
     {"output", 'o', "FILE", O_OUTPUT,
-     "the decoded image; the format follows the extension (.png, .tif,\n"
-     ".tiff, .pgm) unless --format is given; \"-\" and devices such as\n"
-     "/dev/null get PGM unless --format is given"},
+     "the decoded image, in the file's channels (grey, grey+alpha, RGB or\n"
+     "RGBA); the format follows the extension (.png, .tif, .tiff, .pgm,\n"
+     ".ppm, .pam) unless --format is given; \"-\" and devices such as\n"
+     "/dev/null get PGM (PPM or PAM for colour) unless --format is given"},
     {"output-dir", 'O', "DIR", O_OUTDIR,
      "decode each input into DIR, named after the input with the\n"
      "extension of --format (default .png); several inputs: each failure\n"
      "is reported and the others are still decoded"},
-    {"format", 'f', "png|tif|pgm", O_FORMAT, "output format, whatever the extension"},
+    {"format", 'f', "png|tif|pgm|ppm", O_FORMAT,
+     "output format, whatever the extension (ppm: P6 for RGB, PAM P7 with\n"
+     "alpha, P5 for grey)"},
     {"scale", 's', "F", O_SCALE,
      "render the image F times the mesh's size (F > 0, e.g. 4 or 0.5): the\n"
      "mesh rendered at that resolution (formats/resample.md), its\n"
@@ -56,7 +59,7 @@ static const cli_opt options[] = {
 
 static const cli_spec spec = {
     "decode ERD triangle-mesh models (.erd files) to images",
-    "erd-decode [options] IN.erd [-o OUT [-f png|tif|pgm] [-s F]]\n"
+    "erd-decode [options] IN.erd [-o OUT [-f png|tif|pgm|ppm] [-s F]]\n"
     "           [--mesh-svg F.svg [--svg-image]]\n"
     "           [--error-image ORIGINAL F [--error-scale S]]\n"
     "erd-decode [options] IN.erd... -O DIR",
@@ -97,6 +100,8 @@ static int parse_format(const char *s, erd_image_format *fmt)
         *fmt = ERD_FORMAT_TIFF;
     else if (strcmp(s, "pgm") == 0)
         *fmt = ERD_FORMAT_PGM;
+    else if (strcmp(s, "ppm") == 0 || strcmp(s, "pam") == 0)
+        *fmt = ERD_FORMAT_PPM;
     else
         return -1;
     return 0;
@@ -117,7 +122,7 @@ static int on_option(void *ud, int id, const char *opt, const char *val, const c
         return 0;
     case O_FORMAT:
         if (parse_format(val, &a->fmt) != 0) {
-            return cli_usage_error(opt, val, "unknown format (png, tif or pgm)");
+            return cli_usage_error(opt, val, "unknown format (png, tif, pgm or ppm)");
         }
         a->have_fmt = 1;
         return 0;
@@ -203,7 +208,7 @@ static int output_format(const char *path, int forced, erd_image_format fmt,
         *out = ERD_FORMAT_PGM;
         return 0;
     }
-    cli_error(path, "unknown image extension (use .png, .tif or .pgm, or --format)");
+    cli_error(path, "unknown image extension (use .png, .tif, .pgm or .ppm, or --format)");
     return 2;
 }
 
@@ -308,7 +313,16 @@ static int error_image(const args *a, const erd_image *img, erd_buffer *b)
     size_t size = 0;
     int rc;
     output_format(a->errimg, 0, ERD_FORMAT_PGM, &fmt); /* checked before decoding */
-    cli_read_options(&a->lim, ERD_READ_TO_GREY, &ro);
+    if (fmt == ERD_FORMAT_PGM && erd_image_channels(img) > 1) {
+        if (!cli_is_stream(a->errimg)) {
+            cli_errorf(a->errimg, "the error image has %u channels; PGM is grey only: use .png, "
+                                  ".tif or .ppm", (unsigned)erd_image_channels(img));
+            return 1;
+        }
+        fmt = ERD_FORMAT_PPM;
+    }
+    /* the original in the mesh's channels: grey meshes compare with luma */
+    cli_read_options(&a->lim, erd_image_channels(img) == 1 ? ERD_READ_TO_GREY : 0, &ro);
     if (cli_read_all(a->orig, ro.max_bytes, &data, &size) != 0)
         return 1;
     err.message[0] = '\0';
@@ -316,7 +330,12 @@ static int error_image(const args *a, const erd_image *img, erd_buffer *b)
     free(data);
     if (st != ERD_OK)
         return cli_status_error(a->orig, st, &err);
-    if (erd_image_width(o) != erd_image_width(img) || erd_image_height(o) != erd_image_height(img)) {
+    if (erd_image_channels(o) != erd_image_channels(img)) {
+        cli_errorf(a->orig, "has %u channels, the mesh %u (encode the original as it is, or with "
+                            "--grey for a grey mesh)",
+                   (unsigned)erd_image_channels(o), (unsigned)erd_image_channels(img));
+        rc = 1;
+    } else if (erd_image_width(o) != erd_image_width(img) || erd_image_height(o) != erd_image_height(img)) {
         cli_errorf(a->orig, "sizes differ: %ux%u and %ux%u (the original must have the mesh's size)",
                    (unsigned)erd_image_width(img), (unsigned)erd_image_height(img),
                    (unsigned)erd_image_width(o), (unsigned)erd_image_height(o));
@@ -367,6 +386,18 @@ static int decode_one(const args *a, const char *in, const char *out, erd_image_
         rc = output_size(a, erd_mesh_width(mesh), erd_mesh_height(mesh), &ow, &oh);
         if (rc == 0 && (st = erd_mesh_render_scaled(mesh, ow, oh, &scaled)) != ERD_OK)
             rc = cli_status_error(in, st, NULL);
+    }
+    if (rc == 0 && out != NULL && fmt == ERD_FORMAT_PGM && erd_mesh_channels(mesh) > 1) {
+        /* a stream gets the colour format of the PNM family; a .pgm or
+         * --format pgm cannot hold colour */
+        if (cli_is_stream(out) && !a->have_fmt) {
+            fmt = ERD_FORMAT_PPM;
+        } else {
+            cli_errorf(out, "%s holds %u channels; PGM is grey only: use .png, .tif or .ppm, or "
+                            "--format png|tif|ppm",
+                       in, (unsigned)erd_mesh_channels(mesh));
+            rc = 1;
+        }
     }
     if (rc == 0 && out != NULL &&
         (rc = encode_image(scaled != NULL ? scaled : img, fmt, out, &bimg)) == 0) {
@@ -493,7 +524,7 @@ int main(int argc, char **argv)
         const char *targets[3];
         int r = 0, t, nt = 0;
         if (a.outdir != NULL) {
-            static const char *const ext[] = {"", ".png", ".tif", ".pgm"};
+            static const char *const ext[] = {"", ".png", ".tif", ".pgm", ".ppm"};
             if (cli_output_name(a.outdir, in, ext[fmt], path, sizeof path) != 0) {
                 rc = rc > 1 ? rc : 1;
                 continue;

@@ -62,8 +62,8 @@ static const cli_opt options[] = {
      "ed_refine_passes=0; repeatable (see --list-options)"},
     {"list-options", 0, NULL, O_LIST, "list the tuning options with their defaults and ranges"},
     {"grey", 0, NULL, O_GREY,
-     "encode the BT.709 luma of colour input (refused without it; alpha\n"
-     "is dropped)"},
+     "encode the BT.709 luma of colour input as a grey file (alpha is\n"
+     "dropped); without it colour and alpha are encoded as they are"},
     {"threads", 'j', "N", O_THREADS,
      "threads for the parts of the generator that run in parallel (0,\n"
      "the default: every core; the file is the same for every count)"},
@@ -75,15 +75,16 @@ static const cli_opt options[] = {
 };
 
 static const cli_spec spec = {
-    "encode grey images as ERD triangle-mesh models (.erd files)",
+    "encode images as ERD triangle-mesh models (.erd files)",
     "erd-encode [options] IN -o OUT.erd [-n N | -d % | -s BYTES | --psnr DB]\n"
     "erd-encode [options] IN... -O DIR",
-    "Generate the ERD triangle-mesh model of each grey image (PNG, TIFF, PGM, PPM or\n"
-    "PAM, found by content; \"-\" reads stdin; colour only with --grey) and write\n"
+    "Generate the ERD triangle-mesh model of each image (PNG, TIFF, PGM, PPM or PAM;\n"
+    "grey, grey+alpha, RGB or RGBA; found by content; \"-\" reads stdin) and write\n"
     "it as an .erd file. The mesh is a constrained Delaunay triangulation of lattice\n"
     "points whose constrained edges follow the image's edges, with one value per\n"
-    "wedge; its size is set by -n or -d, or by rate control: --size (a file size)\n"
-    "or --psnr (a quality).\n"
+    "wedge and channel (colour as Y, Co, Cg on the same triangulation); its size is\n"
+    "set by -n or -d, or by rate control: --size (a file size) or --psnr (a quality,\n"
+    "for colour the RGB PSNR: the mean of the channels' MSE).\n"
     "\n"
     "Outputs are written to a temporary file in the target's directory and renamed\n"
     "only on success, so an error, a signal or a full disk never leaves a partial\n"
@@ -253,12 +254,6 @@ static int encode_one(const args *a, const char *in, const char *out)
     free(data);
     if (st != ERD_OK)
         return cli_status_error(in, st, &err);
-    if (erd_image_channels(img) != 1) {
-        /* the mesh models one grey channel; --grey gives the reader's luma */
-        cli_error(in, "colour input: use --grey to encode its luma");
-        erd_image_destroy(img);
-        return 1;
-    }
     if ((rc = check_for_image(a, in, img)) != 0) {
         erd_image_destroy(img);
         return rc;
@@ -283,9 +278,10 @@ static int encode_one(const args *a, const char *in, const char *out)
         if (a->ninputs > 1)
             fprintf(stderr, "file %s\n", in);
         fprintf(stderr,
-                "points %u\nwedges %u\nconstrained_edges %u\nvalue_step %lu\nbytes %zu\n"
-                "bits_per_vertex %.3f\nbpp %.4f\npsnr %.3f dB\n",
-                (unsigned)nv, (unsigned)erd_mesh_wedge_count(mesh),
+                "channels %u\npoints %u\nwedges %u\nconstrained_edges %u\nvalue_step %lu\n"
+                "bytes %zu\nbits_per_vertex %.3f\nbpp %.4f\npsnr %.3f dB\n",
+                (unsigned)erd_mesh_channels(mesh), (unsigned)nv,
+                (unsigned)erd_mesh_wedge_count(mesh),
                 (unsigned)erd_mesh_constrained_edge_count(mesh), (unsigned long)rep.value_step,
                 buf.size, 8.0 * (double)buf.size / nv, 8.0 * (double)buf.size / pixels,
                 rep.psnr);

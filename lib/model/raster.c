@@ -156,33 +156,43 @@ static inline erdp_edge_walk walker(int32_t xa, int32_t ya, int32_t xb, int32_t 
 #endif
 
 /* Rows y0..y1 of a face between the walkers *b0 (left bound) and *b1
- * (right bound), T of (0, y0) being trow; `tie`: the face reaches the last
- * column, so its rule applies (span.h: a right bound exactly at W-1 keeps
- * the pixel). The walkers are left on row y1 + 1. */
+ * (right bound), for `nch` channels: channel c's T of (0, y0) is trow[c],
+ * its steps tx[c] and ty[c], its plane out + c * npix. `tie`: the face
+ * reaches the last column, so its rule applies (span.h: a right bound
+ * exactly at W-1 keeps the pixel). The walkers are left on row y1 + 1.
+ * Constant nch and tie specialise the loop (one channel: the grey path). */
 static RS_ALWAYS_INLINE void face_rows(const run_face *r, uint16_t *out, size_t npix, int32_t w,
                                        int32_t y0, int32_t y1, erdp_edge_walk *b0,
-                                       erdp_edge_walk *b1, int64_t trow, int64_t tx, int64_t ty,
+                                       erdp_edge_walk *b1, const int64_t *trow_in,
+                                       const int64_t *tx, const int64_t *ty, const int nch,
                                        const int tie)
 {
     int32_t yy, q0 = b0->q, t0 = b0->t, dq0 = b0->dq, dr0 = b0->dr, den0 = b0->den;
     int32_t q1 = b1->q, t1 = b1->t, dq1 = b1->dq, dr1 = b1->dr, den1 = b1->den;
-    uint16_t *row = out + (size_t)y0 * (size_t)w;
-    for (yy = y0; yy <= y1; yy++, trow += ty, row += w) {
-        int32_t lo = q0, hi = q1 - 1, c;
+    int64_t trow[ERD_IMAGE_MAX_CHANNELS];
+    size_t row = (size_t)y0 * (size_t)w;
+    int c;
+    for (c = 0; c < nch; c++)
+        trow[c] = trow_in[c];
+    for (yy = y0; yy <= y1; yy++, row += (size_t)w) {
+        int32_t lo = q0, hi = q1 - 1, cc;
         if (tie && hi == w - 2)
             hi += (int32_t)(t1 == 0);
         /* erdp_edge_step, both walkers */
         t0 += dr0;
-        c = -(int32_t)(t0 > 0);
-        q0 += dq0 - c;
-        t0 -= den0 & c;
+        cc = -(int32_t)(t0 > 0);
+        q0 += dq0 - cc;
+        t0 -= den0 & cc;
         t1 += dr1;
-        c = -(int32_t)(t1 > 0);
-        q1 += dq1 - c;
-        t1 -= den1 & c;
+        cc = -(int32_t)(t1 > 0);
+        q1 += dq1 - cc;
+        t1 -= den1 & cc;
         if (lo <= hi)
-            run_put(r, row + lo, trow + tx * lo, (uint32_t)(hi - lo + 1),
-                    npix - (size_t)(row + lo - out));
+            for (c = 0; c < nch; c++)
+                run_put(&r[c], out + (size_t)c * npix + row + (size_t)lo, trow[c] + tx[c] * lo,
+                        (uint32_t)(hi - lo + 1), npix - (row + (size_t)lo));
+        for (c = 0; c < nch; c++)
+            trow[c] += ty[c];
     }
     b0->q = q0;
     b0->t = t0;
@@ -192,7 +202,8 @@ static RS_ALWAYS_INLINE void face_rows(const run_face *r, uint16_t *out, size_t 
 
 /* What the rows of one face need, set up ahead (face_setup_2d). */
 typedef struct face_setup {
-    int64_t trow, tx, ty; /* T at (0, y0), its steps in x and y */
+    /* per channel: T at (0, y0), its steps in x and y */
+    int64_t trow[ERD_IMAGE_MAX_CHANNELS], tx[ERD_IMAGE_MAX_CHANNELS], ty[ERD_IMAGE_MAX_CHANNELS];
     double inv;           /* 1 / 4D */
     erdp_edge_walk b0, b1, nx; /* left and right bound on row y0; the edge below the middle corner */
     int32_t y0, ysw, y1;  /* rows y0..ysw-1, then (nx replacing the bound on its side) ysw..y1 */
@@ -200,11 +211,12 @@ typedef struct face_setup {
 } face_setup;
 
 /* Face f of a 2-D mesh: erdp_face_iter's ownership rule (span.h, span.c:
- * the same walkers, switch and tie rules), set up for the renderer alone.
- * T is taken relative to the top corner, where the barycentric numerators
- * are (D, 0, 0): T = (4 z_top + 2) D + 1 there, the same affine function
- * as erdp_value_face_init's. */
-static inline void face_setup_2d(const erd_mesh *m, uint32_t f, const int64_t z[3],
+ * the same walkers, switch and tie rules), set up for the renderer alone,
+ * for the corner values z[3c..3c+2] of each of nch channels. T is taken
+ * relative to the top corner, where the barycentric numerators are
+ * (D, 0, 0): T = (4 z_top + 2) D + 1 there, the same affine function as
+ * erdp_value_face_init's. */
+static inline void face_setup_2d(const erd_mesh *m, uint32_t f, const int64_t *z, int nch,
                                  face_setup *fs)
 {
     const uint32_t *fv = m->face_v + 3 * (size_t)f;
@@ -212,8 +224,8 @@ static inline void face_setup_2d(const erd_mesh *m, uint32_t f, const int64_t z[
     const int32_t *p2 = m->vxy + 2 * (size_t)fv[2];
     int32_t x[3], y[3], xt, yt, xa, ya, xc, yc, ymid, ymax, xu, xl, up, yy, y_end;
     int32_t w = (int32_t)m->width, h = (int32_t)m->height, pointed;
-    int64_t d, tx, ty;
-    int top, ia, ic;
+    int64_t d;
+    int top, ia, ic, c;
     x[0] = p0[0];
     y[0] = p0[1];
     x[1] = p1[0];
@@ -221,8 +233,11 @@ static inline void face_setup_2d(const erd_mesh *m, uint32_t f, const int64_t z[
     x[2] = p2[0];
     y[2] = p2[1];
     d = ((int64_t)x[1] - x[0]) * ((int64_t)y[2] - y[0]) - ((int64_t)y[1] - y[0]) * ((int64_t)x[2] - x[0]);
-    tx = 4 * (z[0] * (y[1] - y[2]) + z[1] * (y[2] - y[0]) + z[2] * (y[0] - y[1]));
-    ty = 4 * (z[0] * (x[2] - x[1]) + z[1] * (x[0] - x[2]) + z[2] * (x[1] - x[0]));
+    for (c = 0; c < nch; c++) {
+        const int64_t *zc = z + 3 * c;
+        fs->tx[c] = 4 * (zc[0] * (y[1] - y[2]) + zc[1] * (y[2] - y[0]) + zc[2] * (y[0] - y[1]));
+        fs->ty[c] = 4 * (zc[0] * (x[2] - x[1]) + zc[1] * (x[0] - x[2]) + zc[2] * (x[1] - x[0]));
+    }
     fs->inv = 1.0 / (4.0 * (double)d);
     /* the top corner (the first of the lowest rows), then the next corner
      * in orient-positive order (A, right chain) and the one after (C) */
@@ -265,34 +280,38 @@ static inline void face_setup_2d(const erd_mesh *m, uint32_t f, const int64_t z[
     fs->y1 = y_end;
     fs->ysw = ya == yc ? y_end + 1 : ymid;
     fs->up = up;
-    fs->tx = tx;
-    fs->ty = ty;
-    fs->trow = (4 * z[top] + 2) * d + 1 + ty * (yy - yt) - tx * xt;
+    for (c = 0; c < nch; c++)
+        fs->trow[c] = (4 * z[3 * c + top] + 2) * d + 1 + fs->ty[c] * (yy - yt) - fs->tx[c] * xt;
 }
 
 /* The rows of a face set up by face_setup_2d, in two loops (above and
  * below the switch). */
-static void face_draw_2d(const face_setup *fs, uint16_t *out, size_t npix, int32_t w,
-                         uint32_t maxval)
+static RS_ALWAYS_INLINE void face_draw_2d(const face_setup *fs, uint16_t *out, size_t npix,
+                                          int32_t w, uint32_t maxval, const int nch)
 {
     erdp_value_face v;
-    run_face r;
+    run_face r[ERD_IMAGE_MAX_CHANNELS];
     erdp_edge_walk b0 = fs->b0, b1 = fs->b1;
     int32_t yy = fs->y0, y1;
-    int64_t trow = fs->trow;
-    v.tx = fs->tx;
-    v.ty = fs->ty;
+    int64_t trow[ERD_IMAGE_MAX_CHANNELS];
+    int c;
     v.t0 = 0; /* unused: the runs take T from trow */
     v.inv = fs->inv;
     v.maxv = (double)maxval;
-    run_face_init(&r, &v);
+    for (c = 0; c < nch; c++) {
+        v.tx = fs->tx[c];
+        v.ty = fs->ty[c];
+        run_face_init(&r[c], &v);
+        trow[c] = fs->trow[c];
+    }
     y1 = fs->ysw - 1 < fs->y1 ? fs->ysw - 1 : fs->y1;
     if (y1 >= yy) {
         if (fs->tie)
-            face_rows(&r, out, npix, w, yy, y1, &b0, &b1, trow, fs->tx, fs->ty, 1);
+            face_rows(r, out, npix, w, yy, y1, &b0, &b1, trow, fs->tx, fs->ty, nch, 1);
         else
-            face_rows(&r, out, npix, w, yy, y1, &b0, &b1, trow, fs->tx, fs->ty, 0);
-        trow += fs->ty * (y1 + 1 - yy);
+            face_rows(r, out, npix, w, yy, y1, &b0, &b1, trow, fs->tx, fs->ty, nch, 0);
+        for (c = 0; c < nch; c++)
+            trow[c] += fs->ty[c] * (y1 + 1 - yy);
         yy = y1 + 1;
     }
     if (yy > fs->y1)
@@ -302,9 +321,9 @@ static void face_draw_2d(const face_setup *fs, uint16_t *out, size_t npix, int32
     else
         b0 = fs->nx;
     if (fs->tie)
-        face_rows(&r, out, npix, w, yy, fs->y1, &b0, &b1, trow, fs->tx, fs->ty, 1);
+        face_rows(r, out, npix, w, yy, fs->y1, &b0, &b1, trow, fs->tx, fs->ty, nch, 1);
     else
-        face_rows(&r, out, npix, w, yy, fs->y1, &b0, &b1, trow, fs->tx, fs->ty, 0);
+        face_rows(r, out, npix, w, yy, fs->y1, &b0, &b1, trow, fs->tx, fs->ty, nch, 0);
 }
 
 /* Faces are set up a block at a time, then drawn: the set-up of one face
@@ -312,25 +331,36 @@ static void face_draw_2d(const face_setup *fs, uint16_t *out, size_t npix, int32
  * whose exits the branch predictor often misses. */
 #define SETUP_BLOCK 32
 
-void erdp_raster_faces(const erd_mesh *m, const uint16_t *wedge_values,
-                       const uint16_t *vertex_values, uint16_t *out)
+/* Planes of nch channels (values[c] each) into out + c * npix, every face
+ * set up once for all of them. */
+static RS_ALWAYS_INLINE void raster_blocks(const erd_mesh *m, const uint16_t *const *values,
+                                           const uint16_t *vertex_values, uint16_t *out,
+                                           const int nch)
+{
+    size_t npix = (size_t)m->width * m->height;
+    face_setup fs[SETUP_BLOCK];
+    uint32_t f;
+    for (f = 0; f < m->nfaces; f += SETUP_BLOCK) {
+        uint32_t n = m->nfaces - f < SETUP_BLOCK ? m->nfaces - f : SETUP_BLOCK, k;
+        for (k = 0; k < n; k++) {
+            int64_t z[3 * ERD_IMAGE_MAX_CHANNELS];
+            int c;
+            for (c = 0; c < nch; c++)
+                erdp_face_values(m, f + k, values[c], vertex_values, z + 3 * c);
+            face_setup_2d(m, f + k, z, nch, &fs[k]);
+        }
+        for (k = 0; k < n; k++)
+            face_draw_2d(&fs[k], out, npix, (int32_t)m->width, m->maxval, nch);
+    }
+}
+
+/* The general path (1-D meshes, or a mesh with a span cache): the faces'
+ * runs from the span walker, one channel at a time. */
+static void raster_walk(const erd_mesh *m, const uint16_t *wedge_values,
+                        const uint16_t *vertex_values, uint16_t *out)
 {
     size_t npix = (size_t)m->width * m->height;
     uint32_t f;
-    if (!m->one_d && m->span_first == NULL) {
-        face_setup fs[SETUP_BLOCK];
-        for (f = 0; f < m->nfaces; f += SETUP_BLOCK) {
-            uint32_t n = m->nfaces - f < SETUP_BLOCK ? m->nfaces - f : SETUP_BLOCK, k;
-            for (k = 0; k < n; k++) {
-                int64_t z[3];
-                erdp_face_values(m, f + k, wedge_values, vertex_values, z);
-                face_setup_2d(m, f + k, z, &fs[k]);
-            }
-            for (k = 0; k < n; k++)
-                face_draw_2d(&fs[k], out, npix, (int32_t)m->width, m->maxval);
-        }
-        return;
-    }
     for (f = 0; f < m->nfaces; f++) {
         erdp_face_walk wk;
         erdp_span s;
@@ -346,6 +376,34 @@ void erdp_raster_faces(const erd_mesh *m, const uint16_t *wedge_values,
     }
 }
 
+void erdp_raster_faces(const erd_mesh *m, const uint16_t *wedge_values,
+                       const uint16_t *vertex_values, uint16_t *out)
+{
+    if (!m->one_d && m->span_first == NULL)
+        raster_blocks(m, &wedge_values, vertex_values, out, 1);
+    else
+        raster_walk(m, wedge_values, vertex_values, out);
+}
+
+/* Every channel's plane into planes + c * npix. */
+static void raster_planes(const erd_mesh *m, uint16_t *planes)
+{
+    const uint16_t *vals[ERD_IMAGE_MAX_CHANNELS];
+    uint32_t c;
+    for (c = 0; c < m->channels; c++)
+        vals[c] = erdp_mesh_plane(m, c);
+    if (m->one_d || m->span_first != NULL) {
+        for (c = 0; c < m->channels; c++)
+            raster_walk(m, vals[c], NULL, planes + c * (size_t)m->width * m->height);
+    } else if (m->channels == 2) {
+        raster_blocks(m, vals, NULL, planes, 2);
+    } else if (m->channels == 3) {
+        raster_blocks(m, vals, NULL, planes, 3);
+    } else {
+        raster_blocks(m, vals, NULL, planes, 4);
+    }
+}
+
 /* Every channel into dst (the mesh's lattice, channels and bits): a
  * 1-channel mesh straight into it, others plane by plane into scratch, then
  * the colour inverse (formats/raster.md, "Channels"). */
@@ -353,7 +411,6 @@ erd_status erdp_render_channels(const erd_mesh *m, uint16_t *dst)
 {
     size_t npix = (size_t)m->width * m->height;
     uint16_t *planes;
-    uint32_t c;
     if (m->channels == 1) {
         erdp_raster_faces(m, m->values, NULL, dst);
         return ERD_OK;
@@ -361,8 +418,7 @@ erd_status erdp_render_channels(const erd_mesh *m, uint16_t *dst)
     planes = erdp_malloc_array(&m->alloc, npix, (size_t)m->channels * sizeof *planes);
     if (planes == NULL)
         return ERD_E_NOMEM;
-    for (c = 0; c < m->channels; c++)
-        erdp_raster_faces(m, erdp_mesh_plane(m, c), NULL, planes + c * npix);
+    raster_planes(m, planes);
     erdp_colour_inverse(planes, npix, m->channels, m->bits, dst);
     erdp_free(&m->alloc, planes);
     return ERD_OK;
