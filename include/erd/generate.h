@@ -1,5 +1,5 @@
 /*
- * liberd — mesh generation: from a grey image to a finished ERD mesh of a
+ * liberd — mesh generation: from an image to a finished ERD mesh of a
  * target number of points.
  *
  * Pipeline (docs/algorithms.md): the four corners and the vertices and
@@ -205,13 +205,17 @@ ERD_API void erd_generate_report_init(erd_generate_report *r);
 
 /**
  * Generate the ERD mesh of `image`.
- * @param image 1 channel, 1..16 bits, any size from 1 x 1
+ * @param image 1..16 bits, any size from 1 x 1; grey, grey+alpha, RGB or
+ *        RGBA: a colour or alpha image gets a mesh of its channels
+ *        (mesh.h) on one triangulation, chosen on luma (with alpha: the
+ *        mean of luma and alpha) with edges from every channel (Di Zenzo's
+ *        colour gradient), each channel then fitted on it
  * @param o options (NULL: defaults)
  * @param out receives the new mesh (free with erd_mesh_destroy); it uses the
  *        image's bit depth; untouched on error
  * @param err optional detail report
  * @return ERD_OK; ERD_E_INVALID_ARG (NULL image or out, bad option: the
- *         message names it); ERD_E_UNSUPPORTED (more than one channel);
+ *         message names it);
  *         ERD_E_LIMIT; ERD_E_NOMEM.
  */
 ERD_API erd_status erd_generate(const erd_image *image, const erd_generate_options *o,

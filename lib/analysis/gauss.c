@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "analysis/edges_impl.h"
+#include "image/image_impl.h"
 
 /* Largest kernel radius: sigma above ~170 pixels is not an edge detector. */
 #define GAUSS_MAX_RADIUS 512
@@ -118,26 +119,128 @@ void erdp_gradient_free(erdp_gradient *g, const erd_allocator *a)
     g->w = g->h = 0;
 }
 
+/* The smoothed central differences of channel c of `data` (npix pixels of
+ * `channels` samples) into dx, dy, and their magnitude into mag unless it
+ * is NULL (from the unrounded differences); t and s are scratch of n
+ * floats. */
+static void channel_gradient(const uint16_t *data, uint32_t channels, uint32_t c, uint32_t w,
+                             uint32_t h, const double *k, uint32_t r, uint32_t rr,
+                             const uint32_t *ext_x, const uint32_t *ext_y, float *t, float *s,
+                             float *dx, float *dy, float *mag)
+{
+    size_t n = (size_t)w * h, i;
+    uint32_t x, y;
+    for (i = 0; i < n; i++)
+        dx[i] = (float)data[i * channels + c];
+    smooth_rows(dx, t, w, h, k, r, ext_x + (rr - r));
+    smooth_cols(t, s, w, h, k, r, ext_y + (rr - r));
+    for (y = 0; y < h; y++) {
+        const float *row = s + (size_t)y * w;
+        const float *up = s + (size_t)ext_y[y + rr - 1] * w;
+        const float *dn = s + (size_t)ext_y[y + rr + 1] * w;
+        for (x = 0; x < w; x++) {
+            size_t p = (size_t)y * w + x;
+            double ddx = 0.5 * ((double)row[ext_x[x + rr + 1]] - row[ext_x[x + rr - 1]]);
+            double ddy = 0.5 * ((double)dn[x] - up[x]);
+            dx[p] = (float)ddx;
+            dy[p] = (float)ddy;
+            if (mag != NULL)
+                mag[p] = (float)sqrt(ddx * ddx + ddy * ddy);
+        }
+    }
+}
+
+/* 1 when every pixel's channels are equal (a grey image stored as colour). */
+static int channels_equal(const erd_image *img)
+{
+    size_t n = (size_t)img->width * img->height, i;
+    uint32_t c, nc = img->channels;
+    for (i = 0; i < n; i++)
+        for (c = 1; c < nc; c++)
+            if (img->data[i * nc + c] != img->data[i * nc])
+                return 0;
+    return 1;
+}
+
+/* Di Zenzo's colour gradient: the largest eigenvalue lambda of the mean of
+ * the channels' structure tensors [dx^2, dx dy; dx dy, dy^2] gives the
+ * magnitude sqrt(lambda) (one channel's own gradient when all are equal),
+ * its eigenvector the direction, signed to agree with the geometry plane's
+ * gradient (gx, gy on entry) so that edges keep their bright and dark side.
+ * j11, j22, j12, cx, cy, t, s: scratch of n floats. */
+static void colour_gradient(const erd_image *src, uint32_t w, uint32_t h, const double *k,
+                            uint32_t r, uint32_t rr, const uint32_t *ext_x,
+                            const uint32_t *ext_y, float *scratch, erdp_gradient *g)
+{
+    size_t n = (size_t)w * h, i;
+    float *j11 = scratch, *j22 = scratch + n, *j12 = scratch + 2 * n, *cx = scratch + 3 * n;
+    float *cy = scratch + 4 * n, *t = scratch + 5 * n, *s = scratch + 6 * n;
+    double inv = 1.0 / (double)src->channels;
+    uint32_t c;
+    for (i = 0; i < n; i++)
+        j11[i] = j22[i] = j12[i] = 0.0f;
+    for (c = 0; c < src->channels; c++) {
+        channel_gradient(src->data, src->channels, c, w, h, k, r, rr, ext_x, ext_y, t, s, cx, cy,
+                         NULL);
+        for (i = 0; i < n; i++) {
+            j11[i] += cx[i] * cx[i];
+            j22[i] += cy[i] * cy[i];
+            j12[i] += cx[i] * cy[i];
+        }
+    }
+    for (i = 0; i < n; i++) {
+        double a = j11[i] * inv, b = j22[i] * inv, cc = j12[i] * inv;
+        double half = 0.5 * (a - b), root = sqrt(half * half + cc * cc);
+        double lambda = 0.5 * (a + b) + root, ex, ey, len, mag;
+        /* the eigenvector from the larger of the two equivalent forms */
+        if (a >= b) {
+            ex = lambda - b;
+            ey = cc;
+        } else {
+            ex = cc;
+            ey = lambda - a;
+        }
+        len = sqrt(ex * ex + ey * ey);
+        mag = sqrt(lambda > 0.0 ? lambda : 0.0);
+        if (!(len > 0.0) || !(mag > 0.0)) {
+            g->gx[i] = g->gy[i] = g->mag[i] = 0.0f;
+            continue;
+        }
+        if (ex * g->gx[i] + ey * g->gy[i] < 0.0) {
+            ex = -ex;
+            ey = -ey;
+        }
+        g->gx[i] = (float)(mag * ex / len);
+        g->gy[i] = (float)(mag * ey / len);
+        g->mag[i] = (float)mag;
+    }
+}
+
 erd_status erdp_gradient_compute(const erd_image *img, double sigma,
                                  const erd_allocator *a, erdp_gradient *g)
 {
     double k[2 * GAUSS_MAX_RADIUS + 1];
-    uint32_t w = erd_image_width(img), h = erd_image_height(img), r, rr, x, y;
+    uint32_t w = erd_image_width(img), h = erd_image_height(img), r, rr;
     const uint16_t *data = erd_image_cdata(img);
-    size_t n = (size_t)w * h, i;
+    const erd_image *src = img->edge_source;
+    size_t n = (size_t)w * h, nscratch;
     float *s = NULL;
     uint32_t *ext_x = NULL, *ext_y = NULL;
+    int colour;
 
     memset(g, 0, sizeof *g);
     if (data == NULL || w == 0 || h == 0 || !(sigma >= 0.0))
         return ERD_E_INVALID_ARG;
+    colour = src != NULL && src->width == w && src->height == h && src->channels > 1 &&
+             !channels_equal(src);
     r = kernel_radius(sigma);
     kernel_fill(sigma, r, k);
     /* The index tables are built for radius max(r, 1): the difference step
      * needs offsets of +-1 too, read at ext[x + rr +- 1]. */
     rr = r > 1 ? r : 1;
 
-    s = erdp_malloc_array(a, n, sizeof *s);
+    nscratch = colour ? 7 : 2;
+    s = erdp_malloc_array(a, n, nscratch * sizeof *s);
     g->gx = erdp_malloc_array(a, n, sizeof *g->gx);
     g->gy = erdp_malloc_array(a, n, sizeof *g->gy);
     g->mag = erdp_malloc_array(a, n, sizeof *g->mag);
@@ -154,25 +257,11 @@ erd_status erdp_gradient_compute(const erd_image *img, double sigma,
     g->w = w;
     g->h = h;
 
-    /* samples -> gx; rows: gx -> gy; columns: gy -> s (the smoothed image);
-     * then the gradient of s into gx, gy, mag. */
-    for (i = 0; i < n; i++)
-        g->gx[i] = (float)data[i];
-    smooth_rows(g->gx, g->gy, w, h, k, r, ext_x + (rr - r));
-    smooth_cols(g->gy, s, w, h, k, r, ext_y + (rr - r));
-    for (y = 0; y < h; y++) {
-        const float *row = s + (size_t)y * w;
-        const float *up = s + (size_t)ext_y[y + rr - 1] * w;
-        const float *dn = s + (size_t)ext_y[y + rr + 1] * w;
-        for (x = 0; x < w; x++) {
-            size_t p = (size_t)y * w + x;
-            double dx = 0.5 * ((double)row[ext_x[x + rr + 1]] - row[ext_x[x + rr - 1]]);
-            double dy = 0.5 * ((double)dn[x] - up[x]);
-            g->gx[p] = (float)dx;
-            g->gy[p] = (float)dy;
-            g->mag[p] = (float)sqrt(dx * dx + dy * dy);
-        }
-    }
+    /* the geometry plane's own gradient: the result for one channel, the
+     * sign reference for colour */
+    channel_gradient(data, 1, 0, w, h, k, r, rr, ext_x, ext_y, s, s + n, g->gx, g->gy, g->mag);
+    if (colour)
+        colour_gradient(src, w, h, k, r, rr, ext_x, ext_y, s, g);
     erdp_free(a, s);
     erdp_free(a, ext_x);
     erdp_free(a, ext_y);

@@ -103,6 +103,9 @@ static const knob knobs[] = {
      CFG(chroma_step_ratio),
      "colour images: the chroma (Co, Cg) value grid step is the largest power of two at "
      "most this times the luma step (powers of two keep neutral chroma on the grid)"},
+    {"colour_edges", ERD_OPTION_BOOLEAN, 0.0, 1.0, 0, RULE_RANGE, 1.0, 1.0, CFG(colour_edges),
+     "colour images: detect edges on every channel (Di Zenzo's colour gradient) instead of "
+     "on the geometry plane alone"},
     {"threads", ERD_OPTION_INTEGER, 0.0, 64.0, 0, RULE_RANGE, 1.0, 1.0, CFG(threads),
      "threads for the parts that run in parallel, 0: every core (the mesh is the same for "
      "every count; with more than 1 the allocator is called from several threads at once)"},

@@ -36,6 +36,7 @@ typedef struct erdp_gen_config {
     /* wedge values */
     int joint_all_free;
     double chroma_step_ratio;  /* colour: Co, Cg grid step over the luma step */
+    int colour_edges;          /* colour: edges from every channel (Di Zenzo) */
 
     /* error-driven refinement of the point set */
     uint32_t ed_refine_passes;

@@ -391,6 +391,40 @@ START_TEST(generate_colour_and_alpha)
 }
 END_TEST
 
+/* An edge between two colours of the same luma is invisible in the
+ * geometry plane: only the colour gradient finds it. */
+START_TEST(isoluminant_edge)
+{
+    erd_image *img;
+    erd_generate_options o;
+    erd_mesh *m;
+    uint32_t x, y, with, without;
+    ck_assert_status(erd_image_create(48, 40, 3, 8, NULL, &img), ERD_OK);
+    for (y = 0; y < 40; y++)
+        for (x = 0; x < 48; x++) {
+            uint16_t *p = erd_image_data(img) + 3 * ((size_t)y * 48 + x);
+            /* Y = (R + 2G + B) / 4 = 120 on both sides */
+            int left = x * 3 < 48 + y;
+            p[0] = (uint16_t)(left ? 200 : 40);
+            p[1] = 120;
+            p[2] = (uint16_t)(left ? 40 : 200);
+        }
+    erd_generate_options_init(&o);
+    o.density = 0.05;
+    tu_set_option(&o, "colour_edges", 1);
+    ck_assert_status(erd_generate(img, &o, &m, NULL), ERD_OK);
+    with = erd_mesh_constrained_edge_count(m);
+    erd_mesh_destroy(m);
+    tu_set_option(&o, "colour_edges", 0);
+    ck_assert_status(erd_generate(img, &o, &m, NULL), ERD_OK);
+    without = erd_mesh_constrained_edge_count(m);
+    erd_mesh_destroy(m);
+    ck_assert_msg(with > 0 && without == 0, "constrained edges: %u with colour edges, %u without",
+                  with, without);
+    erd_image_destroy(img);
+}
+END_TEST
+
 static Suite *colour_suite(void)
 {
     Suite *s = suite_create("colour");
@@ -403,6 +437,7 @@ static Suite *colour_suite(void)
     tcase_add_test(tc, fit_chroma_step);
     tcase_add_test(tc, generate_grey_as_rgb);
     tcase_add_test(tc, generate_colour_and_alpha);
+    tcase_add_test(tc, isoluminant_edge);
     suite_add_tcase(s, tc);
     return s;
 }

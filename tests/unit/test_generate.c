@@ -483,9 +483,15 @@ START_TEST(invalid_options_and_images)
     o.size = 4;
     ck_assert_status(erd_generate(img, &o, &mesh, &err), ERD_E_INVALID_ARG);
     ck_assert_ptr_null(mesh);
+    /* colour is modelled (test_colour.c); bad options still fail first */
     ck_assert_status(erd_image_create(8, 8, 3, 8, NULL, &rgb), ERD_OK);
-    ck_assert_status(erd_generate(rgb, NULL, &mesh, &err), ERD_E_UNSUPPORTED);
+    o.size = 4;
+    ck_assert_status(erd_generate(rgb, &o, &mesh, &err), ERD_E_INVALID_ARG);
     ck_assert_ptr_null(mesh);
+    ck_assert_status(erd_generate(rgb, NULL, &mesh, &err), ERD_OK);
+    ck_assert_uint_eq(erd_mesh_channels(mesh), 3);
+    erd_mesh_destroy(mesh);
+    mesh = NULL;
     /* NULL options: the defaults */
     ck_assert_status(erd_generate(img, NULL, &mesh, &err), ERD_OK);
     ck_assert_uint_eq(erd_mesh_vertex_count(mesh), 24); /* round(0.02 * 1200) */
