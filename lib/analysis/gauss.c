@@ -122,7 +122,7 @@ void erdp_gradient_free(erdp_gradient *g, const erd_allocator *a)
 /* The smoothed central differences of channel c of `data` (npix pixels of
  * `channels` samples) into dx, dy, and their magnitude into mag unless it
  * is NULL (from the unrounded differences); t and s are scratch of n
- * floats. */
+ * floats, and t may be dy (it is free again before dy is written). */
 static void channel_gradient(const uint16_t *data, uint32_t channels, uint32_t c, uint32_t w,
                              uint32_t h, const double *k, uint32_t r, uint32_t rr,
                              const uint32_t *ext_x, const uint32_t *ext_y, float *t, float *s,
@@ -167,20 +167,20 @@ static int channels_equal(const erd_image *img)
  * magnitude sqrt(lambda) (one channel's own gradient when all are equal),
  * its eigenvector the direction, signed to agree with the geometry plane's
  * gradient (gx, gy on entry) so that edges keep their bright and dark side.
- * j11, j22, j12, cx, cy, t, s: scratch of n floats. */
+ * j11, j22, j12, cx, cy, s: scratch of n floats. */
 static void colour_gradient(const erd_image *src, uint32_t w, uint32_t h, const double *k,
                             uint32_t r, uint32_t rr, const uint32_t *ext_x,
                             const uint32_t *ext_y, float *scratch, erdp_gradient *g)
 {
     size_t n = (size_t)w * h, i;
     float *j11 = scratch, *j22 = scratch + n, *j12 = scratch + 2 * n, *cx = scratch + 3 * n;
-    float *cy = scratch + 4 * n, *t = scratch + 5 * n, *s = scratch + 6 * n;
+    float *cy = scratch + 4 * n, *s = scratch + 5 * n;
     double inv = 1.0 / (double)src->channels;
     uint32_t c;
     for (i = 0; i < n; i++)
         j11[i] = j22[i] = j12[i] = 0.0f;
     for (c = 0; c < src->channels; c++) {
-        channel_gradient(src->data, src->channels, c, w, h, k, r, rr, ext_x, ext_y, t, s, cx, cy,
+        channel_gradient(src->data, src->channels, c, w, h, k, r, rr, ext_x, ext_y, cy, s, cx, cy,
                          NULL);
         for (i = 0; i < n; i++) {
             j11[i] += cx[i] * cx[i];
@@ -239,7 +239,7 @@ erd_status erdp_gradient_compute(const erd_image *img, double sigma,
      * needs offsets of +-1 too, read at ext[x + rr +- 1]. */
     rr = r > 1 ? r : 1;
 
-    nscratch = colour ? 7 : 2;
+    nscratch = colour ? 6 : 1;
     s = erdp_malloc_array(a, n, nscratch * sizeof *s);
     g->gx = erdp_malloc_array(a, n, sizeof *g->gx);
     g->gy = erdp_malloc_array(a, n, sizeof *g->gy);
@@ -259,7 +259,7 @@ erd_status erdp_gradient_compute(const erd_image *img, double sigma,
 
     /* the geometry plane's own gradient: the result for one channel, the
      * sign reference for colour */
-    channel_gradient(data, 1, 0, w, h, k, r, rr, ext_x, ext_y, s, s + n, g->gx, g->gy, g->mag);
+    channel_gradient(data, 1, 0, w, h, k, r, rr, ext_x, ext_y, g->gy, s, g->gx, g->gy, g->mag);
     if (colour)
         colour_gradient(src, w, h, k, r, rr, ext_x, ext_y, s, g);
     erdp_free(a, s);
