@@ -1,8 +1,10 @@
 /* erd-bench rd: rate-distortion of the .erd codec at several densities and,
- * at the same file sizes, of JPEG (cjpeg -optimize -grayscale), JPEG 2000
- * (opj_compress -I -r) and WebP (cwebp -m 6) when those programs are
- * installed. Every file is decoded back and compared with the grey original.
- * bpp counts whole files, headers included. */
+ * at the same file sizes, of JPEG (cjpeg -optimize), JPEG 2000 (opj_compress
+ * -I -r), WebP (cwebp -m 6) and AVIF (avifenc -s 4) when those programs are
+ * installed. Grey by default (luma of every image); with --color the RGB
+ * images of the color/ subfolder, the peers at 4:2:0. Every file is decoded
+ * back and compared with the original. bpp counts whole files, headers
+ * included. */
 #include <dirent.h>
 #include <math.h>
 #include <stdio.h>
@@ -17,30 +19,38 @@
 #define MAX_IMAGES 64
 #define MAX_DENS 16
 
+struct quality_codec;
+
 typedef struct rd_ctx {
     char tmp[256];
+    int colour; /* RGB originals and peers; else grey luma */
     int have_jpeg, have_j2k, have_webp;
+    const struct quality_codec *avif; /* NULL: avifenc/avifdec missing */
     erd_generate_method method;
 } rd_ctx;
 
 static void rd_usage(FILE *f)
 {
     fprintf(f,
-            "usage: erd-bench rd [--images DIR] [--image NAME]... [--densities D1,D2,...]\n"
+            "usage: erd-bench rd [--color] [--images DIR] [--image NAME]... [--densities D1,D2,...]\n"
             "                    [--steps S1,S2,...] [--method joint|paper|erded] [--no-baselines]\n"
             "For every image (default: every .png in DIR, default $ERD_SHARED_IMAGES or\n"
             "the folder the build was configured with, -Dshared_images), encode with\n"
             "liberd at each density (percent, default\n"
             "0.5,1,2,3,4) and each wedge-value step (default 0,1; 0: the generator's\n"
-            "rate-distortion choice; the values are fitted on the step's grid), then JPEG, JPEG 2000 and\n"
-            "WebP at the largest file not above the first step's file size (when cjpeg/djpeg,\n"
-            "opj_compress/opj_decompress and\n"
-            "cwebp/dwebp are installed).\n"
-            "columns: image codec param bytes bpp psnr decode_ms\n"
-            "  codec      erd, jpeg, j2k or webp\n"
-            "  param      erd: density %%, vertices, value step; jpeg/webp: quality;\n"
-            "             j2k: ratio; target= the erd size matched\n"
+            "rate-distortion choice; the values are fitted on the step's grid), then JPEG, JPEG 2000,\n"
+            "WebP and AVIF at the largest file not above the first step's file size (when\n"
+            "cjpeg/djpeg, opj_compress/opj_decompress, cwebp/dwebp and avifenc/avifdec are\n"
+            "installed).\n"
+            "  --color    (or --colour) the images of DIR/color/ in RGB instead of their luma:\n"
+            "             colour meshes; JPEG -sample 2x2, AVIF -y 420 (grey: --yuv 400)\n"
+            "columns: image codec param bytes bpp psnr decode_ms luma_psnr\n"
+            "  codec      erd, jpeg, j2k, webp or avif\n"
+            "  param      erd: density %%, vertices, value step; jpeg/webp/avif: quality q or\n"
+            "             (older avifenc) quantizer qp; j2k: ratio; target= the erd size matched\n"
+            "  psnr       over all samples (RGB: of the mean of the channels' MSE)\n"
             "  decode_ms  erd only: decode + rasterise, best of 5 (noisy)\n"
+            "  luma_psnr  of the BT.709 luma (grey: equal to psnr)\n"
             "A baseline that cannot make a file that small prints NA.\n");
 }
 
@@ -57,23 +67,67 @@ static long file_size(const char *path)
     return stat(path, &sb) == 0 ? (long)sb.st_size : -1;
 }
 
-static int psnr_of(const erd_image *ref, const char *path, double *psnr)
+/* Read an image as this mode compares images: its luma, or exactly three
+ * channels, since a decoder may write grey, RGB or RGBA whatever it was
+ * given and erd_image_compare needs the original's model. */
+static erd_status read_image(const rd_ctx *c, const char *path, erd_image **out, erd_error *err)
 {
     erd_read_options o;
-    erd_image *img = NULL;
-    erd_image_metrics m;
-    int rc = -1;
+    erd_image *img = NULL, *rgb = NULL;
+    erd_status st;
+    uint32_t n, i, ch;
+    size_t px;
     erd_read_options_init(&o);
-    o.flags = ERD_READ_TO_GREY;
-    if (erd_image_read_file(path, &o, &img, NULL) != ERD_OK)
-        return -1;
-    erd_image_metrics_init(&m);
-    if (erd_image_compare(ref, img, &m, NULL) == ERD_OK) {
-        *psnr = m.psnr;
-        rc = 0;
+    o.flags = c->colour ? 0 : ERD_READ_TO_GREY;
+    st = erd_image_read_file(path, &o, &img, err);
+    if (st != ERD_OK || !c->colour || (ch = erd_image_channels(img)) == 3) {
+        *out = img;
+        return st;
+    }
+    st = erd_image_create(erd_image_width(img), erd_image_height(img), 3, erd_image_bits(img),
+                          NULL, &rgb);
+    if (st == ERD_OK) {
+        const uint16_t *s = erd_image_cdata(img);
+        uint16_t *d = erd_image_data(rgb);
+        px = (size_t)erd_image_width(img) * erd_image_height(img);
+        for (i = 0; i < px; i++)
+            for (n = 0; n < 3; n++) /* grey (and alpha) 1..2 channels, RGBA 4 */
+                d[3 * i + n] = s[i * ch + (ch >= 3 ? n : 0)];
+        *out = rgb;
     }
     erd_image_destroy(img);
-    return rc;
+    return st;
+}
+
+/* NAN when not known. */
+static void metrics_of(const erd_image *ref, const erd_image *img, double *psnr, double *luma)
+{
+    erd_image_metrics m;
+    erd_image_metrics_init(&m);
+    *psnr = *luma = NAN;
+    if (erd_image_compare(ref, img, &m, NULL) == ERD_OK) {
+        *psnr = m.psnr;
+        *luma = m.luma_psnr;
+    }
+}
+
+static int psnr_of(const rd_ctx *c, const erd_image *ref, const char *path, double *psnr,
+                   double *luma)
+{
+    erd_image *img = NULL;
+    if (read_image(c, path, &img, NULL) != ERD_OK)
+        return -1;
+    metrics_of(ref, img, psnr, luma);
+    erd_image_destroy(img);
+    return isnan(*psnr) ? -1 : 0;
+}
+
+static const char *db(char *buf, size_t cap, double v)
+{
+    if (isnan(v))
+        return "NA";
+    snprintf(buf, cap, "%.3f", v);
+    return buf;
 }
 
 static int run(const char *cmd)
@@ -83,94 +137,133 @@ static int run(const char *cmd)
 
 /* One baseline row: the file that was kept, or NA when none fits. */
 static void print_row(const char *name, const char *codec, const char *param, long target,
-                      long bytes, const erd_image *ref, double psnr)
+                      long bytes, const erd_image *ref, double psnr, double luma)
 {
+    char b1[32], b2[32];
     if (bytes > 0)
-        printf("%s\t%s\t%s,target=%ld\t%ld\t%.5f\t%.3f\tNA\n", name, codec, param, target,
+        printf("%s\t%s\t%s,target=%ld\t%ld\t%.5f\t%s\tNA\t%s\n", name, codec, param, target,
                bytes, 8.0 * bytes / ((double)erd_image_width(ref) * erd_image_height(ref)),
-               psnr);
+               db(b1, sizeof b1, psnr), db(b2, sizeof b2, luma));
     else
-        printf("%s\t%s\ttarget=%ld\tNA\tNA\tNA\tNA\n", name, codec, target);
+        printf("%s\t%s\ttarget=%ld\tNA\tNA\tNA\tNA\tNA\n", name, codec, target);
 }
 
-/* A codec whose file size grows with an integer quality. Its commands are
- * built by functions so that each tool keeps its own argument order. */
+/* A codec whose file size moves monotonically with an integer parameter
+ * (dir +1: grows with it, a quality; -1: shrinks, a quantizer). Its commands
+ * are built by functions so that each tool keeps its own argument order. */
 typedef struct quality_codec {
-    const char *name;
-    int lo, hi;
-    void (*encode)(char *cmd, size_t cap, int q, const char *tmp, const char *coded);
+    const char *name, *param; /* the codec column; the param column's name */
+    int lo, hi, dir;
+    void (*encode)(const rd_ctx *c, char *cmd, size_t cap, int q, const char *coded);
     void (*decode)(char *cmd, size_t cap, const char *coded, const char *decoded);
     const char *coded, *decoded; /* file names inside the temporary folder */
 } quality_codec;
 
-/* Bisect the quality for the largest file <= target, decode it, print a row. */
+/* Bisect the parameter for the largest file <= target, decode it, print a row. */
 static void bench_quality_codec(rd_ctx *c, const quality_codec *qc, const char *name,
                                 const erd_image *ref, long target)
 {
     char cmd[2048], dec[1024], coded[300], decoded[300], param[32];
-    int lo = qc->lo, hi = qc->hi, best = -1;
+    int lo = qc->lo, hi = qc->hi, best = -1, found = 0;
     long bytes = -1;
-    double psnr = 0;
+    double psnr = 0, luma = 0;
     snprintf(coded, sizeof coded, "%s/%s", c->tmp, qc->coded);
     snprintf(decoded, sizeof decoded, "%s/%s", c->tmp, qc->decoded);
     while (lo <= hi) {
         int q = lo + (hi - lo) / 2;
         long n;
-        qc->encode(cmd, sizeof cmd, q, c->tmp, coded);
+        qc->encode(c, cmd, sizeof cmd, q, coded);
         if (run(cmd) != 0 || (n = file_size(coded)) < 0)
             break;
-        if (n <= target) {
-            best = q;
+        if ((n <= target) == (qc->dir > 0)) {
             lo = q + 1;
         } else {
             hi = q - 1;
         }
+        if (n <= target) {
+            best = q;
+            found = 1;
+        }
     }
-    if (best >= qc->lo) {
-        qc->encode(cmd, sizeof cmd, best, c->tmp, coded);
+    if (found) {
+        qc->encode(c, cmd, sizeof cmd, best, coded);
         qc->decode(dec, sizeof dec, coded, decoded);
-        if (run(cmd) == 0 && run(dec) == 0 && psnr_of(ref, decoded, &psnr) == 0)
+        if (run(cmd) == 0 && run(dec) == 0 && psnr_of(c, ref, decoded, &psnr, &luma) == 0)
             bytes = file_size(coded);
     }
-    snprintf(param, sizeof param, "q=%d", best);
-    print_row(name, qc->name, param, target, bytes, ref, psnr);
+    snprintf(param, sizeof param, "%s=%d", qc->param, best);
+    print_row(name, qc->name, param, target, bytes, ref, psnr, luma);
 }
 
-static void jpeg_encode(char *cmd, size_t cap, int q, const char *tmp, const char *coded)
+/* The input files: in.pnm is P5 for grey and P6 for colour (liberd's PPM
+ * writer), which cjpeg and opj_compress both take; in.png for the others. */
+static void jpeg_encode(const rd_ctx *c, char *cmd, size_t cap, int q, const char *coded)
 {
-    snprintf(cmd, cap, "cjpeg -optimize -grayscale -quality %d -outfile %s %s/in.pgm 2>/dev/null",
-             q, coded, tmp);
+    snprintf(cmd, cap, "cjpeg -optimize %s -quality %d -outfile %s %s/in.pnm 2>/dev/null",
+             c->colour ? "-sample 2x2" : "-grayscale", q, coded, c->tmp);
 }
 static void jpeg_decode(char *cmd, size_t cap, const char *coded, const char *decoded)
 {
     snprintf(cmd, cap, "djpeg -pnm -outfile %s %s", decoded, coded);
 }
-static void webp_encode(char *cmd, size_t cap, int q, const char *tmp, const char *coded)
+static void webp_encode(const rd_ctx *c, char *cmd, size_t cap, int q, const char *coded)
 {
-    snprintf(cmd, cap, "cwebp -quiet -m 6 -q %d %s/in.png -o %s", q, tmp, coded);
+    snprintf(cmd, cap, "cwebp -quiet -m 6 -q %d %s/in.png -o %s", q, c->tmp, coded);
 }
 static void webp_decode(char *cmd, size_t cap, const char *coded, const char *decoded)
 {
     snprintf(cmd, cap, "dwebp -quiet %s -o %s", coded, decoded);
 }
+/* avifenc 1.0 and later take a quality (-q, 0..100); older ones only the
+ * quantizer range (--min/--max, 0..63), which is pinned to one value. */
+static void avif_encode_with(const rd_ctx *c, char *cmd, size_t cap, const char *qarg,
+                             const char *coded)
+{
+    snprintf(cmd, cap, "avifenc -s 4 -y %s %s %s/in.png %s >/dev/null 2>&1",
+             c->colour ? "420" : "400", qarg, c->tmp, coded);
+}
+static void avif_encode_q(const rd_ctx *c, char *cmd, size_t cap, int q, const char *coded)
+{
+    char arg[32];
+    snprintf(arg, sizeof arg, "-q %d", q);
+    avif_encode_with(c, cmd, cap, arg, coded);
+}
+static void avif_encode_qp(const rd_ctx *c, char *cmd, size_t cap, int q, const char *coded)
+{
+    char arg[32];
+    snprintf(arg, sizeof arg, "--min %d --max %d", q, q);
+    avif_encode_with(c, cmd, cap, arg, coded);
+}
+static void avif_decode(char *cmd, size_t cap, const char *coded, const char *decoded)
+{
+    snprintf(cmd, cap, "avifdec %s %s >/dev/null 2>&1", coded, decoded);
+}
 
-static const quality_codec jpeg_codec = {"jpeg", 1, 95, jpeg_encode, jpeg_decode, "o.jpg", "o.pgm"};
-static const quality_codec webp_codec = {"webp", 0, 100, webp_encode, webp_decode, "o.webp", "o.png"};
+static const quality_codec jpeg_codec = {"jpeg", "q", 1, 95, 1, jpeg_encode, jpeg_decode,
+                                         "o.jpg", "o.pnm"};
+static const quality_codec webp_codec = {"webp", "q", 0, 100, 1, webp_encode, webp_decode,
+                                         "o.webp", "o.png"};
+static const quality_codec avif_q_codec = {"avif", "q", 0, 100, 1, avif_encode_q, avif_decode,
+                                           "o.avif", "o_avif.png"};
+static const quality_codec avif_qp_codec = {"avif", "qp", 0, 63, -1, avif_encode_qp,
+                                            avif_decode, "o.avif", "o_avif.png"};
 
 static void bench_j2k(rd_ctx *c, const char *name, const erd_image *ref, long target)
 {
-    char cmd[2048], j2k[300], pgm[300], param[32];
+    char cmd[2048], j2k[300], pnm[300], param[32];
     double raw = (double)erd_image_width(ref) * erd_image_height(ref) *
-                 (erd_image_bits(ref) > 8 ? 2 : 1);
-    double ratio = raw / (double)target, psnr = 0;
+                 erd_image_channels(ref) * (erd_image_bits(ref) > 8 ? 2 : 1);
+    double ratio = raw / (double)target, psnr = 0, luma = 0;
     long bytes = -1;
     int tries;
     snprintf(j2k, sizeof j2k, "%s/o.j2k", c->tmp);
-    snprintf(pgm, sizeof pgm, "%s/o2.pgm", c->tmp);
+    /* .pnm: opj_decompress writes PGM or PPM as the codestream has one or
+     * three components (a .pgm name would keep the first only) */
+    snprintf(pnm, sizeof pnm, "%s/o2.pnm", c->tmp);
     /* -r is a ratio to the raw size; the codestream may land a little above
      * the target, so raise the ratio until it fits. */
     for (tries = 0; tries < 12; tries++) {
-        snprintf(cmd, sizeof cmd, "opj_compress -i %s/in.pgm -o %s -I -r %.4f >/dev/null 2>&1",
+        snprintf(cmd, sizeof cmd, "opj_compress -i %s/in.pnm -o %s -I -r %.4f >/dev/null 2>&1",
                  c->tmp, j2k, ratio);
         if (run(cmd) != 0)
             break;
@@ -181,12 +274,12 @@ static void bench_j2k(rd_ctx *c, const char *name, const erd_image *ref, long ta
         ratio *= 1.03;
     }
     if (bytes > 0) {
-        snprintf(cmd, sizeof cmd, "opj_decompress -i %s -o %s >/dev/null 2>&1", j2k, pgm);
-        if (run(cmd) != 0 || psnr_of(ref, pgm, &psnr) != 0)
+        snprintf(cmd, sizeof cmd, "opj_decompress -i %s -o %s >/dev/null 2>&1", j2k, pnm);
+        if (run(cmd) != 0 || psnr_of(c, ref, pnm, &psnr, &luma) != 0)
             bytes = -1;
     }
     snprintf(param, sizeof param, "r=%.2f", ratio);
-    print_row(name, "j2k", param, target, bytes, ref, psnr);
+    print_row(name, "j2k", param, target, bytes, ref, psnr, luma);
 }
 
 
@@ -198,12 +291,12 @@ static long bench_erd(rd_ctx *c, const char *name, const erd_image *img, double 
     erd_generate_report gr;
     erd_mesh *mesh = NULL, *dec = NULL;
     erd_image *out = NULL;
-    erd_image_metrics m;
     erd_encode_options eo;
     erd_buffer buf;
     erd_error err;
-    double best = 1e9, psnr = 0;
+    double best = 1e9, psnr = NAN, luma = NAN;
     long bytes = -1;
+    uint32_t got = 0;
     int rep;
     erd_generate_options_init_codec(&go); /* erd-encode's settings */
     go.density = dens / 100.0;
@@ -232,18 +325,18 @@ static long bench_erd(rd_ctx *c, const char *name, const erd_image *img, double 
         t1 = bench_now();
         if (t1 - t0 < best)
             best = t1 - t0;
-        erd_image_metrics_init(&m);
-        if (erd_image_compare(img, out, &m, NULL) == ERD_OK) {
-            psnr = m.psnr;
-            bytes = (long)buf.size;
-        }
+        /* The size still sets the peers' target when the decoded model does
+         * not compare (a stream of fewer channels than the mesh had). */
+        metrics_of(img, out, &psnr, &luma);
+        bytes = (long)buf.size;
+        got = erd_image_channels(out);
         erd_image_destroy(out);
         erd_mesh_destroy(dec);
         out = NULL;
         dec = NULL;
     }
     if (bytes > 0) {
-        char path[300];
+        char path[300], b1[32], b2[32];
         FILE *f;
         snprintf(path, sizeof path, "%s/o.erd", c->tmp);
         f = fopen(path, "wb");
@@ -251,10 +344,14 @@ static long bench_erd(rd_ctx *c, const char *name, const erd_image *img, double 
             fwrite(buf.data, 1, buf.size, f);
             fclose(f);
         }
-        printf("%s\terd\td=%g%%,n=%u,step=%u\t%ld\t%.5f\t%.3f\t%.3f\n", name, dens,
+        if (isnan(psnr))
+            fprintf(stderr, "erd-bench: %s: the decoded image does not compare with the "
+                            "original (%u channels, not %u)\n", name, (unsigned)got,
+                    (unsigned)erd_image_channels(img));
+        printf("%s\terd\td=%g%%,n=%u,step=%u\t%ld\t%.5f\t%s\t%.3f\t%s\n", name, dens,
                (unsigned)erd_mesh_vertex_count(mesh), (unsigned)gr.value_step, bytes,
-               8.0 * bytes / ((double)erd_image_width(img) * erd_image_height(img)), psnr,
-               best * 1e3);
+               8.0 * bytes / ((double)erd_image_width(img) * erd_image_height(img)),
+               db(b1, sizeof b1, psnr), best * 1e3, db(b2, sizeof b2, luma));
     }
     erd_buffer_free(&buf);
     erd_mesh_destroy(mesh);
@@ -269,7 +366,7 @@ static int cmp_str(const void *a, const void *b)
 int bench_rd(int argc, char **argv)
 {
     const char *dir = getenv("ERD_SHARED_IMAGES");
-    char *names[MAX_IMAGES];
+    char *names[MAX_IMAGES], folder[1024];
     double dens[MAX_DENS] = {0.5, 1, 2, 3, 4};
     unsigned long steps[MAX_DENS] = {0, 1};
     int ndens = 5, nsteps = 2, nnames = 0, baselines = 1, i, j, k;
@@ -314,16 +411,20 @@ int bench_rd(int argc, char **argv)
             i++;
         } else if (strcmp(a, "--no-baselines") == 0) {
             baselines = 0;
+        } else if (strcmp(a, "--color") == 0 || strcmp(a, "--colour") == 0) {
+            c.colour = 1;
         } else {
             cli_error(a, "unknown option (see erd-bench rd --help)");
             return 2;
         }
     }
+    /* the colour images live apart: the grey run keeps its set */
+    snprintf(folder, sizeof folder, "%s%s", dir, c.colour ? "/color" : "");
     if (nnames == 0) {
-        DIR *d = opendir(dir);
+        DIR *d = opendir(folder);
         struct dirent *e;
         if (d == NULL) {
-            cli_error(dir, "cannot open the image folder");
+            cli_error(folder, "cannot open the image folder");
             return 1;
         }
         while ((e = readdir(d)) != NULL && nnames < MAX_IMAGES) {
@@ -346,23 +447,25 @@ int bench_rd(int argc, char **argv)
         c.have_jpeg = have_prog("cjpeg") && have_prog("djpeg");
         c.have_j2k = have_prog("opj_compress") && have_prog("opj_decompress");
         c.have_webp = have_prog("cwebp") && have_prog("dwebp");
+        if (have_prog("avifenc") && have_prog("avifdec"))
+            c.avif = system("avifenc --help 2>&1 | grep -q -- --qcolor") == 0 ? &avif_q_codec
+                                                                              : &avif_qp_codec;
     }
-    printf("image\tcodec\tparam\tbytes\tbpp\tpsnr\tdecode_ms\n");
+    printf("image\tcodec\tparam\tbytes\tbpp\tpsnr\tdecode_ms\tluma_psnr\n");
     fflush(stdout);
     for (i = 0; i < nnames; i++) {
-        char path[1024], tmpf[400];
-        erd_read_options ro;
+        char path[1100], tmpf[400];
         erd_image *img = NULL;
         erd_error err;
-        snprintf(path, sizeof path, "%s/%s.png", dir, names[i]);
-        erd_read_options_init(&ro);
-        ro.flags = ERD_READ_TO_GREY;
-        if (erd_image_read_file(path, &ro, &img, &err) != ERD_OK) {
-            cli_status_error(path, err.status, &err);
+        erd_status st;
+        snprintf(path, sizeof path, "%s/%s.png", folder, names[i]);
+        memset(&err, 0, sizeof err);
+        if ((st = read_image(&c, path, &img, &err)) != ERD_OK) {
+            cli_status_error(path, st, &err);
             continue;
         }
-        snprintf(tmpf, sizeof tmpf, "%s/in.pgm", c.tmp);
-        erd_image_write_file(img, tmpf, ERD_FORMAT_PGM, NULL);
+        snprintf(tmpf, sizeof tmpf, "%s/in.pnm", c.tmp);
+        erd_image_write_file(img, tmpf, ERD_FORMAT_PPM, NULL);
         snprintf(tmpf, sizeof tmpf, "%s/in.png", c.tmp);
         erd_image_write_file(img, tmpf, ERD_FORMAT_PNG, NULL);
         for (j = 0; j < ndens; j++) {
@@ -380,6 +483,8 @@ int bench_rd(int argc, char **argv)
                     bench_j2k(&c, names[i], img, target);
                 if (c.have_webp)
                     bench_quality_codec(&c, &webp_codec, names[i], img, target);
+                if (c.avif != NULL)
+                    bench_quality_codec(&c, c.avif, names[i], img, target);
             }
             fflush(stdout);
         }
