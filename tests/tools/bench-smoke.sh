@@ -30,9 +30,33 @@ else bad "table2 --summary (exit $?)"; cat "$tmp/err"; fi
 
 # rd without the external codecs: one liberd point.
 if "$bench" rd --images "$root/tests/data" --image camera --densities 1 --steps 0 --no-baselines >"$tmp/rd" 2>"$tmp/err"; then
-  awk -F'\t' 'NR == 2 && $1 == "camera" && $2 == "erd" && $4 > 1000 && $6 > 24 {f = 1} END {exit !f}' "$tmp/rd" \
+  awk -F'\t' 'NR == 2 && NF == 8 && $1 == "camera" && $2 == "erd" && $4 > 1000 && $6 > 24 && $8 == $6 {f = 1} END {exit !f}' "$tmp/rd" \
     && ok "rd row" || bad "rd: $(cat "$tmp/rd")"
 else bad "rd (exit $?)"; cat "$tmp/err"; fi
+
+# rd --color on a synthetic 48 x 40 RGB image (gradients and a disc) in
+# color/, as the shared images folder has it. The PSNR may be NA while the
+# stream holds fewer channels than the colour mesh; the row must be there.
+if command -v python3 >/dev/null 2>&1; then
+  mkdir -p "$tmp/img/color"
+  python3 - "$tmp/img/color/tiny.png" <<'EOF'
+import struct, sys, zlib
+w, h = 48, 40
+rows = b''.join(b'\0' + bytes(v for x in range(w) for v in
+                (x * 5, y * 6, 200 if (x - 24) ** 2 + (y - 20) ** 2 < 120 else 40))
+                for y in range(h))
+def chunk(kind, body):
+    return struct.pack('>I', len(body)) + kind + body + struct.pack('>I', zlib.crc32(kind + body))
+open(sys.argv[1], 'wb').write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', w, h, 8, 2, 0, 0, 0))
+                              + chunk(b'IDAT', zlib.compress(rows)) + chunk(b'IEND', b''))
+EOF
+  if "$bench" rd --color --images "$tmp/img" --densities 4 --steps 0 --no-baselines >"$tmp/rdc" 2>"$tmp/err"; then
+    head -1 "$tmp/rdc" | grep -q '	decode_ms	luma_psnr$' && ok "rd --color header" \
+      || bad "rd --color header: $(head -1 "$tmp/rdc")"
+    awk -F'\t' 'NR == 2 && NF == 8 && $1 == "tiny" && $2 == "erd" && $4 > 0 && ($6 == "NA" || $6 > 20) {f = 1} END {exit !f}' "$tmp/rdc" \
+      && ok "rd --color row" || bad "rd --color: $(cat "$tmp/rdc")"
+  else bad "rd --color (exit $?)"; cat "$tmp/err"; fi
+else echo "skip: rd --color (no python3 to write the image)"; fi
 
 # decode timing of a golden vector.
 if "$bench" decode -r 2 "$root/formats/vectors/v4-64x48-12bit.erd" >"$tmp/dec" 2>"$tmp/err"; then
