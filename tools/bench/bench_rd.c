@@ -75,24 +75,24 @@ static erd_status read_image(const rd_ctx *c, const char *path, erd_image **out,
     erd_read_options o;
     erd_image *img = NULL, *rgb = NULL;
     erd_status st;
-    uint32_t n, i, ch;
-    size_t px;
+    size_t i, px, ch;
     erd_read_options_init(&o);
     o.flags = c->colour ? 0 : ERD_READ_TO_GREY;
     st = erd_image_read_file(path, &o, &img, err);
-    if (st != ERD_OK || !c->colour || (ch = erd_image_channels(img)) == 3) {
+    if (st != ERD_OK || !c->colour || erd_image_channels(img) == 3) {
         *out = img;
         return st;
     }
+    ch = erd_image_channels(img);
     st = erd_image_create(erd_image_width(img), erd_image_height(img), 3, erd_image_bits(img),
                           NULL, &rgb);
     if (st == ERD_OK) {
         const uint16_t *s = erd_image_cdata(img);
         uint16_t *d = erd_image_data(rgb);
         px = (size_t)erd_image_width(img) * erd_image_height(img);
-        for (i = 0; i < px; i++)
-            for (n = 0; n < 3; n++) /* grey (and alpha) 1..2 channels, RGBA 4 */
-                d[3 * i + n] = s[i * ch + (ch >= 3 ? n : 0)];
+        /* alpha dropped; grey (1 or 2 channels) into all three */
+        for (i = 0; i < 3 * px; i++)
+            d[i] = s[i / 3 * ch + (ch >= 3 ? i % 3 : 0)];
         *out = rgb;
     }
     erd_image_destroy(img);
