@@ -16,6 +16,7 @@
 #include "fit/fit.h"
 #include "generate/colour.h"
 #include "generate/options.h"
+#include "generate/value_rdo.h"
 #include "image/image_impl.h"
 #include "model/colour.h"
 #include "model/mesh_impl.h"
@@ -92,12 +93,17 @@ erd_status erdp_generate_colour(const erd_image *image, const erd_generate_optio
     plane = *geo;
     for (c = first; st == ERD_OK && c < nch; c++) {
         erd_fit_options oc = fo;
-        if (nch >= 3 && (c == 1 || c == 2))
+        int chroma = nch >= 3 && (c == 1 || c == 2);
+        if (chroma)
             oc.value_step = chroma_step(cfg.chroma_step_ratio, rep.value_step, image->bits);
         plane.data = planes + (size_t)c * npix;
         st = erdp_mesh_fit_core(mesh, &plane, c, &oc, NULL, NULL, ERDP_FIT_VALUES_ONLY, &cache);
         if (st != ERD_OK)
             erdp_fail(err, st, "wedge values: %s", erd_mesh_last_error(mesh));
+        else if (chroma && cfg.chroma_rdo > 0.0 &&
+                 (st = erdp_values_rdo(mesh, c, plane.data, oc.value_step, cfg.chroma_rdo,
+                                       &cfg.alloc)) != ERD_OK)
+            erdp_fail(err, st, "out of memory");
     }
     if (st != ERD_OK)
         goto done;

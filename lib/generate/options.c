@@ -106,6 +106,9 @@ static const knob knobs[] = {
     {"colour_edges", ERD_OPTION_BOOLEAN, 0.0, 1.0, 0, RULE_RANGE, 1.0, 1.0, CFG(colour_edges),
      "colour images: detect edges on every channel (Di Zenzo's colour gradient) instead of "
      "on the geometry plane alone"},
+    {"chroma_rdo", ERD_OPTION_REAL, 0.0, 64.0, 0, RULE_RANGE, 0.0, 1.0, CFG(chroma_rdo),
+     "colour images: lambda of the rate-distortion rounding of the chroma values towards "
+     "the file's prediction, in squared steps per bit (0: off)"},
     {"threads", ERD_OPTION_INTEGER, 0.0, 64.0, 0, RULE_RANGE, 1.0, 1.0, CFG(threads),
      "threads for the parts that run in parallel, 0: every core (the mesh is the same for "
      "every count; with more than 1 the allocator is called from several threads at once)"},

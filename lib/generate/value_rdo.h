@@ -1,0 +1,18 @@
+/* Rate-distortion rounding of one channel's wedge values: the values a fit
+ * put on the grid, moved towards what the file's predictor expects where
+ * the squared error that costs is worth the bits it saves. */
+#ifndef ERDP_GENERATE_VALUE_RDO_H
+#define ERDP_GENERATE_VALUE_RDO_H
+
+#include "util/util.h"
+
+/* Channel `channel` of mesh (values on the grid of `step`) against `plane`
+ * (that channel's samples, W*H): in the file's coding order (vertices by
+ * raster rank, wedges by number), each value takes the candidate among its
+ * own, the prediction and the grid point next to its own towards it, of
+ * least SE + lambda * step^2 * R, R a bit count of the residual. The
+ * values stay on the grid; lambda 0 changes nothing. ERD_OK, ERD_E_NOMEM. */
+erd_status erdp_values_rdo(erd_mesh *mesh, uint32_t channel, const uint16_t *plane,
+                           uint32_t step, double lambda, const erd_allocator *a);
+
+#endif
