@@ -42,8 +42,19 @@ typedef struct erd_encode_options {
      *  min(q*s, 2^bits - 1): lossy unless every value is on that grid.
      *  0 (default): the largest step that still stores every value exactly
      *  (1 for arbitrary values; the generator's step for a mesh made with
-     *  erd_generate_options.value_step). */
+     *  erd_generate_options.value_step). For a mesh of 3 or 4 channels
+     *  this is the step of luma (Y); for 2 or 4, alpha has its own below. */
     uint32_t value_step;
+    /** Step of the chroma channels (Co and Cg, one step for both) of a
+     *  mesh of 3 or 4 channels, 0..2^bits; ignored for other meshes. 0
+     *  (default): the largest step that stores every Co and Cg value
+     *  exactly (erd_fit_options.chroma_value_step for a mesh fitted on that
+     *  grid). */
+    uint32_t chroma_value_step;
+    /** Step of the alpha channel of a mesh of 2 or 4 channels, 0..2^bits;
+     *  ignored for other meshes. 0 (default): the largest step that stores
+     *  every alpha value exactly. */
+    uint32_t alpha_value_step;
 } erd_encode_options;
 
 /** Fill `o` with the defaults. */
@@ -51,7 +62,9 @@ ERD_API void erd_encode_options_init(erd_encode_options *o);
 
 /**
  * Encode `mesh` as a complete .erd file into `out` (initialised with
- * erd_buffer_init; its previous contents are replaced).
+ * erd_buffer_init; its previous contents are replaced). Every channel of
+ * the mesh is stored (formats/erd.md, version 1.2 for more than one); a
+ * grey mesh gives the same bytes as before channels existed.
  * @param o options, NULL for defaults
  * @return ERD_OK; ERD_E_INVALID_ARG (NULL mesh/out, bad option);
  *         ERD_E_UNSUPPORTED (a mesh the format cannot hold, e.g. more than
@@ -68,8 +81,10 @@ ERD_API erd_status erd_encode_file(const erd_mesh *mesh, const erd_encode_option
 
 /**
  * Encode only the payload (no signature, header or CRC), for embedding in
- * another container. The decoder must be told width, height and bit depth
- * (erd_payload_decode). Same return codes as erd_encode().
+ * another container; every channel of the mesh is stored. The decoder must
+ * be told width, height, bit depth and, for more than one channel, the
+ * channel count (erd_payload_decode, erd_payload_decode_channels). Same
+ * return codes as erd_encode().
  */
 ERD_API erd_status erd_payload_encode(const erd_mesh *mesh, const erd_encode_options *o,
                                       erd_buffer *out, erd_error *err);
@@ -211,6 +226,21 @@ ERD_API erd_status erd_payload_decode(const void *data, size_t size, uint32_t wi
                                       const erd_allocator *alloc, erd_mesh **out,
                                       erd_error *err);
 
+/**
+ * erd_payload_decode() of a payload of `channels` value channels (1..4,
+ * meaning as in mesh.h: grey, grey+alpha, Y Co Cg, Y Co Cg alpha), which
+ * the embedding format must supply as it does the lattice: a payload
+ * carries no channel count. channels 1 is erd_payload_decode(). Return
+ * codes as erd_payload_decode() (ERD_E_INVALID_ARG for channels outside
+ * 1..4).
+ */
+ERD_API erd_status erd_payload_decode_channels(const void *data, size_t size, uint32_t width,
+                                               uint32_t height, uint32_t bits,
+                                               uint32_t channels,
+                                               const erd_decode_limits *limits,
+                                               const erd_allocator *alloc, erd_mesh **out,
+                                               erd_error *err);
+
 /* ---------------------------------------------------------- inspection */
 
 /** What erd_inspect() reports about a file. */
@@ -235,6 +265,16 @@ typedef struct erd_file_info {
      *  decoder repeats, then grid_removed dithered sites taken out and
      *  grid_added vertices put in (formats/erd.md 5.3). */
     uint32_t points_mode, grid_block, grid_removed, grid_added;
+    /** The header's colour tag: 0 for grey and grey+alpha, 1 for Y, Co, Cg
+     *  (3 and 4 channels). */
+    uint32_t colour_tag;
+    /** Value steps of the chroma channels (Co, Cg) and of alpha; 0 when
+     *  the file has no such channel. value_step is that of grey or luma. */
+    uint32_t chroma_value_step, alpha_value_step;
+    /** Part of bytes_values spent on each channel, in file order (grey or
+     *  Y, then Co, Cg and alpha, or grey then alpha; coder positions, as
+     *  the other bytes_ fields); 0 past the channel count. */
+    uint64_t bytes_values_channel[4];
 } erd_file_info;
 
 /**

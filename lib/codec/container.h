@@ -15,6 +15,9 @@
 #define ERDP_FLAG_GRID_LEAK 0x0001u
 #define ERDP_KNOWN_FLAGS ERDP_FLAG_GRID_LEAK
 #define ERDP_VERSION_MINOR_LEAK 1u
+/* Files of more than one channel (format 1.2) are version 1.2; a 1.0 or
+ * 1.1 decoder refuses their channel count as unsupported. */
+#define ERDP_VERSION_MINOR_CHANNELS 2u
 /* The grid size code: k - 2 for the dither of 1.0, k - 2 + 5 for the
  * leaking one (k = log2 of the cell side, 2..6). */
 #define ERDP_GRID_SIZE_LEAK 5u

@@ -6,7 +6,7 @@
 
 void erdp_models_init(erdp_models *m)
 {
-    int i, j;
+    int i, j, c;
     erdp_eg_init(&m->vertices);
     erdp_eg_init(&m->step);
     erdp_eg_init(&m->polylines);
@@ -26,6 +26,10 @@ void erdp_models_init(erdp_models *m)
         erdp_signed_init(&m->level[i]);
     for (i = 0; i < ERDP_VAL_CLASSES; i++)
         erdp_signed_init(&m->value[i]);
+    for (c = 0; c < ERDP_MAX_CHANNELS - 1; c++)
+        for (j = 0; j < ERDP_CROSS_CLASSES; j++)
+            for (i = 0; i < ERDP_VAL_CLASSES; i++)
+                erdp_signed_init(&m->cvalue[c][j][i]);
 }
 
 /* ---------------------------------------------------------- grid levels */
@@ -325,4 +329,20 @@ uint32_t erdp_qmax(uint32_t bits, uint32_t step)
 {
     uint32_t maxv = (1u << bits) - 1u;
     return (maxv + step / 2) / step;
+}
+
+/* ------------------------------------------------------------- channels */
+
+uint32_t erdp_colour_tag(uint32_t channels)
+{
+    return channels >= 3 ? 1u : 0u;
+}
+
+uint32_t erdp_channel_group(uint32_t channels, uint32_t c)
+{
+    if (c == 0)
+        return 0;
+    if (channels == 2 || c == 3)
+        return 2;
+    return 1;
 }

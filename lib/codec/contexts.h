@@ -24,6 +24,11 @@
 #define ERDP_OCC_ROWS (ERDP_OCC_RADIUS + 2)
 /* Wedge values: predictor activity classes (0: no predictor). */
 #define ERDP_VAL_CLASSES 6
+/* Channels after the first (formats/erd.md 5.4): classes of the same
+ * wedge's residual in channel 0 (0, at most ERDP_CROSS_SMALL, larger). */
+#define ERDP_CROSS_CLASSES 3
+#define ERDP_MAX_CHANNELS 4
+#define ERDP_CROSS_SMALL 2
 /* Near-polyline marking: squares of radius 5 (ERDP_SITE_NEAR) and 2
  * (ERDP_SITE_NEAR1) around every segment point. */
 #define ERDP_NEAR_RADIUS 5
@@ -47,6 +52,8 @@ typedef struct erdp_models {
     erdp_eg grid_size, threshold, fix_count, fix_gap;
     erdp_signed level[ERDP_LEVEL_CLASSES];
     erdp_signed value[ERDP_VAL_CLASSES];
+    /* channels 1..3: [channel - 1][cross class][activity class] */
+    erdp_signed cvalue[ERDP_MAX_CHANNELS - 1][ERDP_CROSS_CLASSES][ERDP_VAL_CLASSES];
 } erdp_models;
 
 void erdp_models_init(erdp_models *m);
@@ -145,4 +152,21 @@ void erdp_mark_near_all(uint8_t *map, uint32_t width, uint32_t height,
                         const uint32_t *seg_ranks, size_t nseg);
 /* Quantiser: largest index and reconstruction for step s. */
 uint32_t erdp_qmax(uint32_t bits, uint32_t step);
+
+/* --- channels (formats/erd.md 2, 5.1, 5.4) -------------------------- */
+
+/* The colour tag a channel count requires: 0 (grey, grey+alpha) or 1
+ * (Y, Co, Cg). */
+uint32_t erdp_colour_tag(uint32_t channels);
+/* The step group of channel c of a `channels`-channel file: 0 luma/grey,
+ * 1 chroma (Co, Cg), 2 alpha. */
+uint32_t erdp_channel_group(uint32_t channels, uint32_t c);
+/* Cross class of a channel-0 residual: it selects the models of the same
+ * wedge in every later channel. */
+static inline uint8_t erdp_cross_class(int32_t res)
+{
+    uint32_t a = (uint32_t)(res < 0 ? -(int64_t)res : res);
+    return (uint8_t)(a == 0 ? 0 : a <= ERDP_CROSS_SMALL ? 1 : 2);
+}
+
 #endif

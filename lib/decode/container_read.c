@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "codec/container.h"
+#include "codec/contexts.h"
 #include "codec/crc32.h"
 #include "decode/payload_read.h"
 #include "util/util.h"
@@ -67,12 +68,14 @@ static erd_status parse_header(const uint8_t *p, size_t size, const erd_decode_l
     if (w < 1 || w > ERD_MAX_DIMENSION || h < 1 || h > ERD_MAX_DIMENSION)
         return erdp_fail(err, ERD_E_FORMAT, "size %ux%u outside 1..65535", (unsigned)w,
                          (unsigned)h);
-    if (p[20] != 1)
+    if (p[20] < 1 || p[20] > ERDP_MAX_CHANNELS)
         return erdp_fail(err, ERD_E_UNSUPPORTED, "%u channels", (unsigned)p[20]);
     if (p[21] < 1 || p[21] > 16)
         return erdp_fail(err, ERD_E_FORMAT, "bit depth %u outside 1..16", (unsigned)p[21]);
-    if (p[22] != 0)
-        return erdp_fail(err, ERD_E_UNSUPPORTED, "colour tag %u", (unsigned)p[22]);
+    /* each channel count has exactly one colour model (formats/erd.md 2) */
+    if (p[22] != erdp_colour_tag(p[20]))
+        return erdp_fail(err, ERD_E_UNSUPPORTED, "colour tag %u with %u channels",
+                         (unsigned)p[22], (unsigned)p[20]);
     if (p[23] != 0)
         return erdp_fail(err, ERD_E_FORMAT, "reserved byte is not 0");
     if ((uint64_t)w * h > lim->max_pixels)
@@ -84,7 +87,8 @@ static erd_status parse_header(const uint8_t *p, size_t size, const erd_decode_l
         info->flags = (uint32_t)(p[10] << 8 | p[11]);
         info->width = w;
         info->height = h;
-        info->channels = 1;
+        info->channels = p[20];
+        info->colour_tag = p[22];
         info->bits = p[21];
         info->file_bytes = size;
         info->payload_bytes = n;
@@ -107,7 +111,7 @@ static erd_status decode_common(const void *data, size_t size, const erd_decode_
     if (st != ERD_OK)
         return st;
     return erdp_payload_read(p + ERDP_HEADER_BYTES, size - ERD_FILE_OVERHEAD, erdp_get32(p + 12),
-                             erdp_get32(p + 16), p[21], &lim, alloc, out, info, err);
+                             erdp_get32(p + 16), p[21], p[20], &lim, alloc, out, info, err);
 }
 
 erd_status erd_decode(const void *data, size_t size, const erd_decode_limits *limits,
@@ -116,9 +120,11 @@ erd_status erd_decode(const void *data, size_t size, const erd_decode_limits *li
     return decode_common(data, size, limits, alloc, NULL, out, err);
 }
 
-erd_status erd_payload_decode(const void *data, size_t size, uint32_t width, uint32_t height,
-                              uint32_t bits, const erd_decode_limits *limits,
-                              const erd_allocator *alloc, erd_mesh **out, erd_error *err)
+erd_status erd_payload_decode_channels(const void *data, size_t size, uint32_t width,
+                                       uint32_t height, uint32_t bits, uint32_t channels,
+                                       const erd_decode_limits *limits,
+                                       const erd_allocator *alloc, erd_mesh **out,
+                                       erd_error *err)
 {
     erd_decode_limits lim;
     if ((data == NULL && size > 0) || out == NULL)
@@ -126,9 +132,20 @@ erd_status erd_payload_decode(const void *data, size_t size, uint32_t width, uin
     if (width < 1 || width > ERD_MAX_DIMENSION || height < 1 ||
         height > ERD_MAX_DIMENSION || bits < 1 || bits > 16)
         return erdp_fail(err, ERD_E_INVALID_ARG, "width, height or bits out of range");
+    if (channels < 1 || channels > ERDP_MAX_CHANNELS)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "channels must be 1..4");
     if (resolve_limits(limits, &lim) != ERD_OK)
         return erdp_fail(err, ERD_E_INVALID_ARG, "bad limits size");
-    return erdp_payload_read(data, size, width, height, bits, &lim, alloc, out, NULL, err);
+    return erdp_payload_read(data, size, width, height, bits, channels, &lim, alloc, out, NULL,
+                             err);
+}
+
+erd_status erd_payload_decode(const void *data, size_t size, uint32_t width, uint32_t height,
+                              uint32_t bits, const erd_decode_limits *limits,
+                              const erd_allocator *alloc, erd_mesh **out, erd_error *err)
+{
+    return erd_payload_decode_channels(data, size, width, height, bits, 1, limits, alloc, out,
+                                       err);
 }
 
 erd_status erd_inspect(const void *data, size_t size, const erd_decode_limits *limits,

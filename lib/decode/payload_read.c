@@ -13,10 +13,15 @@
 /* Estimated decoder bytes per vertex: working arrays (positions, ranks,
  * segments, predictor state) plus the CDT and wedges of the mesh. */
 #define BYTES_PER_VERTEX 320u
+/* and per vertex for each channel after the first: its wedge values in the
+ * decoder and in the mesh, and its residual classes */
+#define BYTES_PER_VERTEX_CHANNEL 32u
 
 typedef struct dec_ctx {
     erd_allocator a;
-    uint32_t w, h, bits, nv, step, nc;
+    uint32_t w, h, bits, nv, nc, channels;
+    uint32_t steps[3];   /* per group: grey or luma, chroma, alpha */
+    size_t tvals[ERDP_MAX_CHANNELS + 1]; /* coder positions at channel starts */
     uint64_t npix;
     uint8_t *map;
     uint32_t *colsum;
@@ -51,7 +56,8 @@ static erd_status get_params(dec_ctx *c, const erd_decode_limits *lim)
     if (c->nv > lim->max_vertices)
         return erdp_fail(c->err, ERD_E_LIMIT, "%u vertices exceed the limit of %u",
                          (unsigned)c->nv, (unsigned)lim->max_vertices);
-    mem = c->npix + 4 * ERDP_OCC_WORK * (uint64_t)c->w + (uint64_t)BYTES_PER_VERTEX * c->nv;
+    mem = c->npix + 4 * ERDP_OCC_WORK * (uint64_t)c->w + (uint64_t)BYTES_PER_VERTEX * c->nv +
+          (uint64_t)BYTES_PER_VERTEX_CHANNEL * (c->channels - 1) * c->nv;
     c->mem = mem;
     c->max_memory = lim->max_memory;
     if (mem > lim->max_memory)
@@ -59,7 +65,18 @@ static erd_status get_params(dec_ctx *c, const erd_decode_limits *lim)
                          (unsigned long long)mem, (unsigned long long)lim->max_memory);
     if (erdp_get_eg(&c->rc, &c->m.step, (1u << c->bits) - 1u, &v) != 0)
         return bad(c, "value step out of range");
-    c->step = v + 1;
+    c->steps[0] = v + 1;
+    c->steps[1] = c->steps[2] = 0;
+    if (c->channels >= 3) {
+        if (erdp_get_eg(&c->rc, &c->m.step, (1u << c->bits) - 1u, &v) != 0)
+            return bad(c, "chroma value step out of range");
+        c->steps[1] = v + 1;
+    }
+    if (c->channels == 2 || c->channels == 4) {
+        if (erdp_get_eg(&c->rc, &c->m.step, (1u << c->bits) - 1u, &v) != 0)
+            return bad(c, "alpha value step out of range");
+        c->steps[2] = v + 1;
+    }
     c->map = erdp_calloc(&c->a, (size_t)c->npix, 1);
     c->colsum = erdp_malloc_array(&c->a, c->w, ERDP_OCC_WORK * sizeof *c->colsum);
     if (c->map == NULL || c->colsum == NULL)
@@ -355,21 +372,17 @@ static erd_status vertex_order(dec_ctx *c, const erd_mesh *mesh, uint32_t *order
     return ERD_OK;
 }
 
-static erd_status get_values(dec_ctx *c, erd_mesh *mesh)
+/* One channel's values into c->values + ch * nw (formats/erd.md 5.4); xcls
+ * as in the encoder's put_channel: written by channel 0, read by the
+ * others. */
+static erd_status get_channel(dec_ctx *c, erd_mesh *mesh, uint32_t ch, uint8_t *xcls)
 {
-    uint32_t qmax = erdp_qmax(c->bits, c->step), maxv = (1u << c->bits) - 1u, i;
+    uint32_t step = c->steps[erdp_channel_group(c->channels, ch)];
+    uint32_t qmax = erdp_qmax(c->bits, step), maxv = (1u << c->bits) - 1u, i;
     uint32_t nw = erd_mesh_wedge_count(mesh);
+    uint16_t *values = c->values + (size_t)ch * nw;
     erdp_pred p;
-    erd_status st;
-    c->values = erdp_malloc_array(&c->a, (size_t)nw + 1, sizeof *c->values);
-    if (c->values == NULL)
-        return erdp_fail(c->err, ERD_E_NOMEM, "out of memory");
-    c->order = erdp_malloc_array(&c->a, (size_t)c->nv + 1, sizeof *c->order);
-    if (c->order == NULL)
-        return erdp_fail(c->err, ERD_E_NOMEM, "out of memory");
-    if ((st = vertex_order(c, mesh, c->order)) != ERD_OK)
-        return st;
-    st = erdp_pred_init(&p, mesh, (qmax + 1) / 2, &c->a);
+    erd_status st = erdp_pred_init(&p, mesh, (qmax + 1) / 2, &c->a);
     if (st != ERD_OK)
         return erdp_fail(c->err, st, "out of memory");
     for (i = 0; i < c->nv && st == ERD_OK; i++) {
@@ -387,23 +400,52 @@ static erd_status get_values(dec_ctx *c, erd_mesh *mesh)
             uint32_t pred, q, z;
             int32_t r;
             int cls;
+            erdp_signed *model;
             st = erdp_pred_wedge(&p, &c->a, v, first, k, &pred, &cls);
             if (st != ERD_OK) {
                 st = erdp_fail(c->err, st, "wedge prediction failed");
                 break;
             }
-            if (erdp_get_signed(&c->rc, &c->m.value[cls], -(int32_t)pred,
-                                (int32_t)qmax - (int32_t)pred, &r) != 0) {
+            model = ch == 0 ? &c->m.value[cls] : &c->m.cvalue[ch - 1][xcls[first + k]][cls];
+            if (erdp_get_signed(&c->rc, model, -(int32_t)pred, (int32_t)qmax - (int32_t)pred,
+                                &r) != 0) {
                 st = bad(c, "wedge value out of range");
                 break;
             }
             q = (uint32_t)((int32_t)pred + r);
-            z = q * c->step;
-            c->values[first + k] = (uint16_t)(z > maxv ? maxv : z);
+            z = q * step;
+            values[first + k] = (uint16_t)(z > maxv ? maxv : z);
+            if (ch == 0)
+                xcls[first + k] = erdp_cross_class(r);
             erdp_pred_store(&p, first + k, q, r);
         }
     }
     erdp_pred_free(&p, &c->a);
+    return st;
+}
+
+static erd_status get_values(dec_ctx *c, erd_mesh *mesh)
+{
+    uint32_t nw = erd_mesh_wedge_count(mesh), ch;
+    uint8_t *xcls;
+    erd_status st;
+    c->values = erdp_malloc_array(&c->a, (size_t)nw + 1, c->channels * sizeof *c->values);
+    if (c->values == NULL)
+        return erdp_fail(c->err, ERD_E_NOMEM, "out of memory");
+    c->order = erdp_malloc_array(&c->a, (size_t)c->nv + 1, sizeof *c->order);
+    if (c->order == NULL)
+        return erdp_fail(c->err, ERD_E_NOMEM, "out of memory");
+    if ((st = vertex_order(c, mesh, c->order)) != ERD_OK)
+        return st;
+    xcls = erdp_malloc_array(&c->a, (size_t)nw + 1, 1);
+    if (xcls == NULL)
+        return erdp_fail(c->err, ERD_E_NOMEM, "out of memory");
+    for (ch = 0; ch < c->channels && st == ERD_OK; ch++) {
+        c->tvals[ch] = erdp_rc_dec_tell(&c->rc);
+        st = get_channel(c, mesh, ch, xcls);
+    }
+    c->tvals[c->channels] = erdp_rc_dec_tell(&c->rc);
+    erdp_free(&c->a, xcls);
     return st;
 }
 
@@ -443,7 +485,7 @@ static erd_status build_mesh(dec_ctx *c, const erd_allocator *user, erd_mesh **m
 }
 
 erd_status erdp_payload_read(const uint8_t *data, size_t size, uint32_t width,
-                             uint32_t height, uint32_t bits,
+                             uint32_t height, uint32_t bits, uint32_t channels,
                              const erd_decode_limits *limits, const erd_allocator *alloc,
                              erd_mesh **out, erd_file_info *info, erd_error *err)
 {
@@ -461,6 +503,7 @@ erd_status erdp_payload_read(const uint8_t *data, size_t size, uint32_t width,
     c.w = width;
     c.h = height;
     c.bits = bits;
+    c.channels = channels;
     c.npix = (uint64_t)width * height;
     if (c.npix > limits->max_pixels)
         return erdp_fail(err, ERD_E_LIMIT, "%llu pixels exceed the limit of %llu",
@@ -495,16 +538,27 @@ erd_status erdp_payload_read(const uint8_t *data, size_t size, uint32_t width,
     if (st == ERD_OK && !erdp_rc_dec_exact(&c.rc))
         st = bad(&c, erdp_rc_dec_overrun(&c.rc) ? "payload truncated"
                                                : "payload longer than its contents");
+    if (st == ERD_OK && c.channels > 1) {
+        st = erd_mesh_set_channels(mesh, c.channels);
+        if (st != ERD_OK)
+            st = erdp_fail(err, st == ERD_E_NOMEM ? ERD_E_NOMEM : ERD_E_INTERNAL,
+                           "cannot add the value channels");
+    }
     if (st == ERD_OK) {
-        st = erd_mesh_set_wedge_values(mesh, c.values, erd_mesh_wedge_count(mesh));
+        uint32_t nw = erd_mesh_wedge_count(mesh), ch;
+        for (ch = 0; ch < c.channels && st == ERD_OK; ch++)
+            st = erd_mesh_set_channel_values(mesh, ch, c.values + (size_t)ch * nw, nw);
         if (st != ERD_OK)
             st = erdp_fail(err, ERD_E_INTERNAL, "cannot store wedge values");
     }
     if (st == ERD_OK && info != NULL) {
         size_t t3 = erdp_rc_dec_tell(&c.rc);
+        uint32_t ch;
         if (t3 > size)
             t3 = size;
-        info->value_step = c.step;
+        info->value_step = c.steps[0];
+        info->chroma_value_step = c.steps[1];
+        info->alpha_value_step = c.steps[2];
         info->vertices = c.nv;
         info->constrained_edges = erd_mesh_constrained_edge_count(mesh);
         info->triangles = erd_mesh_triangle_count(mesh);
@@ -513,6 +567,14 @@ erd_status erdp_payload_read(const uint8_t *data, size_t size, uint32_t width,
         info->bytes_polylines = t1 - t0;
         info->bytes_occupancy = t2 - t1;
         info->bytes_values = t3 - t2;
+        /* the channels' boundaries, the last one ending where the values do */
+        c.tvals[0] = t2;
+        c.tvals[c.channels] = t3;
+        for (ch = 0; ch < c.channels; ch++) {
+            size_t a = c.tvals[ch] > t3 ? t3 : c.tvals[ch];
+            size_t b = c.tvals[ch + 1] > t3 ? t3 : c.tvals[ch + 1];
+            info->bytes_values_channel[ch] = b > a ? b - a : 0;
+        }
     }
     release(&c);
     if (st != ERD_OK) {

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "codec/container.h"
+#include "codec/contexts.h"
 #include "codec/crc32.h"
 #include "encode/payload_write.h"
 #include "model/mesh_impl.h"
@@ -43,36 +44,57 @@ static uint32_t gcd32(uint32_t a, uint32_t b)
     return a;
 }
 
-/* value_step 0: the largest step at which every wedge value re-quantises to
- * itself. Grid values other than the top one are multiples of the step, so
- * the step divides their gcd; the gcd itself is tried, else 1. */
-static uint32_t exact_step(const erd_mesh *mesh)
+/* A step of 0: the largest step at which every wedge value of the group's
+ * channels [c0, c1) re-quantises to itself. Grid values other than the top
+ * one are multiples of the step, so the step divides their gcd; the gcd
+ * itself is tried, else 1. */
+static uint32_t exact_step(const erd_mesh *mesh, uint32_t c0, uint32_t c1)
 {
-    const uint16_t *v = erd_mesh_wedge_values(mesh);
-    uint32_t bits = erd_mesh_bits(mesh), maxv = (1u << bits) - 1u, g = 0, s, qmax, k;
+    uint32_t bits = erd_mesh_bits(mesh), maxv = (1u << bits) - 1u, g = 0, s, qmax, k, c;
     uint32_t K = erd_mesh_wedge_count(mesh);
-    if (v == NULL)
-        return 1;
-    for (k = 0; k < K; k++)
-        if (v[k] != maxv)
-            g = gcd32(g, v[k]);
+    for (c = c0; c < c1; c++) {
+        const uint16_t *v = erd_mesh_channel_values(mesh, c);
+        if (v == NULL)
+            return 1;
+        for (k = 0; k < K; k++)
+            if (v[k] != maxv)
+                g = gcd32(g, v[k]);
+    }
     s = g == 0 || g > (1u << bits) ? (1u << bits) : g;
     qmax = (maxv + s / 2) / s;
-    for (k = 0; k < K; k++) {
-        uint32_t q = (v[k] + s / 2) / s, z;
-        if (q > qmax)
-            q = qmax;
-        z = (uint64_t)q * s > maxv ? maxv : q * s;
-        if (z != v[k])
-            return 1;
+    for (c = c0; c < c1; c++) {
+        const uint16_t *v = erd_mesh_channel_values(mesh, c);
+        for (k = 0; k < K; k++) {
+            uint32_t q = (v[k] + s / 2) / s, z;
+            if (q > qmax)
+                q = qmax;
+            z = (uint64_t)q * s > maxv ? maxv : q * s;
+            if (z != v[k])
+                return 1;
+        }
     }
     return s;
+}
+
+/* The channels [c0, c1) of step group g (0 grey/luma, 1 chroma, 2 alpha);
+ * an empty range when the mesh has no such group. */
+static void group_channels(uint32_t channels, uint32_t g, uint32_t *c0, uint32_t *c1)
+{
+    static const uint8_t range[5][3][2] = {
+        {{0, 0}, {0, 0}, {0, 0}},
+        {{0, 1}, {0, 0}, {0, 0}},
+        {{0, 1}, {0, 0}, {1, 2}},
+        {{0, 1}, {1, 3}, {0, 0}},
+        {{0, 1}, {1, 3}, {3, 4}},
+    };
+    *c0 = range[channels][g][0];
+    *c1 = range[channels][g][1];
 }
 
 static erd_status encode_common(const erd_mesh *mesh, const erd_encode_options *o,
                                 erd_buffer *out, int with_header, erd_error *err)
 {
-    uint32_t flags = 0;
+    uint32_t flags = 0, steps[3], channels, g;
     erd_encode_options opt;
     erd_buffer tmp;
     erd_status st;
@@ -80,10 +102,22 @@ static erd_status encode_common(const erd_mesh *mesh, const erd_encode_options *
         return erdp_fail(err, ERD_E_INVALID_ARG, "NULL mesh or uninitialised buffer");
     if (resolve_options(o, &opt) != ERD_OK)
         return erdp_fail(err, ERD_E_INVALID_ARG, "bad options size");
-    if (opt.value_step > (1u << erd_mesh_bits(mesh)))
-        return erdp_fail(err, ERD_E_INVALID_ARG, "value_step must be 0..2^bits");
-    if (opt.value_step == 0)
-        opt.value_step = exact_step(mesh);
+    channels = erd_mesh_channels(mesh);
+    if (channels < 1 || channels > 4)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "mesh with %u channels", (unsigned)channels);
+    steps[0] = opt.value_step;
+    steps[1] = opt.chroma_value_step;
+    steps[2] = opt.alpha_value_step;
+    for (g = 0; g < 3; g++) {
+        uint32_t c0, c1;
+        if (steps[g] > (1u << erd_mesh_bits(mesh)))
+            return erdp_fail(err, ERD_E_INVALID_ARG,
+                             "value_step, chroma_value_step and alpha_value_step must be "
+                             "0..2^bits");
+        group_channels(channels, g, &c0, &c1);
+        if (steps[g] == 0)
+            steps[g] = c0 < c1 ? exact_step(mesh, c0, c1) : 1;
+    }
     /* Build into a fresh buffer so that `out` stays unchanged on error. */
     tmp = *out;
     tmp.data = NULL;
@@ -93,7 +127,7 @@ static erd_status encode_common(const erd_mesh *mesh, const erd_encode_options *
         return erdp_fail(err, st, "out of memory");
     if (with_header)
         tmp.size = ERDP_HEADER_BYTES;
-    st = erdp_payload_write(mesh, opt.value_step, &tmp, &flags, err);
+    st = erdp_payload_write(mesh, steps, &tmp, &flags, err);
     if (st == ERD_OK && with_header) {
         size_t n = tmp.size - ERDP_HEADER_BYTES;
         uint8_t *h = tmp.data, crc[4];
@@ -103,14 +137,17 @@ static erd_status encode_common(const erd_mesh *mesh, const erd_encode_options *
         }
         memcpy(h, erdp_signature, 8);
         h[8] = ERDP_VERSION_MAJOR;
-        h[9] = flags != 0 ? ERDP_VERSION_MINOR_LEAK : ERDP_VERSION_MINOR;
+        /* the lowest minor version whose features the file uses */
+        h[9] = channels > 1 ? ERDP_VERSION_MINOR_CHANNELS
+               : flags != 0 ? ERDP_VERSION_MINOR_LEAK
+                            : ERDP_VERSION_MINOR;
         h[10] = (uint8_t)(flags >> 8);
         h[11] = (uint8_t)flags;
         erdp_put32(h + 12, erd_mesh_width(mesh));
         erdp_put32(h + 16, erd_mesh_height(mesh));
-        h[20] = 1; /* channels */
+        h[20] = (uint8_t)channels;
         h[21] = (uint8_t)erd_mesh_bits(mesh);
-        h[22] = 0; /* colour tag */
+        h[22] = (uint8_t)erdp_colour_tag(channels);
         h[23] = 0; /* reserved */
         erdp_put32(h + 24, (uint32_t)n);
         erdp_put32(crc, erdp_crc32(0, tmp.data, tmp.size));

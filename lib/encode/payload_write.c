@@ -27,7 +27,8 @@ static int cmp_rank(const void *pa, const void *pb)
 typedef struct enc_ctx {
     const erd_mesh *mesh;
     erd_allocator a;
-    uint32_t w, h, bits, nv, step;
+    uint32_t w, h, bits, nv, channels;
+    uint32_t step[ERDP_MAX_CHANNELS]; /* per channel (its group's step) */
     uint32_t *rank, *order;
     int32_t *xy;
     uint8_t *map;       /* ERDP_SITE_* bits, plus TARGET for free vertices */
@@ -146,30 +147,58 @@ static void put_occupancy(enc_ctx *c, uint32_t remaining)
     }
 }
 
-static erd_status put_values(enc_ctx *c)
+/* One channel's values (formats/erd.md 5.4): the predictor restarts, with
+ * the channel's own step; channel 0 leaves in xcls the class of each
+ * wedge's residual, which picks the models of that wedge in the later
+ * channels (an edge or texture the luma predictor missed is usually there
+ * in chroma and alpha too). */
+static erd_status put_channel(enc_ctx *c, uint32_t ch, uint8_t *xcls)
 {
-    const uint16_t *z = erd_mesh_wedge_values(c->mesh);
-    uint32_t qmax = erdp_qmax(c->bits, c->step), i;
+    const uint16_t *z = erd_mesh_channel_values(c->mesh, ch);
+    uint32_t step = c->step[ch], qmax = erdp_qmax(c->bits, step), i;
     erdp_pred p;
-    erd_status st = erdp_pred_init(&p, c->mesh, (qmax + 1) / 2, &c->a);
+    erd_status st;
+    if (z == NULL)
+        return ERD_E_INTERNAL;
+    st = erdp_pred_init(&p, c->mesh, (qmax + 1) / 2, &c->a);
     if (st != ERD_OK)
         return st;
     for (i = 0; i < c->nv && st == ERD_OK; i++) {
         uint32_t v = c->order[i], first, count, k;
         st = erd_mesh_vertex_wedges(c->mesh, v, &first, &count);
         for (k = 0; k < count && st == ERD_OK; k++) {
-            uint32_t pred, q = (z[first + k] + c->step / 2) / c->step;
+            uint32_t pred, q = (z[first + k] + step / 2) / step;
+            int32_t r;
             int cls;
             if (q > qmax)
                 q = qmax;
             st = erdp_pred_wedge(&p, &c->a, v, first, k, &pred, &cls);
             if (st != ERD_OK)
                 break;
-            erdp_put_signed(&c->rc, &c->m.value[cls], (int32_t)q - (int32_t)pred);
-            erdp_pred_store(&p, first + k, q, (int32_t)q - (int32_t)pred);
+            r = (int32_t)q - (int32_t)pred;
+            if (ch == 0)
+                erdp_put_signed(&c->rc, &c->m.value[cls], r);
+            else
+                erdp_put_signed(&c->rc, &c->m.cvalue[ch - 1][xcls[first + k]][cls], r);
+            if (ch == 0)
+                xcls[first + k] = erdp_cross_class(r);
+            erdp_pred_store(&p, first + k, q, r);
         }
     }
     erdp_pred_free(&p, &c->a);
+    return st;
+}
+
+static erd_status put_values(enc_ctx *c)
+{
+    uint32_t nw = erd_mesh_wedge_count(c->mesh), ch;
+    erd_status st = ERD_OK;
+    uint8_t *xcls = erdp_malloc_array(&c->a, (size_t)nw + 1, 1);
+    if (xcls == NULL)
+        return ERD_E_NOMEM;
+    for (ch = 0; ch < c->channels && st == ERD_OK; ch++)
+        st = put_channel(c, ch, xcls);
+    erdp_free(&c->a, xcls);
     return st;
 }
 
@@ -229,11 +258,11 @@ static void release(enc_ctx *c)
 
 /* One payload with the points in `mode` (0: occupancy map, 1: the mesh's
  * grid), appended to out. */
-static erd_status write_mode(const erd_mesh *mesh, uint32_t value_step, int mode,
+static erd_status write_mode(const erd_mesh *mesh, const uint32_t steps[3], int mode,
                              erd_buffer *out, erd_error *err)
 {
     enc_ctx c;
-    uint32_t corners[4], nc, placed, i;
+    uint32_t corners[4], nc, placed, i, g;
     size_t old_size = out->size;
     erd_status st;
 
@@ -244,10 +273,15 @@ static erd_status write_mode(const erd_mesh *mesh, uint32_t value_step, int mode
     c.h = erd_mesh_height(mesh);
     c.bits = erd_mesh_bits(mesh);
     c.nv = erd_mesh_vertex_count(mesh);
-    c.step = value_step;
-    if (c.w == 0 || c.h == 0 || c.bits == 0 || c.bits > 16 || c.step == 0 ||
-        c.step > (1u << c.bits))
-        return erdp_fail(err, ERD_E_INVALID_ARG, "bad mesh or value step");
+    c.channels = erd_mesh_channels(mesh);
+    if (c.w == 0 || c.h == 0 || c.bits == 0 || c.bits > 16 || c.channels < 1 ||
+        c.channels > ERDP_MAX_CHANNELS)
+        return erdp_fail(err, ERD_E_INVALID_ARG, "bad mesh");
+    for (g = 0; g < 3; g++)
+        if (steps[g] == 0 || steps[g] > (1u << c.bits))
+            return erdp_fail(err, ERD_E_INVALID_ARG, "bad value step");
+    for (i = 0; i < c.channels; i++)
+        c.step[i] = steps[erdp_channel_group(c.channels, i)];
     nc = erdp_corners(c.w, c.h, corners);
     st = prepare(&c);
     if (st == ERD_OK)
@@ -260,7 +294,11 @@ static erd_status write_mode(const erd_mesh *mesh, uint32_t value_step, int mode
     erdp_rc_enc_init(&c.rc, out);
     /* params */
     erdp_put_eg(&c.rc, &c.m.vertices, c.nv - nc);
-    erdp_put_eg(&c.rc, &c.m.step, c.step - 1);
+    erdp_put_eg(&c.rc, &c.m.step, steps[0] - 1);
+    if (c.channels >= 3)
+        erdp_put_eg(&c.rc, &c.m.step, steps[1] - 1);
+    if (c.channels == 2 || c.channels == 4)
+        erdp_put_eg(&c.rc, &c.m.step, steps[2] - 1);
     put_polylines(&c);
     /* Polyline vertices are known sites; then the near-polyline marks. */
     placed = nc;
@@ -289,11 +327,11 @@ static erd_status write_mode(const erd_mesh *mesh, uint32_t value_step, int mode
     return ERD_OK;
 }
 
-erd_status erdp_payload_write(const erd_mesh *mesh, uint32_t value_step, erd_buffer *out,
+erd_status erdp_payload_write(const erd_mesh *mesh, const uint32_t steps[3], erd_buffer *out,
                               uint32_t *flags, erd_error *err)
 {
     size_t base = out->size, n0;
-    erd_status st = write_mode(mesh, value_step, 0, out, err);
+    erd_status st = write_mode(mesh, steps, 0, out, err);
     const erdp_grid *g = erdp_mesh_grid(mesh);
     if (flags != NULL)
         *flags = 0;
@@ -301,7 +339,7 @@ erd_status erdp_payload_write(const erd_mesh *mesh, uint32_t value_step, erd_buf
         return st;
     /* Both ways; keep the shorter (the grid's corrections can outgrow the map). */
     n0 = out->size - base;
-    st = write_mode(mesh, value_step, 1, out, err);
+    st = write_mode(mesh, steps, 1, out, err);
     if (st != ERD_OK) {
         out->size = base + n0;
         return st;

@@ -8,10 +8,12 @@
 
 #include "erd.h"
 
-/* Append the payload of `mesh` to `out`, values on the grid of value_step.
+/* Append the payload of `mesh` to `out`, values on the grid of steps[0]
+ * (grey or luma), steps[1] (chroma) and steps[2] (alpha); the steps of
+ * groups the mesh lacks are ignored but must be valid (1..2^bits).
  * *flags (optional) receives the header flags the payload needs
  * (ERDP_FLAG_*, codec/container.h). */
-erd_status erdp_payload_write(const erd_mesh *mesh, uint32_t value_step, erd_buffer *out,
+erd_status erdp_payload_write(const erd_mesh *mesh, const uint32_t steps[3], erd_buffer *out,
                               uint32_t *flags, erd_error *err);
 
 #endif
