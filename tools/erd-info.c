@@ -18,9 +18,10 @@ static const cli_spec spec = {
     "describe ERD triangle-mesh model files (.erd)",
     "erd-info [options] IN.erd...",
     "Decode each .erd file (\"-\": stdin) fully and print, one \"key value\" per line:\n"
-    "header fields, counts of the mesh, payload bytes per section (about a byte\n"
-    "each), bits per vertex and bits per pixel. Files are separated by an empty\n"
-    "line; a file that fails is reported and the others are still described.",
+    "header fields (the channels' colour model too), counts of the mesh, payload\n"
+    "bytes per section and per channel group (about a byte each), bits per vertex\n"
+    "and bits per pixel. Files are separated by an empty line; a file that fails\n"
+    "is reported and the others are still described.",
     options,
     NULL,
 };
@@ -55,6 +56,9 @@ static int on_option(void *ud, int id, const char *opt, const char *val, const c
 
 static int info_one(const char *path, const erd_decode_limits *lim)
 {
+    /* the colour model each channel count has (formats/erd.md 2) */
+    static const char *const models[] = {"?", "grey", "grey+alpha", "RGB(YCoCg)",
+                                         "RGBA(YCoCg+alpha)"};
     erd_file_info fi;
     erd_error err;
     erd_status st;
@@ -76,14 +80,21 @@ static int info_one(const char *path, const erd_decode_limits *lim)
            (unsigned)fi.version_minor, (unsigned)fi.flags);
     printf("width %u\nheight %u\nbits %u\nchannels %u\n", (unsigned)fi.width,
            (unsigned)fi.height, (unsigned)fi.bits, (unsigned)fi.channels);
+    printf("colour_tag %u\ncolour_model %s\n", (unsigned)fi.colour_tag,
+           fi.channels <= 4 ? models[fi.channels] : "?");
     printf("file_bytes %llu\npayload_bytes %llu\n", (unsigned long long)fi.file_bytes,
            (unsigned long long)fi.payload_bytes);
     printf("crc %08x%s\n", (unsigned)fi.crc_stored,
            fi.crc_stored == fi.crc_computed ? " ok" : " MISMATCH");
-    printf("value_step %u\nvertices %u\npolylines %u\nclosed_polylines %u\n"
+    printf("value_step %u\n", (unsigned)fi.value_step);
+    if (fi.chroma_value_step != 0)
+        printf("chroma_value_step %u\n", (unsigned)fi.chroma_value_step);
+    if (fi.alpha_value_step != 0)
+        printf("alpha_value_step %u\n", (unsigned)fi.alpha_value_step);
+    printf("vertices %u\npolylines %u\nclosed_polylines %u\n"
            "polyline_segments %u\npolyline_vertices %u\nconstrained_edges %u\n"
            "triangles %u\nwedges %u\n",
-           (unsigned)fi.value_step, (unsigned)fi.vertices, (unsigned)fi.polylines,
+           (unsigned)fi.vertices, (unsigned)fi.polylines,
            (unsigned)fi.closed_polylines, (unsigned)fi.polyline_segments,
            (unsigned)fi.polyline_vertices, (unsigned)fi.constrained_edges,
            (unsigned)fi.triangles, (unsigned)fi.wedges);
@@ -95,6 +106,22 @@ static int info_one(const char *path, const erd_decode_limits *lim)
            "bytes_occupancy %llu\nbytes_values %llu\n", (unsigned)ERD_FILE_OVERHEAD,
            (unsigned long long)fi.bytes_params, (unsigned long long)fi.bytes_polylines,
            (unsigned long long)fi.bytes_occupancy, (unsigned long long)fi.bytes_values);
+    /* the values per channel group: grey or luma, chroma (Co + Cg), alpha */
+    if (fi.channels > 1) {
+        uint64_t chroma = fi.channels >= 3 ? fi.bytes_values_channel[1] + fi.bytes_values_channel[2]
+                                           : 0;
+        uint64_t alpha = fi.channels == 2   ? fi.bytes_values_channel[1]
+                         : fi.channels == 4 ? fi.bytes_values_channel[3]
+                                            : 0;
+        printf("bytes_values_%s %llu\n", fi.channels >= 3 ? "luma" : "grey",
+               (unsigned long long)fi.bytes_values_channel[0]);
+        if (fi.channels >= 3)
+            printf("bytes_values_chroma %llu\nbytes_values_co %llu\nbytes_values_cg %llu\n",
+                   (unsigned long long)chroma, (unsigned long long)fi.bytes_values_channel[1],
+                   (unsigned long long)fi.bytes_values_channel[2]);
+        if (fi.channels % 2 == 0)
+            printf("bytes_values_alpha %llu\n", (unsigned long long)alpha);
+    }
     printf("bits_per_vertex %.3f\n", 8.0 * (double)fi.file_bytes / fi.vertices);
     printf("bits_per_vertex_positions %.3f\nbits_per_vertex_values %.3f\n",
            8.0 * (double)(fi.bytes_polylines + fi.bytes_occupancy) / fi.vertices,

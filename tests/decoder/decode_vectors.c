@@ -1,5 +1,6 @@
 /* The decoder alone: linked against liberd-decoder only, it decodes every
- * golden vector of formats/vectors, renders it, writes the raster as PGM and
+ * golden vector of formats/vectors, renders it, writes the raster as PGM,
+ * PPM or PAM (formats/erd.md 9) and
  * checks both the file and the raster against SHA256SUMS. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -67,12 +68,15 @@ static int check_vector(const char *dir, const char *sums, const char *name)
         st = erd_mesh_render(mesh, &img);
     erd_buffer_init(&pgm, NULL);
     if (st == ERD_OK)
-        st = erd_image_write_buffer(img, ERD_FORMAT_PGM, &pgm, &err);
+        st = erd_image_write_buffer(img, ERD_FORMAT_PPM, &pgm, &err);
     if (st != ERD_OK) {
         printf("FAIL %s: %s: %s\n", name, erd_status_name(st), err.message);
         bad = 1;
     } else {
-        snprintf(pgmname, sizeof pgmname, "%s.pgm", name);
+        /* formats/erd.md 9: PGM for grey, PPM for RGB, PAM with alpha */
+        static const char *const sfx[] = {".pgm", ".pgm", ".pam", ".ppm", ".pam"};
+        snprintf(pgmname, sizeof pgmname, "%s%s", name, 
+                 sfx[erd_mesh_channels(mesh) <= 4 ? erd_mesh_channels(mesh) : 0]);
         tu_sha256_hex(pgm.data, pgm.size, hex);
         if (strcmp(hex, listed(sums, pgmname, want) ? want : "") != 0) {
             printf("FAIL %s: raster hash %s is not the listed one\n", name, hex);

@@ -211,9 +211,9 @@ const char *tu_mesh_diff(const erd_mesh *a, const erd_mesh *b)
 {
     uint32_t v, na, nb;
     uint64_t *ka, *kb;
-    const uint16_t *za = erd_mesh_wedge_values(a), *zb = erd_mesh_wedge_values(b);
     erd_image *ia = NULL, *ib = NULL;
     const char *diff = NULL;
+    uint32_t ch, nch = erd_mesh_channels(a);
     if (erd_mesh_width(a) != erd_mesh_width(b) || erd_mesh_height(a) != erd_mesh_height(b) ||
         erd_mesh_bits(a) != erd_mesh_bits(b))
         return "lattice or bit depth differ";
@@ -221,9 +221,13 @@ const char *tu_mesh_diff(const erd_mesh *a, const erd_mesh *b)
         return "vertex counts differ";
     if (erd_mesh_wedge_count(a) != erd_mesh_wedge_count(b))
         return "wedge counts differ";
+    if (nch != erd_mesh_channels(b))
+        return "channel counts differ";
+    for (ch = 0; ch < nch; ch++)
     for (v = 0; v < erd_mesh_vertex_count(a); v++) {
         int32_t x, y;
         uint32_t u, fa, ca, fb, cb, j;
+        const uint16_t *za = erd_mesh_channel_values(a, ch), *zb = erd_mesh_channel_values(b, ch);
         erd_mesh_vertex(a, v, &x, &y);
         u = erd_cdt_find_vertex(erd_mesh_cdt(b), x, y);
         if (u == ERD_NONE)
@@ -234,7 +238,7 @@ const char *tu_mesh_diff(const erd_mesh *a, const erd_mesh *b)
             return "a vertex has a different number of wedges";
         for (j = 0; j < ca; j++)
             if (za[fa + j] != zb[fb + j])
-                return "a wedge value differs";
+                return ch == 0 ? "a wedge value differs" : "a wedge value of a later channel differs";
     }
     ka = edge_keys(a, &na);
     kb = edge_keys(b, &nb);
@@ -247,9 +251,52 @@ const char *tu_mesh_diff(const erd_mesh *a, const erd_mesh *b)
     if (erd_mesh_render(a, &ia) != ERD_OK || erd_mesh_render(b, &ib) != ERD_OK)
         diff = "rendering failed";
     else if (memcmp(erd_image_cdata(ia), erd_image_cdata(ib),
-                    (size_t)erd_mesh_width(a) * erd_mesh_height(a) * 2) != 0)
+                    (size_t)erd_mesh_width(a) * erd_mesh_height(a) * nch * 2) != 0)
         diff = "rasters differ";
     erd_image_destroy(ia);
     erd_image_destroy(ib);
     return diff;
+}
+
+erd_status tu_colour_channels(erd_mesh *m, uint32_t channels, uint64_t seed,
+                              const uint32_t steps[3])
+{
+    uint32_t k = erd_mesh_wedge_count(m), bits = erd_mesh_bits(m), maxv = (1u << bits) - 1u;
+    uint32_t v, c;
+    uint64_t rng = seed;
+    uint16_t *z;
+    erd_status st = erd_mesh_set_channels(m, channels);
+    if (st != ERD_OK)
+        return st;
+    z = malloc((size_t)k * sizeof *z + 2);
+    if (z == NULL)
+        return ERD_E_NOMEM;
+    for (c = 1; c < channels && st == ERD_OK; c++) {
+        /* chroma for 3 and 4 channels (c 1, 2), alpha otherwise */
+        int alpha = channels == 2 || c == 3;
+        uint32_t s = steps[alpha ? 2 : 1], qmax = (maxv + s / 2) / s;
+        for (v = 0; v < erd_mesh_vertex_count(m); v++) {
+            uint32_t first, count, j;
+            int32_t x, y;
+            erd_mesh_vertex(m, v, &x, &y);
+            erd_mesh_vertex_wedges(m, v, &first, &count);
+            for (j = 0; j < count; j++) {
+                uint64_t q;
+                uint32_t val;
+                if (alpha) /* mostly opaque, some transparent, a ramp between */
+                    q = x < (int32_t)erd_mesh_width(m) / 3 ? qmax
+                        : (j + (uint32_t)y) % 5 == 0 ? 0
+                                                      : (uint64_t)qmax * (uint32_t)y /
+                                                            erd_mesh_height(m);
+                else /* around neutral, a gradient plus noise, jumps across wedges */
+                    q = (qmax / 2 + (uint64_t)(c * x + y) % (qmax / 4 + 1) + 2 * j +
+                         tu_rand_below(&rng, 3)) % (qmax + 1);
+                val = (uint32_t)(q * s > maxv ? maxv : q * s);
+                z[first + j] = (uint16_t)val;
+            }
+        }
+        st = erd_mesh_set_channel_values(m, c, z, k);
+    }
+    free(z);
+    return st;
 }

@@ -22,9 +22,17 @@ typedef struct tu_mesh_recipe {
 
 erd_status tu_random_mesh(const tu_mesh_recipe *r, erd_mesh **out);
 
+/* Turn `m` into a mesh of `channels` (2..4) and give every channel after
+ * the first deterministic values on the grid of its step group (steps[1]
+ * chroma, steps[2] alpha): chroma near neutral with a gradient, noise and
+ * jumps between the wedges of a vertex; alpha opaque on the left third,
+ * else a ramp with transparent wedges. */
+erd_status tu_colour_channels(erd_mesh *m, uint32_t channels, uint64_t seed,
+                              const uint32_t steps[3]);
+
 /* Compare two meshes as the codec promises: same lattice, same vertex
  * positions, same constrained edges (by coordinates), same wedge values per
- * vertex, and identical rasters. Returns NULL when equal, else a static
+ * vertex in every channel, and identical rasters. Returns NULL when equal, else a static
  * description of the first difference. */
 const char *tu_mesh_diff(const erd_mesh *a, const erd_mesh *b);
 

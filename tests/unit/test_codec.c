@@ -463,13 +463,22 @@ END_TEST
 
 /* The vectors themselves are made in vectors.c. */
 
+/* The raster of formats/erd.md 9: PGM for grey, PPM (P6) for RGB, PAM
+ * for grey+alpha and RGBA, as liberd's Netpbm writer makes them; listed in
+ * SHA256SUMS under the file's name with the matching suffix. */
+static const char *raster_suffix(const erd_mesh *m)
+{
+    static const char *const sfx[] = {".pgm", ".pgm", ".pam", ".ppm", ".pam"};
+    return sfx[erd_mesh_channels(m)];
+}
+
 static void pgm_sha(const erd_mesh *m, char hex[65])
 {
     erd_image *img = NULL;
     erd_buffer pgm;
     ck_assert_status(erd_mesh_render(m, &img), ERD_OK);
     ck_assert_status(erd_buffer_init(&pgm, NULL), ERD_OK);
-    ck_assert_status(erd_image_write_buffer(img, ERD_FORMAT_PGM, &pgm, NULL), ERD_OK);
+    ck_assert_status(erd_image_write_buffer(img, ERD_FORMAT_PPM, &pgm, NULL), ERD_OK);
     tu_sha256_hex(pgm.data, pgm.size, hex);
     erd_buffer_free(&pgm);
     erd_image_destroy(img);
@@ -546,7 +555,7 @@ START_TEST(golden_vectors_decode_to_their_hashes)
             m = decode_ok(&b);
             tu_vector_check_path(i, m);
             pgm_sha(m, hex);
-            fprintf(out, "%s  %s.pgm\n", hex, name);
+            fprintf(out, "%s  %s%s\n", hex, name, raster_suffix(m));
             erd_mesh_destroy(m);
             erd_buffer_free(&b);
             continue;
@@ -569,7 +578,7 @@ START_TEST(golden_vectors_decode_to_their_hashes)
         /* v9 and later: the vector still takes the path it is there for */
         tu_vector_check_path(i, m);
         pgm_sha(m, hex);
-        snprintf(path, sizeof path, "%s.pgm", name);
+        snprintf(path, sizeof path, "%s%s", name, raster_suffix(m));
         ck_assert_msg(listed_hash(sums, path, want), "%s not in SHA256SUMS", path);
         ck_assert_msg(strcmp(hex, want) == 0, "%s: decoded image hash %s, listed %s", name,
                       hex, want);

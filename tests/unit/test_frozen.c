@@ -1,4 +1,4 @@
-/* Formats 1.0 and 1.1 are frozen (formats/erd.md 11): the golden vectors of
+/* Formats 1.0, 1.1 and 1.2 are frozen (formats/erd.md 11): the golden vectors of
  * formats/vectors/ as they were when it was frozen, held here as constants.
  *
  * These hashes are deliberately not read from SHA256SUMS and nothing
@@ -17,7 +17,7 @@
 static const struct frozen_vector {
     const char *name;
     const char *file_sha256; /* the file's bytes */
-    const char *pgm_sha256;  /* its decoded raster as the PGM of formats/erd.md 9 */
+    const char *pgm_sha256;  /* its decoded raster as the PGM, PPM or PAM of formats/erd.md 9 */
 } frozen[] = {
     {"v1-1x1-8bit.erd",
      "7dcb9d74ca8ad2f81fa2dabd867b8667b1ad6aa5d785847b65703f2acfca5b2f",
@@ -68,11 +68,21 @@ static const struct frozen_vector {
     {"v16-52x37-8bit-q-grid-leak.erd",
      "185176275062e85baa049e62eeb21e89f8f49ffda22307fcb1987a08fd8b6400",
      "6aa5bae1938defd9efb9b40bb1d2b53171ef15f4e70818943f36b7aff13b038f"},
+    /* format 1.2: RGB, RGBA, grey+alpha (rasters as PPM, PAM, PAM) */
+    {"v17-48x36-8bit-rgb-q-grid.erd",
+     "719d689151f62d3d67a7f2a8ea53d19024e0500ffb47395cf834952b1bcefee8",
+     "f88ba64301a493dc73f2784c1c742d8b99e6f9bfb14027e01bbd384e6fdbd8a4"},
+    {"v18-40x30-12bit-rgba-q.erd",
+     "e29df5333971aefefc29c9202f305414ccacf4d197fcaabca78c82e841339575",
+     "9be4a1d12b235c9e42b23a379dab65d3991c3d81a36d5c485907081f5663fc55"},
+    {"v19-30x24-8bit-grey-alpha.erd",
+     "8aefb3aa0ff014cdd2516083b8f434e420907cbd6427b9940dbbb6137801c77f",
+     "3416b0c0a346f69734dd712a90a9c37ed587f7dca10955a529ba615046cd6ad9"},
 };
 #define NFROZEN (sizeof frozen / sizeof frozen[0])
 
 #define FROZEN_MSG                                                                       \
-    "formats 1.0 and 1.1 are frozen (formats/erd.md 11): a change that breaks this file must not " \
+    "formats 1.0, 1.1 and 1.2 are frozen (formats/erd.md 11): a change that breaks this file must not " \
     "land; change the format through the minor version or the flags instead"
 
 static unsigned char *read_file(const char *path, size_t *n)
@@ -92,20 +102,31 @@ static unsigned char *read_file(const char *path, size_t *n)
     return buf;
 }
 
-/* The PGM of formats/erd.md 9, written here from the samples rather than by
- * liberd's PGM writer: "P5\n<W> <H>\n<maxval>\n", then the samples in raster
+/* The raster of formats/erd.md 9, written here from the samples rather than
+ * by liberd's Netpbm writer: grey "P5\n<W> <H>\n<maxval>\n", RGB
+ * "P6\n<W> <H>\n<maxval>\n", grey+alpha and RGBA
+ * "P7\nWIDTH <W>\nHEIGHT <H>\nDEPTH <C>\nMAXVAL <maxval>\nTUPLTYPE <T>\nENDHDR\n"
+ * (T GRAYSCALE_ALPHA or RGB_ALPHA), then the interleaved samples in raster
  * order, 1 byte each up to 8 bits, else 2 bytes big-endian. */
 static void pgm_hash(const erd_image *img, char hex[65])
 {
     uint32_t w = erd_image_width(img), h = erd_image_height(img), bits = erd_image_bits(img);
+    uint32_t ch = erd_image_channels(img), maxval = (1u << bits) - 1u;
     const uint16_t *px = erd_image_cdata(img);
-    size_t count = (size_t)w * h, bps = bits > 8 ? 2 : 1, i;
-    unsigned char *buf = malloc(64 + count * bps), *p;
+    size_t count = (size_t)w * h * ch, bps = bits > 8 ? 2 : 1, i;
+    unsigned char *buf = malloc(160 + count * bps), *p;
     int n;
     ck_assert_ptr_nonnull(buf);
-    n = snprintf((char *)buf, 64, "P5\n%u %u\n%u\n", (unsigned)w, (unsigned)h,
-                 (unsigned)((1u << bits) - 1u));
-    ck_assert(n > 0 && n < 64);
+    ck_assert(ch >= 1 && ch <= 4);
+    if (ch == 1 || ch == 3)
+        n = snprintf((char *)buf, 160, "P%c\n%u %u\n%u\n", ch == 1 ? '5' : '6', (unsigned)w,
+                     (unsigned)h, (unsigned)maxval);
+    else
+        n = snprintf((char *)buf, 160,
+                     "P7\nWIDTH %u\nHEIGHT %u\nDEPTH %u\nMAXVAL %u\nTUPLTYPE %s\nENDHDR\n",
+                     (unsigned)w, (unsigned)h, (unsigned)ch, (unsigned)maxval,
+                     ch == 2 ? "GRAYSCALE_ALPHA" : "RGB_ALPHA");
+    ck_assert(n > 0 && n < 160);
     p = buf + n;
     for (i = 0; i < count; i++) {
         if (bps == 2)
@@ -142,7 +163,7 @@ START_TEST(frozen_vectors_are_unchanged_and_decode_to_their_images)
         ck_assert_status(erd_mesh_render(m, &img), ERD_OK);
         pgm_hash(img, hex);
         ck_assert_msg(strcmp(hex, frozen[i].pgm_sha256) == 0,
-                      "%s decodes to another image (PGM SHA-256 %s, frozen as %s); " FROZEN_MSG,
+                      "%s decodes to another image (raster SHA-256 %s, frozen as %s); " FROZEN_MSG,
                       frozen[i].name, hex, frozen[i].pgm_sha256);
         erd_image_destroy(img);
         erd_mesh_destroy(m);

@@ -41,6 +41,57 @@ static const tu_mesh_recipe late_recipes[] = {
 static const uint32_t late_steps[] = {2};
 #define NLATE (sizeof late_recipes / sizeof late_recipes[0])
 
+/* v17..: format 1.2, channels. Each a random mesh (channel 0 as its
+ * recipe says) given further channels by tu_colour_channels, encoded with
+ * its steps (grey or luma, chroma, alpha). */
+typedef struct colour_vector {
+    const char *name;
+    tu_mesh_recipe recipe;
+    uint32_t channels;
+    uint32_t steps[3];
+} colour_vector;
+
+static const colour_vector colours[] = {
+    /* RGB: chroma step 3 above the luma step 2; constraints, points in mode 1 */
+    {"v17-48x36-8bit-rgb-q-grid.erd", {117, 48, 36, 8, 70, 2, 1, 3, 1}, 3, {2, 6, 1}},
+    /* RGBA at 12 bits: every step different */
+    {"v18-40x30-12bit-rgba-q.erd", {118, 40, 30, 12, 60, 2, 1, 0, 0}, 4, {16, 64, 256}},
+    /* grey+alpha, exact values */
+    {"v19-30x24-8bit-grey-alpha.erd", {119, 30, 24, 8, 40, 1, 0, 0, 0}, 2, {1, 1, 1}},
+};
+#define NCOLOURS (sizeof colours / sizeof colours[0])
+
+static void colour_make(const colour_vector *cv, erd_buffer *file)
+{
+    erd_mesh *m = NULL;
+    erd_encode_options o;
+    erd_error e;
+    erd_status st;
+    ck_assert_status(tu_random_mesh(&cv->recipe, &m), ERD_OK);
+    if (cv->steps[0] > 1) { /* channel 0 on its grid, as a fit on it leaves it */
+        uint32_t k = erd_mesh_wedge_count(m), j, s = cv->steps[0];
+        uint32_t maxv = (1u << cv->recipe.bits) - 1u, qmax = (maxv + s / 2) / s;
+        uint16_t *z = malloc((size_t)k * sizeof *z + 2);
+        ck_assert_ptr_nonnull(z);
+        for (j = 0; j < k; j++) {
+            uint32_t q = (erd_mesh_wedge_values(m)[j] + s / 2) / s;
+            q = q > qmax ? qmax : q;
+            z[j] = (uint16_t)(q * s > maxv ? maxv : q * s);
+        }
+        ck_assert_status(erd_mesh_set_wedge_values(m, z, k), ERD_OK);
+        free(z);
+    }
+    ck_assert_status(tu_colour_channels(m, cv->channels, cv->recipe.seed, cv->steps), ERD_OK);
+    erd_encode_options_init(&o);
+    o.value_step = cv->steps[0];
+    o.chroma_value_step = cv->steps[1];
+    o.alpha_value_step = cv->steps[2];
+    ck_assert_status(erd_buffer_init(file, NULL), ERD_OK);
+    st = erd_encode(m, &o, file, &e);
+    ck_assert_msg(st == ERD_OK, "%s: %s: %s", cv->name, erd_status_name(st), e.message);
+    erd_mesh_destroy(m);
+}
+
 /* ------------------------------------------- v9 .. v15: hand-built */
 
 typedef struct hand_vector {
@@ -641,12 +692,16 @@ static void make_budget_points(hand_vector *hv)
 
 size_t tu_vector_count(void)
 {
-    return NRECIPES + NHANDS + NLATE;
+    return NRECIPES + NHANDS + NLATE + NCOLOURS;
 }
 
 void tu_vector_name(size_t i, char *buf, size_t cap)
 {
     const tu_mesh_recipe *r;
+    if (i >= NRECIPES + NHANDS + NLATE) {
+        snprintf(buf, cap, "%s", colours[i - NRECIPES - NHANDS - NLATE].name);
+        return;
+    }
     if (i >= NRECIPES + NHANDS) {
         r = &late_recipes[i - NRECIPES - NHANDS];
         snprintf(buf, cap, "v%zu-%ux%u-%ubit%s-grid-leak.erd", i + 1, (unsigned)r->width,
@@ -668,6 +723,10 @@ void tu_vector_name(size_t i, char *buf, size_t cap)
 void tu_vector_make(size_t i, erd_buffer *file)
 {
     erd_mesh *m = NULL;
+    if (i >= NRECIPES + NHANDS + NLATE) {
+        colour_make(&colours[i - NRECIPES - NHANDS - NLATE], file);
+        return;
+    }
     if (i >= NRECIPES + NHANDS) {
         ck_assert_status(tu_random_mesh(&late_recipes[i - NRECIPES - NHANDS], &m), ERD_OK);
         tu_encode(m, late_steps[i - NRECIPES - NHANDS], file);
@@ -697,6 +756,36 @@ void tu_vector_make(size_t i, erd_buffer *file)
 void tu_vector_check_path(size_t i, const erd_mesh *decoded)
 {
     hand_vector *hv;
+    if (i >= NRECIPES + NHANDS + NLATE) {
+        /* v17..: version 1.2, the channel count and colour tag, the steps
+         * as made, every channel's values different from its neutral */
+        const colour_vector *cv = &colours[i - NRECIPES - NHANDS - NLATE];
+        erd_file_info fi;
+        erd_buffer b;
+        uint32_t c, k, nw = erd_mesh_wedge_count(decoded);
+        colour_make(cv, &b);
+        memset(&fi, 0, sizeof fi);
+        fi.size = sizeof fi;
+        ck_assert_status(erd_inspect(b.data, b.size, NULL, NULL, &fi, NULL, NULL), ERD_OK);
+        ck_assert_uint_eq(fi.version_minor, 2);
+        ck_assert_uint_eq(fi.channels, cv->channels);
+        ck_assert_uint_eq(fi.colour_tag, cv->channels >= 3 ? 1 : 0);
+        ck_assert_uint_eq(fi.value_step, cv->steps[0]);
+        ck_assert_uint_eq(fi.chroma_value_step, cv->channels >= 3 ? cv->steps[1] : 0);
+        ck_assert_uint_eq(fi.alpha_value_step, cv->channels % 2 == 0 ? cv->steps[2] : 0);
+        ck_assert_uint_eq(fi.points_mode, cv->recipe.grid_log2 ? 1 : 0);
+        ck_assert_uint_gt(fi.constrained_edges, 0);
+        for (c = 1; c < cv->channels; c++) {
+            const uint16_t *z = erd_mesh_channel_values(decoded, c);
+            uint32_t off = 0;
+            ck_assert_uint_gt(fi.bytes_values_channel[c], 0);
+            for (k = 0; k < nw; k++)
+                off += z[k] != z[0];
+            ck_assert_uint_gt(off, 0);
+        }
+        erd_buffer_free(&b);
+        return;
+    }
     if (i >= NRECIPES + NHANDS) {
         /* v16: version 1.1, the flag, the leaking dither, points on the last row */
         erd_file_info fi;
