@@ -846,6 +846,260 @@ START_TEST(header_fields_are_validated)
 }
 END_TEST
 
+
+/* ------------------------------------------------------------ channels */
+
+/* A file with the header bytes at `off` set as given and the CRC redone. */
+static erd_status decode_patched(const erd_buffer *b, const size_t *off, const uint8_t *val,
+                                 size_t n)
+{
+    uint8_t *c = malloc(b->size);
+    erd_mesh *d = NULL;
+    erd_status st;
+    uint32_t crc;
+    size_t i;
+    ck_assert_ptr_nonnull(c);
+    memcpy(c, b->data, b->size);
+    for (i = 0; i < n; i++)
+        c[off[i]] = val[i];
+    crc = erdp_crc32(0, c, b->size - 4);
+    c[b->size - 4] = (uint8_t)(crc >> 24);
+    c[b->size - 3] = (uint8_t)(crc >> 16);
+    c[b->size - 2] = (uint8_t)(crc >> 8);
+    c[b->size - 1] = (uint8_t)crc;
+    st = erd_decode(c, b->size, NULL, NULL, &d, NULL);
+    if (st == ERD_OK)
+        erd_mesh_destroy(d);
+    else
+        ck_assert_ptr_null(d);
+    free(c);
+    return st;
+}
+
+START_TEST(colour_and_alpha_meshes_round_trip)
+{
+    static const tu_mesh_recipe rs[] = {
+        {301, 40, 30, 8, 60, 2, 1, 0, 0}, {302, 64, 48, 10, 200, 3, 0, 3, 1},
+        {303, 17, 1, 8, 5, 0, 1, 0, 0},   {304, 1, 1, 16, 0, 0, 0, 0, 0},
+        {305, 33, 20, 1, 40, 2, 0, 0, 0}, {306, 50, 40, 16, 90, 2, 1, 0, 0},
+    };
+    static const uint32_t steps[][3] = {{1, 1, 1}, {1, 3, 2}, {2, 5, 7}};
+    size_t i, j;
+    uint32_t ch;
+    for (i = 0; i < sizeof rs / sizeof rs[0]; i++)
+        for (ch = 2; ch <= 4; ch++)
+            for (j = 0; j < 3; j++) {
+                erd_mesh *m = NULL, *d;
+                erd_buffer b, p;
+                erd_file_info fi;
+                const char *diff;
+                uint32_t st[3];
+                memcpy(st, steps[j], sizeof st);
+                if (rs[i].bits == 1)
+                    st[0] = st[1] = st[2] = 1;
+                ck_assert_status(tu_random_mesh(&rs[i], &m), ERD_OK);
+                ck_assert_status(tu_colour_channels(m, ch, rs[i].seed + ch, st), ERD_OK);
+                /* default options: each group's exact step is found */
+                tu_encode(m, 0, &b);
+                fi = inspect_ok(&b);
+                ck_assert_uint_eq(fi.channels, ch);
+                ck_assert_uint_eq(fi.version_minor, 2);
+                ck_assert_uint_eq(fi.colour_tag, ch >= 3 ? 1 : 0);
+                ck_assert_uint_ne(fi.chroma_value_step == 0, ch >= 3);
+                ck_assert_uint_ne(fi.alpha_value_step == 0, ch % 2 == 0);
+                ck_assert_uint_eq(fi.bytes_values,
+                                  fi.bytes_values_channel[0] + fi.bytes_values_channel[1] +
+                                      fi.bytes_values_channel[2] + fi.bytes_values_channel[3]);
+                d = decode_ok(&b);
+                diff = tu_mesh_diff(m, d);
+                ck_assert_msg(diff == NULL, "recipe %zu, %u channels, steps %zu: %s", i, ch, j,
+                              diff);
+                erd_mesh_destroy(d);
+                /* headerless */
+                ck_assert_status(erd_buffer_init(&p, NULL), ERD_OK);
+                ck_assert_status(erd_payload_encode(m, NULL, &p, NULL), ERD_OK);
+                ck_assert_uint_eq(p.size + ERD_FILE_OVERHEAD, b.size);
+                ck_assert_status(erd_payload_decode_channels(p.data, p.size, rs[i].width,
+                                                             rs[i].height, rs[i].bits, ch,
+                                                             NULL, NULL, &d, NULL),
+                                 ERD_OK);
+                diff = tu_mesh_diff(m, d);
+                ck_assert_msg(diff == NULL, "payload: %s", diff);
+                erd_mesh_destroy(d);
+                d = NULL;
+                /* the wrong channel count never crashes */
+                if (erd_payload_decode(p.data, p.size, rs[i].width, rs[i].height, rs[i].bits,
+                                       NULL, NULL, &d, NULL) == ERD_OK)
+                    erd_mesh_destroy(d);
+                erd_buffer_free(&p);
+                erd_buffer_free(&b);
+                erd_mesh_destroy(m);
+            }
+}
+END_TEST
+
+START_TEST(grey_files_are_unchanged_and_neutral_chroma_is_nearly_free)
+{
+    tu_mesh_recipe r = {311, 80, 60, 8, 300, 3, 1, 0, 0};
+    erd_mesh *m = NULL, *c = NULL, *d;
+    erd_buffer g, p, col;
+    erd_file_info fi;
+    const char *diff;
+    ck_assert_status(tu_random_mesh(&r, &m), ERD_OK);
+    tu_encode(m, 1, &g);
+    /* a grey file: version 1.0, 1 channel, tag 0, and the payload alone
+     * equals the file's */
+    ck_assert_uint_eq(g.data[9], 0);
+    ck_assert_uint_eq(g.data[20], 1);
+    ck_assert_uint_eq(g.data[22], 0);
+    ck_assert_status(erd_buffer_init(&p, NULL), ERD_OK);
+    ck_assert_status(erd_payload_encode(m, NULL, &p, NULL), ERD_OK);
+    ck_assert(p.size + ERD_FILE_OVERHEAD == g.size &&
+              memcmp(p.data, g.data + 28, p.size) == 0);
+    /* the colour mesh of the same grey: Co = Cg = 2^(bits-1) */
+    ck_assert_status(erd_mesh_clone(m, &c), ERD_OK);
+    ck_assert_status(erd_mesh_set_channels(c, 3), ERD_OK);
+    tu_encode(c, 1, &col);
+    fi = inspect_ok(&col);
+    ck_assert_uint_eq(fi.chroma_value_step, 128);
+    ck_assert_msg(col.size <= g.size + 8, "neutral chroma costs %zu bytes over grey %zu",
+                  col.size - g.size, g.size);
+    d = decode_ok(&col);
+    diff = tu_mesh_diff(c, d);
+    ck_assert_msg(diff == NULL, "%s", diff);
+    erd_mesh_destroy(d);
+    /* back to one channel: the grey file again, byte for byte */
+    ck_assert_status(erd_mesh_set_channels(c, 1), ERD_OK);
+    erd_buffer_free(&p);
+    tu_encode(c, 1, &p);
+    ck_assert(p.size == g.size && memcmp(p.data, g.data, g.size) == 0);
+    erd_buffer_free(&p);
+    erd_buffer_free(&col);
+    erd_buffer_free(&g);
+    erd_mesh_destroy(c);
+    erd_mesh_destroy(m);
+}
+END_TEST
+
+START_TEST(malformed_colour_headers_and_payloads_are_refused)
+{
+    tu_mesh_recipe r = {321, 30, 20, 8, 40, 2, 1, 0, 0};
+    static const uint32_t steps[3] = {1, 2, 3};
+    erd_mesh *m = NULL, *g = NULL, *d = NULL;
+    erd_buffer b, gb, p;
+    const size_t off2[2] = {20, 22};
+    size_t n;
+    uint8_t v2[2];
+    ck_assert_status(tu_random_mesh(&r, &m), ERD_OK);
+    ck_assert_status(erd_mesh_clone(m, &g), ERD_OK);
+    tu_encode(g, 1, &gb);
+    ck_assert_status(tu_colour_channels(m, 3, 9, steps), ERD_OK);
+    tu_encode(m, 0, &b);
+    /* channel counts and tags: only 1/0, 2/0, 3/1, 4/1 */
+    v2[0] = 5; v2[1] = 1;
+    ck_assert_status(decode_patched(&b, off2, v2, 2), ERD_E_UNSUPPORTED);
+    v2[0] = 0; v2[1] = 0;
+    ck_assert_status(decode_patched(&b, off2, v2, 2), ERD_E_UNSUPPORTED);
+    v2[0] = 3; v2[1] = 2;
+    ck_assert_status(decode_patched(&b, off2, v2, 2), ERD_E_UNSUPPORTED);
+    v2[0] = 3; v2[1] = 0;
+    ck_assert_status(decode_patched(&b, off2, v2, 2), ERD_E_UNSUPPORTED);
+    v2[0] = 1; v2[1] = 1;
+    ck_assert_status(decode_patched(&gb, off2, v2, 2), ERD_E_UNSUPPORTED);
+    v2[0] = 2; v2[1] = 1;
+    ck_assert_status(decode_patched(&gb, off2, v2, 2), ERD_E_UNSUPPORTED);
+    v2[0] = 4; v2[1] = 0;
+    ck_assert_status(decode_patched(&b, off2, v2, 2), ERD_E_UNSUPPORTED);
+    /* a grey payload read as colour, a colour one as grey or RGBA: a clean
+     * error (or a mesh), never a crash */
+    v2[0] = 3; v2[1] = 1;
+    {
+        erd_status st = decode_patched(&gb, off2, v2, 2);
+        ck_assert(st == ERD_E_FORMAT || st == ERD_OK);
+        v2[0] = 4;
+        st = decode_patched(&b, off2, v2, 2);
+        ck_assert(st == ERD_E_FORMAT || st == ERD_OK);
+    }
+    /* every truncation of the colour file is a format error; of the bare
+     * payload too, or (the pad can happen to end a shorter stream exactly,
+     * formats/erd.md 4.1: only a container's length and CRC are sure) a
+     * mesh that renders */
+    for (n = 0; n < b.size; n++) {
+        ck_assert_status(erd_decode(b.data, n, NULL, NULL, &d, NULL), ERD_E_FORMAT);
+        ck_assert_ptr_null(d);
+    }
+    ck_assert_status(erd_buffer_init(&p, NULL), ERD_OK);
+    ck_assert_status(erd_payload_encode(m, NULL, &p, NULL), ERD_OK);
+    for (n = 0; n < p.size; n++) {
+        erd_status st = erd_payload_decode_channels(p.data, n, 30, 20, 8, 3, NULL, NULL, &d,
+                                                    NULL);
+        ck_assert_msg(st == ERD_E_FORMAT || st == ERD_OK, "cut to %zu of %zu: %s", n, p.size,
+                      erd_status_name(st));
+        if (st == ERD_OK) {
+            erd_image *img = NULL;
+            ck_assert_status(erd_mesh_render(d, &img), ERD_OK);
+            erd_image_destroy(img);
+            erd_mesh_destroy(d);
+            d = NULL;
+        }
+        ck_assert_ptr_null(d);
+    }
+    ck_assert_status(erd_payload_decode_channels(p.data, p.size, 30, 20, 8, 5, NULL, NULL, &d,
+                                                 NULL),
+                     ERD_E_INVALID_ARG);
+    ck_assert_status(erd_payload_decode_channels(p.data, p.size, 30, 20, 8, 0, NULL, NULL, &d,
+                                                 NULL),
+                     ERD_E_INVALID_ARG);
+    ck_assert_ptr_null(d);
+    /* steps out of range */
+    {
+        erd_encode_options o;
+        erd_buffer x;
+        erd_encode_options_init(&o);
+        o.chroma_value_step = 257;
+        ck_assert_status(erd_buffer_init(&x, NULL), ERD_OK);
+        ck_assert_status(erd_encode(m, &o, &x, NULL), ERD_E_INVALID_ARG);
+        o.chroma_value_step = 0;
+        o.alpha_value_step = 257;
+        ck_assert_status(erd_encode(m, &o, &x, NULL), ERD_E_INVALID_ARG);
+        ck_assert_uint_eq(x.size, 0);
+        erd_buffer_free(&x);
+    }
+    erd_buffer_free(&p);
+    erd_buffer_free(&b);
+    erd_buffer_free(&gb);
+    erd_mesh_destroy(g);
+    erd_mesh_destroy(m);
+}
+END_TEST
+
+START_TEST(colour_memory_estimate_is_checked_before_allocating)
+{
+    tu_mesh_recipe r = {331, 64, 64, 8, 400, 2, 1, 0, 0};
+    static const uint32_t steps[3] = {1, 1, 1};
+    erd_mesh *m = NULL, *d = NULL;
+    erd_buffer b;
+    erd_decode_limits l;
+    erd_file_info fi;
+    uint64_t grey;
+    ck_assert_status(tu_random_mesh(&r, &m), ERD_OK);
+    ck_assert_status(tu_colour_channels(m, 4, 1, steps), ERD_OK);
+    tu_encode(m, 0, &b);
+    fi = inspect_ok(&b);
+    /* formats/erd.md 7: P + 64W + (320 + 32 (C - 1)) V */
+    grey = 64 * 64 + 64 * 64 + 320ull * fi.vertices;
+    erd_decode_limits_init(&l);
+    l.max_memory = grey + 32ull * 3 * fi.vertices - 1;
+    ck_assert_status(erd_decode(b.data, b.size, &l, NULL, &d, NULL), ERD_E_LIMIT);
+    ck_assert_ptr_null(d);
+    l.max_memory = grey + 32ull * 3 * fi.vertices;
+    ck_assert_status(erd_decode(b.data, b.size, &l, NULL, &d, NULL), ERD_OK);
+    erd_mesh_destroy(d);
+    erd_buffer_free(&b);
+    erd_mesh_destroy(m);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("codec");
@@ -867,6 +1121,10 @@ int main(void)
     tcase_add_test(tc, every_bit_flip_is_caught_by_the_crc_or_decodes_cleanly);
     tcase_add_test(tc, huge_claims_are_refused_before_allocating);
     tcase_add_test(tc, header_fields_are_validated);
+    tcase_add_test(tc, colour_and_alpha_meshes_round_trip);
+    tcase_add_test(tc, grey_files_are_unchanged_and_neutral_chroma_is_nearly_free);
+    tcase_add_test(tc, malformed_colour_headers_and_payloads_are_refused);
+    tcase_add_test(tc, colour_memory_estimate_is_checked_before_allocating);
     suite_add_tcase(s, tc);
     tu_add_image_test(tu_images_case(s), round_trip_of_generated_meshes_of_shared_images);
     return tu_run_suite(s);
