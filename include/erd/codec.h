@@ -3,9 +3,11 @@
  *
  * The normative format is formats/erd.md. A file stores the lattice size and
  * bit depth, the mesh's points, its constrained edges (as polylines) and its
- * wedge values; no connectivity. The decoder rebuilds the canonical CDT from
- * points and constraints, so decode(encode(mesh)) has the same points,
- * constrained edges and wedge values, and renders bit-identically.
+ * wedge values of each of its 1..4 channels (grey, grey+alpha, Y Co Cg, Y Co
+ * Cg alpha: mesh.h); no connectivity. The decoder rebuilds the canonical CDT
+ * from points and constraints, so decode(encode(mesh)) has the same points,
+ * constrained edges and every channel's wedge values, and renders
+ * bit-identically.
  *
  * The points other than polyline vertices are stored either as an occupancy
  * map or, for a mesh that remembers the density grid it was dithered from
@@ -201,8 +203,10 @@ ERD_API void erd_decode_limits_init(erd_decode_limits *l);
  *        error
  * @return ERD_OK; ERD_E_INVALID_ARG; ERD_E_FORMAT (bad signature, field,
  *         length or payload); ERD_E_CHECKSUM (CRC mismatch);
- *         ERD_E_UNSUPPORTED (unknown major version, critical flag, or
- *         channel count); ERD_E_LIMIT (exceeds `limits`); ERD_E_NOMEM.
+ *         ERD_E_UNSUPPORTED (unknown major version, critical flag, channel
+ *         count, or a colour tag its channel count does not take);
+ *         ERD_E_LIMIT (exceeds `limits`); ERD_E_NOMEM. The mesh has the
+ *         file's channels (1 grey, 2 grey+alpha, 3 Y Co Cg, 4 with alpha).
  */
 ERD_API erd_status erd_decode(const void *data, size_t size,
                               const erd_decode_limits *limits,
