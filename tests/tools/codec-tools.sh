@@ -65,13 +65,23 @@ expect_rc "encode no -o" 2 "$enc" "$sample"
 expect_rc "encode -n and -d" 2 "$enc" "$sample" -o "$tmp/x.erd" -n 10 -d 2
 expect_rc "encode bad method" 2 "$enc" "$sample" -o "$tmp/x.erd" --method nope
 expect_rc "decode bad extension" 2 "$dec" "$tmp/cam.erd" -o "$tmp/x.jpg"
-# Colour: refused with the option to type, encoded as its luma with --grey.
+# Colour: encoded in its channels, decoded in them; --grey gives its luma.
 awk 'BEGIN{w=24;h=16;print "P3";print w" "h;print 255;
   for(y=0;y<h;y++)for(x=0;x<w;x++)print (x<12?200:10)" "(y<8?30:220)" "90}' >"$tmp/colour.ppm"
-expect_rc "encode colour" 1 "$enc" "$tmp/colour.ppm" -o "$tmp/x.erd"
-[ "$(cat "$tmp/err")" = "erd-encode: $tmp/colour.ppm: colour input: use --grey to encode its luma" ] &&
-  ok "colour message" || bad "colour message: $(cat "$tmp/err")"
-run "encode colour --grey" "$enc" "$tmp/colour.ppm" -o "$tmp/colour.erd" --grey -d 5
+run "encode colour" "$enc" "$tmp/colour.ppm" -o "$tmp/colour.erd" -d 5
+"$info" "$tmp/colour.erd" | grep -q '^channels 3$' && ok "colour file has 3 channels" ||
+  bad "colour channels: $("$info" "$tmp/colour.erd" | grep channels)"
+run "decode colour" "$dec" "$tmp/colour.erd" -o "$tmp/colour-out.ppm"
+[ "$(head -c 2 "$tmp/colour-out.ppm")" = "P6" ] && ok "colour decodes to P6" || bad "colour output format"
+"$dec" "$tmp/colour.erd" -o - | head -c 2 | grep -q P6 && ok "colour stream is P6" || bad "colour stream"
+"$cmp" "$tmp/colour.ppm" "$tmp/colour-out.ppm" | grep -q 'rgb_psnr' && ok "compare colour" ||
+  bad "compare colour: $("$cmp" "$tmp/colour.ppm" "$tmp/colour-out.ppm")"
+expect_rc "decode colour to pgm" 1 "$dec" "$tmp/colour.erd" -o "$tmp/colour-out.pgm"
+case $(cat "$tmp/err") in *"--format png|tif|ppm"*) ok "colour pgm message" ;;
+  *) bad "colour pgm message: $(cat "$tmp/err")" ;; esac
+run "encode colour --grey" "$enc" "$tmp/colour.ppm" -o "$tmp/grey.erd" --grey -d 5
+"$info" "$tmp/grey.erd" | grep -q '^channels 1$' && ok "--grey file has 1 channel" || bad "--grey channels"
+run "decode colour with error image" "$dec" "$tmp/colour.erd" --error-image "$tmp/colour.ppm" "$tmp/err.png"
 for t in "$enc" "$dec" "$info"; do
   "$t" --help | grep -q '^usage:' && ok "$(basename "$t") --help" || bad "$(basename "$t") --help"
   "$t" --version | grep -q 'liberd' && ok "$(basename "$t") --version" || bad "$(basename "$t") --version"

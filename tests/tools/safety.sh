@@ -148,7 +148,7 @@ expect "unknown extension" 2 "erd-decode: $tmp/x.jpg: " "$dec" "$tmp/cam.erd" -o
 expect "unknown extension with --format" 0 "" "$dec" "$tmp/cam.erd" -o "$tmp/x.jpg" --format pgm
 expect "--mesh-svg without -o" 0 "" "$dec" "$tmp/cam.erd" --mesh-svg "$tmp/only.svg"
 [ -s "$tmp/only.svg" ] && ok "svg written alone" || bad "svg alone"
-"$dec" --help | head -2 | grep -q '\[-o OUT \[-f png|tif|pgm\]' && ok "usage shows -o optional and --format" \
+"$dec" --help | head -2 | grep -q '\[-o OUT \[-f png|tif|pgm|ppm\]' && ok "usage shows -o optional and --format" \
   || bad "usage line: $("$dec" --help | head -2)"
 expect "table2 without its images" 1 "erd-bench: $tmp/noimages: No such file or directory" \
   "$bench" table2 --images "$tmp/noimages"

@@ -799,29 +799,28 @@ START_TEST(metrics_of_the_first_layout_still_work)
 }
 END_TEST
 
-/* ---------------------------------------------- grey-only functions */
+/* ------------------------------------------- colour through the codec */
 
-START_TEST(grey_only_functions_refuse_colour)
+/* A colour image is generated and encoded in its channels (test_colour.c
+ * has the model's own tests): the file decodes to a mesh of 3 channels that
+ * renders RGB. */
+START_TEST(colour_images_are_encoded)
 {
-    erd_image *img = random_image(16, 16, 3, 8, 7);
-    erd_generate_options go;
-    erd_mesh *mesh = NULL;
+    erd_image *img = random_image(16, 16, 3, 8, 7), *out;
+    erd_mesh *mesh = NULL, *back = NULL;
+    erd_buffer b;
     erd_error err;
-    erd_generate_options_init(&go);
-    err.message[0] = '\0';
-    ck_assert_status(erd_generate(img, &go, &mesh, &err), ERD_E_UNSUPPORTED);
-    ck_assert_msg(strstr(err.message, "channels") != NULL, "%s", err.message);
-    ck_assert_ptr_null(mesh);
-    {
-        erd_buffer b;
-        ck_assert_status(erd_buffer_init(&b, NULL), ERD_OK);
-        err.message[0] = '\0';
-        ck_assert_status(erd_encode_image(img, NULL, NULL, &b, NULL, NULL, &err),
-                         ERD_E_UNSUPPORTED);
-        ck_assert_msg(strstr(err.message, "channels") != NULL, "%s", err.message);
-        ck_assert_uint_eq(b.size, 0);
-        erd_buffer_free(&b);
-    }
+    ck_assert_status(erd_buffer_init(&b, NULL), ERD_OK);
+    ck_assert_status(erd_encode_image(img, NULL, NULL, &b, &mesh, NULL, &err), ERD_OK);
+    ck_assert_uint_eq(erd_mesh_channels(mesh), 3);
+    ck_assert_status(erd_decode(b.data, b.size, NULL, NULL, &back, &err), ERD_OK);
+    ck_assert_uint_eq(erd_mesh_channels(back), 3);
+    ck_assert_status(erd_mesh_render(back, &out), ERD_OK);
+    ck_assert_uint_eq(erd_image_channels(out), 3);
+    erd_image_destroy(out);
+    erd_mesh_destroy(back);
+    erd_mesh_destroy(mesh);
+    erd_buffer_free(&b);
     erd_image_destroy(img);
 }
 END_TEST
@@ -847,7 +846,7 @@ int main(void)
 #endif
     tcase_add_test(met, colour_metrics);
     tcase_add_test(met, metrics_of_the_first_layout_still_work);
-    tcase_add_test(met, grey_only_functions_refuse_colour);
+    tcase_add_test(met, colour_images_are_encoded);
     suite_add_tcase(s, io);
     suite_add_tcase(s, rd);
     suite_add_tcase(s, met);
