@@ -1,8 +1,9 @@
 """erd: ERD triangle-mesh image models (liberd) for Python.
 
-A grey image becomes an ERD mesh -- a constrained Delaunay triangulation of
+An image becomes an ERD mesh -- a constrained Delaunay triangulation of
 lattice points whose constrained edges follow the image's edges, with one
-value per wedge -- and back, and a mesh becomes a compact .erd file::
+value per wedge and channel -- and back, and a mesh becomes a compact .erd
+file::
 
     import erd
     image, bits = erd.read_image("lena.png")       # true depth (sBIT, maxval, ...)
@@ -21,11 +22,18 @@ arguments, shapes the results as numpy arrays and maps errors to
 encode, render, reading, writing and comparing images) releases the GIL, and
 a Mesh may be shared by threads. A Mesh pickles as its .erd bytes.
 
-Arrays: images are 2-D (rows, columns) C-contiguous uint8 or uint16 arrays of
-the true sample values (a 12-bit image holds 0..4095). Other integer dtypes,
-other byte orders and non-contiguous views are converted (a copy); floating
-point and other dtypes are refused with TypeError. Images this module returns
-are uint8 for depths up to 8 bits and uint16 above.
+Arrays: images are (H, W) arrays for grey and (H, W, C) arrays for C = 2,
+3, 4 channels (grey and alpha; R, G, B; R, G, B and alpha, not
+premultiplied), C-contiguous uint8 or uint16 arrays of the true sample
+values (a 12-bit image holds 0..4095); an (H, W, 1) array is grey. Other
+integer dtypes, other byte orders and non-contiguous views are converted (a
+copy); floating point and other dtypes are refused with TypeError. Images
+this module returns are uint8 for depths up to 8 bits and uint16 above,
+(H, W) for grey and (H, W, C) otherwise.
+
+Colour: a mesh has 1 to 4 value channels on one triangulation
+(Mesh.channels), as its image: 1 grey; 2 grey and alpha; 3 Y, Co, Cg
+(rendered as R, G, B); 4 Y, Co, Cg and alpha (rendered as RGBA).
 """
 from __future__ import annotations
 
@@ -122,8 +130,9 @@ _ERROR_CLASSES = _make_error_classes()
 # ------------------------------------------------------------------ images
 
 _MAX_DIMENSION = _erd.MAX_DIMENSION
+_MAX_CHANNELS = 4
 _FORMATS = {"png": _erd.FORMAT_PNG, "tiff": _erd.FORMAT_TIFF, "tif": _erd.FORMAT_TIFF,
-            "pgm": _erd.FORMAT_PGM}
+            "pgm": _erd.FORMAT_PGM, "ppm": _erd.FORMAT_PPM, "pam": _erd.FORMAT_PPM}
 
 
 def _dtype_for(bits: int) -> np.dtype:
@@ -131,8 +140,13 @@ def _dtype_for(bits: int) -> np.dtype:
     return np.dtype(np.uint8) if bits <= 8 else np.dtype(np.uint16)
 
 
-def _new_image(height: int, width: int, bits: int) -> np.ndarray:
-    return np.empty((height, width), _dtype_for(bits))
+def _image_shape(height: int, width: int, channels: int) -> tuple:
+    """(H, W) for grey, (H, W, C) otherwise."""
+    return (height, width) if channels == 1 else (height, width, channels)
+
+
+def _new_image(height: int, width: int, channels: int, bits: int) -> np.ndarray:
+    return np.empty(_image_shape(height, width, channels), _dtype_for(bits))
 
 
 def _check_bits(bits, what: str = "bits") -> int:
@@ -145,18 +159,18 @@ def _check_bits(bits, what: str = "bits") -> int:
 
 
 def _as_image(array, bits, what: str = "image"):
-    """(C-contiguous uint8/uint16 array, width, height, bits) of an image
-    argument. The bits are required unless the dtype tells them (uint8: 8,
-    bool: 1): a uint16 array may hold any depth from 9 to 16 bits, and
-    guessing it silently changes the mesh. Samples above 2^bits - 1 are
-    refused (the C layer checks uint8/uint16 ones as it copies)."""
+    """(C-contiguous uint8/uint16 array, width, height, channels, bits) of
+    an image argument: (H, W) or (H, W, C) with C in 1..4. The bits are
+    required unless the dtype tells them (uint8: 8, bool: 1): a uint16 array
+    may hold any depth from 9 to 16 bits, and guessing it silently changes
+    the mesh. Samples above 2^bits - 1 are refused (the C layer checks
+    uint8/uint16 ones as it copies)."""
     a = np.asarray(array)
-    if a.ndim != 2:
-        hint = ("; a colour image? erd.read_image(path, grey=True) converts one"
-                if a.ndim == 3 else "")
-        raise ValueError(f"{what}: expected a 2-D grey image (rows, columns), "
-                         f"got shape {a.shape}{hint}")
-    height, width = a.shape
+    if not (a.ndim == 2 or (a.ndim == 3 and 1 <= a.shape[2] <= _MAX_CHANNELS)):
+        raise ValueError(f"{what} must be (H, W) or (H, W, C) with C in 1..{_MAX_CHANNELS} "
+                         f"(grey, grey+alpha, RGB, RGBA), got shape {a.shape}")
+    height, width = a.shape[:2]
+    channels = a.shape[2] if a.ndim == 3 else 1
     if not (1 <= width <= _MAX_DIMENSION and 1 <= height <= _MAX_DIMENSION):
         raise ValueError(f"{what}: width and height must be in 1..{_MAX_DIMENSION}, "
                          f"got {width} x {height}")
@@ -183,7 +197,7 @@ def _as_image(array, bits, what: str = "image"):
         raise TypeError(
             f"{what}: dtype {dt} is not an integer image; liberd models integer samples "
             "(convert it first, e.g. np.rint(x * 255).astype(np.uint8))")
-    return np.ascontiguousarray(a), width, height, bits
+    return np.ascontiguousarray(a), width, height, channels, bits
 
 
 def _is_bytes_like(obj) -> bool:
@@ -194,12 +208,14 @@ def read_image(source, *, grey: bool = False, max_pixels: int | None = None):
     """Read a PNG, TIFF, PGM, PPM or PAM image (chosen by content) with liberd's own rules.
 
     ``source`` is a path (str or os.PathLike) or the file's content
-    (bytes, bytearray or memoryview). Returns ``(array, bits)``: a 2-D uint8
+    (bytes, bytearray or memoryview). Returns ``(array, bits)``: a uint8
     (up to 8 bits) or uint16 array of the true sample values, and the true
-    depth -- from PNG sBIT, PGM maxval or TIFF MaxSampleValue, so a 12-bit
+    depth -- from PNG sBIT, Netpbm maxval or TIFF MaxSampleValue, so a 12-bit
     PNG gives bits 12 and values 0..4095 (see erd_image_read_memory() in
-    include/erd/image.h for the rules). Colour images are refused unless
-    ``grey=True``, which converts them with integer BT.709 luma.
+    include/erd/image.h for the rules). The array is (H, W) for a grey file
+    and (H, W, C) for grey+alpha (C = 2), RGB (3) and RGBA (4); palettes
+    are expanded. ``grey=True`` converts colour to one grey channel with
+    integer BT.709 luma (alpha dropped), an (H, W) array.
     ``max_pixels`` (default 2^28) refuses larger images with LimitError.
     """
     flags = _erd.READ_TO_GREY if _check_flag(grey, "grey") else 0
@@ -212,51 +228,74 @@ def read_image(source, *, grey: bool = False, max_pixels: int | None = None):
                     f"not {type(source).__name__}")
 
 
+_FORMAT_NAMES = "'png', 'tiff', 'pgm', 'ppm' or 'pam'"
+
+
 def _format_code(fmt, allow_auto: bool) -> int:
     if fmt is None and allow_auto:
         return _erd.FORMAT_AUTO
     if not isinstance(fmt, str):
-        raise TypeError(f"format must be 'png', 'tiff' or 'pgm', not {type(fmt).__name__}")
+        raise TypeError(f"format must be {_FORMAT_NAMES}, not {type(fmt).__name__}")
     code = _FORMATS.get(fmt.lower().lstrip("."))
     if code is None:
-        raise ValueError(f"format must be 'png', 'tiff' or 'pgm', not {fmt!r}")
+        raise ValueError(f"format must be {_FORMAT_NAMES}, not {fmt!r}")
     return code
 
 
-def write_image(path, array, bits: int | None = None, *, format: str | None = None) -> None:
-    """Write a grey image as PNG, TIFF or PGM.
+def _check_writable(code: int, path, channels: int) -> None:
+    """PGM holds grey only: say so, and what holds the image, before the
+    library's UnsupportedError would."""
+    if channels == 1:
+        return
+    pgm = code == _erd.FORMAT_PGM or (
+        code == _erd.FORMAT_AUTO and os.fsdecode(path).lower().endswith(".pgm"))
+    if pgm:
+        raise ValueError(f"PGM holds grey images only, and this image has {channels} "
+                         "channels: write it as PNG, TIFF, PPM or PAM (format='png', "
+                         "'tiff' or 'ppm'), or pass its first channel, array[..., 0]")
 
-    The format is ``format`` ('png', 'tiff' or 'pgm') or else the path's
-    extension (.png, .tif, .tiff, .pgm). The file records the true depth
-    (PNG sBIT, TIFF MaxSampleValue, PGM maxval), so read_image() gives back
+
+def write_image(path, array, bits: int | None = None, *, format: str | None = None) -> None:
+    """Write an image -- (H, W) grey, (H, W, C) grey+alpha, RGB or RGBA --
+    as PNG, TIFF, PGM or PPM/PAM.
+
+    The format is ``format`` ('png', 'tiff', 'pgm', or 'ppm' / 'pam', the
+    one Netpbm writer: P5 for grey, P6 for RGB, P7 PAM for alpha) or else
+    the path's extension (.png, .tif, .tiff, .pgm, .ppm, .pam). PGM holds
+    grey only (ValueError otherwise). The file records the true depth (PNG
+    sBIT, TIFF MaxSampleValue, Netpbm maxval), so read_image() gives back
     the same array and bits. ``bits`` is required for uint16 arrays (see
     generate()).
     """
     if not isinstance(path, (str, os.PathLike)):
         raise TypeError(f"path must be str or os.PathLike, not {type(path).__name__}")
     code = _format_code(format, True)
-    a, w, h, bits = _as_image(array, bits)
-    _erd.write_image(path, a, w, h, bits, code)
+    a, w, h, c, bits = _as_image(array, bits)
+    _check_writable(code, path, c)
+    _erd.write_image(path, a, w, h, c, bits, code)
 
 
 def encode_image(array, bits: int | None = None, *, format: str = "png") -> bytes:
-    """The bytes of write_image() for an in-memory file ('png', 'tiff' or 'pgm')."""
+    """The bytes of write_image() for an in-memory file ('png', 'tiff',
+    'pgm', 'ppm' or 'pam')."""
     code = _format_code(format, False)
-    a, w, h, bits = _as_image(array, bits)
-    return _erd.encode_image(a, w, h, bits, code)
+    a, w, h, c, bits = _as_image(array, bits)
+    _check_writable(code, "", c)
+    return _erd.encode_image(a, w, h, c, bits, code)
 
 
 _image_formats = None
 
 
 def image_formats() -> frozenset:
-    """The image formats this build reads and writes: 'pgm' always, 'png'
-    and 'tiff' when libpng and libtiff were found at build time."""
+    """The image formats this build reads and writes: 'pgm' and 'ppm'
+    (Netpbm: PGM, PPM and PAM) always, 'png' and 'tiff' when libpng and
+    libtiff were found at build time."""
     global _image_formats
     if _image_formats is None:
         found = set()
         one = np.zeros((1, 1), np.uint8)
-        for name in ("png", "tiff", "pgm"):
+        for name in ("png", "tiff", "pgm", "ppm"):
             try:
                 encode_image(one, 8, format=name)
                 found.add(name)
@@ -267,15 +306,18 @@ def image_formats() -> frozenset:
 
 
 def psnr(a, b, bits: int | None = None) -> float:
-    """PSNR in dB of image ``b`` against reference ``a`` (same shape), with
-    peak 2^bits - 1; +inf when they are equal. ``bits`` as in generate()."""
-    a, w, h, bits_a = _as_image(a, bits, "a")
-    b, w2, h2, bits_b = _as_image(b, bits, "b")
-    if (h, w) != (h2, w2):
-        raise ValueError(f"psnr(): shapes differ, {(h, w)} and {(h2, w2)}")
+    """PSNR in dB of image ``b`` against reference ``a`` (same shape, grey
+    or colour), with peak 2^bits - 1, over every sample of every channel
+    (for RGB the mean of the three channels' MSE, alpha counted when
+    present); +inf when they are equal. ``bits`` as in generate()."""
+    a, w, h, c, bits_a = _as_image(a, bits, "a")
+    b, w2, h2, c2, bits_b = _as_image(b, bits, "b")
+    if (h, w, c) != (h2, w2, c2):
+        raise ValueError(f"psnr(): shapes differ, {_image_shape(h, w, c)} and "
+                         f"{_image_shape(h2, w2, c2)}")
     if bits_a != bits_b:
         raise ValueError(f"psnr(): bit depths differ, {bits_a} and {bits_b}; pass bits=")
-    return _erd.psnr(a, b, w, h, bits_a)
+    return _erd.psnr(a, b, w, h, c, bits_a)
 
 
 # ------------------------------------------------------- tuning options
@@ -358,7 +400,9 @@ Wedges.__doc__ = """The wedges of a mesh, indexed by wedge id k (0..K-1):
   such edge (the single wedge of an interior vertex without constrained
   edges) the first triangle of erd_cdt_vertex_star()'s list; -1 on a 1-D
   domain, which has no triangles;
-- value[k] (uint16): the wedge's value, in sample units.
+- value[k] (uint16): the wedge's value in channel 0 (grey, or Y of a
+  colour mesh), in sample units; Mesh.channel_values(c) gives every
+  channel's.
 
 Mesh.corner_wedges gives the wedge each triangle corner sees, so
 ``w.value[mesh.corner_wedges]`` are the (M, 3) corner values."""
@@ -381,21 +425,49 @@ def _check_limit(value, name: str) -> int:
     return int(value)
 
 
-class Mesh:
-    """An ERD mesh: made by erd.generate() or erd.decode(), never changed.
+# What a mesh of each channel count models (its render's layout).
+_CHANNEL_NAMES = {1: "grey", 2: "grey+alpha", 3: "RGB", 4: "RGBA"}
 
-    Properties: ``width``, ``height`` and ``bits`` of the modelled image;
-    the counts; and as fresh numpy arrays: ``vertices`` (N, 2) int32 (x, y)
-    lattice points (x the column, y the row, pointing down), ``triangles``
-    (M, 3) int32 vertex ids (positive orientation), ``constrained`` (K, 2)
-    int32 vertex-id pairs of the constrained edges (lower id first, sorted),
-    ``wedges`` (see erd.Wedges) and ``corner_wedges`` (M, 3) int32.
+
+def _as_values(values, count: int, bits: int) -> np.ndarray:
+    """A C-contiguous uint16 array of ``count`` wedge values in 0..2^bits - 1."""
+    a = np.asarray(values)
+    if a.shape != (count,):
+        raise ValueError(f"values must be a 1-D array of the mesh's {count} wedge values "
+                         f"(mesh.wedge_count), got shape {a.shape}")
+    if a.dtype == np.bool_ or a.dtype.kind not in "ui":
+        raise TypeError(f"values must be integers, not {a.dtype}")
+    top = (1 << bits) - 1
+    if a.size and (int(a.min()) < 0 or int(a.max()) > top):
+        raise ValueError(f"values must be in 0..{top} for {bits} bits, "
+                         f"got {int(a.min())}..{int(a.max())}")
+    return np.ascontiguousarray(a, np.uint16)
+
+
+class Mesh:
+    """An ERD mesh: made by erd.generate() or erd.decode(), never changed
+    (with_channel_values() and with_channels() make changed copies).
+
+    Properties: ``width``, ``height``, ``bits`` and ``channels`` of the
+    modelled image; the counts; and as fresh numpy arrays: ``vertices``
+    (N, 2) int32 (x, y) lattice points (x the column, y the row, pointing
+    down), ``triangles`` (M, 3) int32 vertex ids (positive orientation),
+    ``constrained`` (K, 2) int32 vertex-id pairs of the constrained edges
+    (lower id first, sorted), ``wedges`` (see erd.Wedges) and
+    ``corner_wedges`` (M, 3) int32.
+
+    Channels: one triangulation and its wedges serve 1 to 4 value channels,
+    as many as the image had: 1 grey; 2 grey and alpha; 3 Y, Co, Cg,
+    rendered as R, G, B (formats/raster.md, "Channels"); 4 Y, Co, Cg and
+    alpha, rendered as RGBA. channel_values(c) reads the K wedge values of
+    channel c (Co and Cg are offset by 2^(bits-1): that value is no colour).
 
     A Mesh pickles as its .erd bytes (to_bytes()); unpickling decodes them,
     which gives the same points, constrained edges, wedge values and raster
     (vertex ids follow the decoder's order), whatever the mesh's size: the
     decoder's limits for untrusted files do not apply to a pickle, which is
-    trusted data by nature. Threads may share a Mesh.
+    trusted data by nature. copy.copy() and copy.deepcopy() give the same
+    mesh, ids and all, without encoding. Threads may share a Mesh.
     """
 
     __slots__ = ("_h", "_info", "__weakref__")
@@ -418,6 +490,9 @@ class Mesh:
     constrained_edge_count = property(lambda self: self._info[5],
                                       doc="Number of constrained edges.")
     wedge_count = property(lambda self: self._info[6], doc="K, the number of wedge values.")
+    channels = property(lambda self: self._info[7],
+                        doc="Value channels, 1..4: grey, grey+alpha, Y Co Cg (RGB), "
+                            "Y Co Cg alpha (RGBA).")
 
     @property
     def vertices(self) -> np.ndarray:
@@ -455,9 +530,48 @@ class Mesh:
         self._h.corner_wedges(out)
         return out
 
+    def _channel(self, channel) -> int:
+        if isinstance(channel, (bool, np.bool_)) or not isinstance(channel, numbers.Integral):
+            raise TypeError(f"channel must be an integer, not {type(channel).__name__}")
+        if not 0 <= int(channel) < self.channels:
+            raise IndexError(f"channel must be in 0..{self.channels - 1} (the mesh has "
+                             f"{self.channels}: {_CHANNEL_NAMES[self.channels]}), "
+                             f"not {channel}")
+        return int(channel)
+
+    def channel_values(self, channel: int) -> np.ndarray:
+        """(K,) uint16: the wedge values of one channel (0..channels-1), in
+        wedge-id order (see erd.Wedges); channel 0 is ``wedges.value``."""
+        c = self._channel(channel)
+        out = np.empty(self.wedge_count, np.uint16)
+        self._h.channel_values(c, out)
+        return out
+
+    def with_channel_values(self, channel: int, values) -> Mesh:
+        """A new Mesh, this one with the wedge values of ``channel`` replaced
+        by ``values`` ((K,) integers in 0..2^bits - 1, K = wedge_count);
+        this mesh is unchanged."""
+        c = self._channel(channel)
+        v = _as_values(values, self.wedge_count, self.bits)
+        return Mesh._wrap(self._h.with_channel_values(c, v))
+
+    def with_channels(self, channels: int) -> Mesh:
+        """A new Mesh of the same geometry with ``channels`` (1..4) value
+        channels: the channels both counts have keep their values, new ones
+        start neutral (Co, Cg 2^(bits-1): no colour; alpha 2^bits - 1:
+        opaque). So with_channels(3) of a grey mesh renders its grey as RGB,
+        and with_channels(1) of a colour mesh keeps its luma."""
+        if isinstance(channels, (bool, np.bool_)) or not isinstance(channels, numbers.Integral):
+            raise TypeError(f"channels must be an integer, not {type(channels).__name__}")
+        if not 1 <= int(channels) <= _MAX_CHANNELS:
+            raise ValueError(f"channels must be in 1..{_MAX_CHANNELS}, not {channels}")
+        return Mesh._wrap(self._h.with_channels(int(channels)))
+
     def render(self, scale=1) -> np.ndarray:
         """The image the model represents, bit-exact (formats/raster.md): a
-        (height, width) uint8 array up to 8 bits, uint16 above.
+        (height, width) array for a grey mesh, (height, width, channels) for
+        the others (R, G, B after the inverse colour transform, then alpha);
+        uint8 up to 8 bits, uint16 above.
 
         With ``scale`` != 1, the mesh rendered at round(scale * width) x
         round(scale * height) samples (formats/resample.md, as
@@ -472,12 +586,16 @@ class Mesh:
         return _render_scaled(self, scale)
 
     def psnr(self, image, bits: int | None = None) -> float:
-        """Exact PSNR in dB of the model against ``image`` (the mesh's size),
-        with peak 2^mesh.bits - 1, computed without rendering. ``bits`` is
-        the image's depth, by default the mesh's."""
-        a, w, h, bits = _as_image(image, self.bits if bits is None else bits)
+        """Exact PSNR in dB of the model against ``image`` (the mesh's size
+        and channels), with peak 2^mesh.bits - 1, over every sample (as
+        erd.psnr(image, mesh.render())); a grey mesh computes it without
+        rendering. ``bits`` is the image's depth, by default the mesh's."""
+        a, w, h, c, bits = _as_image(image, self.bits if bits is None else bits)
         if (w, h) != (self.width, self.height):
             raise ValueError(f"image is {w} x {h}, the mesh {self.width} x {self.height}")
+        if c != self.channels:
+            raise ValueError(f"image has {c} channel{'s' * (c > 1)}, the mesh "
+                             f"{self.channels} ({_CHANNEL_NAMES[self.channels]})")
         return self._h.psnr(a, bits)
 
     def to_bytes(self, value_step: int = 0) -> bytes:
@@ -490,8 +608,15 @@ class Mesh:
     def __reduce__(self):
         return (_unpickle_mesh, (self.to_bytes(),))
 
+    def __copy__(self) -> Mesh:
+        return Mesh._wrap(self._h)  # the handle never changes: share it
+
+    def __deepcopy__(self, memo) -> Mesh:
+        return Mesh._wrap(self._h)
+
     def __repr__(self) -> str:
-        return (f"<erd.Mesh {self.width}x{self.height} {self.bits}-bit: "
+        kind = "" if self.channels == 1 else " " + _CHANNEL_NAMES[self.channels]
+        return (f"<erd.Mesh {self.width}x{self.height} {self.bits}-bit{kind}: "
                 f"{self.vertex_count} vertices, {self.triangle_count} triangles, "
                 f"{self.constrained_edge_count} constrained edges, {self.wedge_count} wedges>")
 
@@ -518,7 +643,7 @@ def _check_step(value, allow_none: bool) -> int:
 
 
 def _generate(caller, array, bits, density, n, method, codec, value_step, opts):
-    a, w, h, bits = _as_image(array, bits)
+    a, w, h, c, bits = _as_image(array, bits)
     if not isinstance(method, str):
         raise TypeError(f"method must be a str, not {type(method).__name__}")
     m = _METHODS.get(method)
@@ -545,17 +670,19 @@ def _generate(caller, array, bits, density, n, method, codec, value_step, opts):
         dens = float(density)
     step = _check_step(value_step, allow_none=True)
     tuning = _tuning(opts, caller)
-    return _erd.generate(a, w, h, bits, codec, points, dens, m, step, tuning)
+    return _erd.generate(a, w, h, c, bits, codec, points, dens, m, step, tuning)
 
 
 def generate(array, bits: int | None = None, *, density: float | None = None,
              n: int | None = None, method: str = "joint", codec: bool = False,
              value_step=None, **options) -> Mesh:
-    """Generate the ERD mesh of a grey image.
+    """Generate the ERD mesh of an image.
 
-    ``array``: 2-D image of the true sample values; ``bits``: its depth,
-    required unless the dtype tells it (uint8: 8, bool: 1) -- use the bits
-    read_image() returns. ``density`` (a fraction of the pixels, default
+    ``array``: the image's true sample values, (H, W) grey or (H, W, C)
+    grey+alpha, RGB or RGBA; ``bits``: its depth, required unless the dtype
+    tells it (uint8: 8, bool: 1) -- use the bits read_image() returns. A
+    colour or alpha image makes one geometry (from its luma, and alpha) and
+    a mesh of as many channels (Y, Co, Cg for RGB; see Mesh). ``density`` (a fraction of the pixels, default
     0.02) or ``n`` (vertices, corners included) sets the mesh size.
     ``method``: 'joint' (joint least squares, default), 'paper' (Mostafavian
     and Adams), 'erded' (Tu and Adams) or 'ed' (error diffusion only, no

@@ -117,26 +117,31 @@ static int get_items(PyObject *obj, Py_buffer *view, const char *codes, Py_ssize
 
 /* ------------------------------------------------------------- images */
 
-/* Copy a C-contiguous uint8 ('B') or uint16 ('H') buffer of width*height
- * samples into a new 1-channel erd_image of `bits`, refusing samples above
+/* Copy a C-contiguous uint8 ('B') or uint16 ('H') buffer of
+ * width*height*channels samples (rows, columns, channels interleaved) into a
+ * new erd_image of `channels` and `bits`, refusing samples above
  * 2^bits - 1 (ValueError naming the first one). */
-static int image_from_buffer(PyObject *obj, uint32_t width, uint32_t height, uint32_t bits,
-                             erd_image **out)
+static int image_from_buffer(PyObject *obj, uint32_t width, uint32_t height, uint32_t channels,
+                             uint32_t bits, erd_image **out)
 {
     Py_buffer view;
     erd_image *img = NULL;
     erd_status st;
-    size_t n = (size_t)width * height, i, bad = (size_t)-1;
+    size_t n = (size_t)width * height * channels, i, bad = (size_t)-1;
     uint32_t maxv;
     if (bits < 1 || bits > 16) {
         PyErr_SetString(PyExc_ValueError, "bits must be in 1..16");
+        return -1;
+    }
+    if (channels < 1 || channels > ERD_IMAGE_MAX_CHANNELS) {
+        PyErr_SetString(PyExc_ValueError, "channels must be in 1..4");
         return -1;
     }
     if (get_items(obj, &view, "BH", (Py_ssize_t)n, 0, "image") != 0)
         return -1;
     maxv = (1u << bits) - 1u;
     Py_BEGIN_ALLOW_THREADS
-    st = erd_image_create(width, height, 1, bits, NULL, &img);
+    st = erd_image_create(width, height, channels, bits, NULL, &img);
     if (st == ERD_OK) {
         uint16_t *d = erd_image_data(img);
         if (view.itemsize == 1) {
@@ -160,10 +165,18 @@ static int image_from_buffer(PyObject *obj, uint32_t width, uint32_t height, uin
         return -1;
     }
     if (bad != (size_t)-1) {
-        PyErr_Format(PyExc_ValueError,
-                     "sample %u at row %zu, column %zu exceeds %u, the largest %u-bit value",
-                     (unsigned)erd_image_data(img)[bad], bad / width, bad % width,
-                     (unsigned)maxv, (unsigned)bits);
+        size_t pixel = bad / channels;
+        if (channels == 1)
+            PyErr_Format(PyExc_ValueError,
+                         "sample %u at row %zu, column %zu exceeds %u, the largest %u-bit value",
+                         (unsigned)erd_image_data(img)[bad], pixel / width, pixel % width,
+                         (unsigned)maxv, (unsigned)bits);
+        else
+            PyErr_Format(PyExc_ValueError,
+                         "sample %u at row %zu, column %zu, channel %zu exceeds %u, the "
+                         "largest %u-bit value",
+                         (unsigned)erd_image_data(img)[bad], pixel / width, pixel % width,
+                         bad % channels, (unsigned)maxv, (unsigned)bits);
         erd_image_destroy(img);
         PyBuffer_Release(&view);
         return -1;
@@ -173,14 +186,18 @@ static int image_from_buffer(PyObject *obj, uint32_t width, uint32_t height, uin
     return 0;
 }
 
-/* Call alloc(height, width, bits) for a writable C-contiguous uint8/uint16
- * array and copy the image into it. Returns the array (new reference). */
+/* Call alloc(height, width, channels, bits) for a writable C-contiguous
+ * uint8/uint16 array of height*width*channels items ((H, W) or (H, W, C)
+ * on the Python side) and copy the image into it. Returns the array (new
+ * reference). */
 static PyObject *image_to_array(const erd_image *img, PyObject *alloc)
 {
     uint32_t w = erd_image_width(img), h = erd_image_height(img), bits = erd_image_bits(img);
-    size_t n = (size_t)w * h, i;
+    uint32_t channels = erd_image_channels(img);
+    size_t n = (size_t)w * h * channels, i;
     Py_buffer view;
-    PyObject *arr = PyObject_CallFunction(alloc, "III", (unsigned)h, (unsigned)w, (unsigned)bits);
+    PyObject *arr = PyObject_CallFunction(alloc, "IIII", (unsigned)h, (unsigned)w,
+                                          (unsigned)channels, (unsigned)bits);
     if (arr == NULL)
         return NULL;
     if (get_items(arr, &view, "BH", (Py_ssize_t)n, 1, "image array") != 0) {
@@ -216,11 +233,6 @@ static PyObject *finish_read(erd_status st, erd_image *img, const erd_error *err
     PyObject *arr, *res;
     if (st != ERD_OK)
         return raise_err(st, err);
-    if (erd_image_channels(img) != 1) { /* the arrays are 2-D: colour only as luma */
-        erd_image_destroy(img);
-        return raise_status(ERD_E_UNSUPPORTED,
-                            "colour image: pass grey=True to read its BT.709 luma");
-    }
     arr = image_to_array(img, alloc);
     if (arr == NULL) {
         erd_image_destroy(img);
@@ -284,15 +296,15 @@ static PyObject *py_read_image_memory(PyObject *self, PyObject *args)
 static PyObject *py_write_image(PyObject *self, PyObject *args)
 {
     PyObject *path, *obj;
-    unsigned int w, h, bits, format;
+    unsigned int w, h, c, bits, format;
     erd_image *img = NULL;
     erd_error err;
     erd_status st;
     (void)self;
-    if (!PyArg_ParseTuple(args, "O&OIIII", PyUnicode_FSConverter, &path, &obj, &w, &h, &bits,
-                          &format))
+    if (!PyArg_ParseTuple(args, "O&OIIIII", PyUnicode_FSConverter, &path, &obj, &w, &h, &c,
+                          &bits, &format))
         return NULL;
-    if (image_from_buffer(obj, w, h, bits, &img) != 0) {
+    if (image_from_buffer(obj, w, h, c, bits, &img) != 0) {
         Py_DECREF(path);
         return NULL;
     }
@@ -310,15 +322,15 @@ static PyObject *py_write_image(PyObject *self, PyObject *args)
 static PyObject *py_encode_image(PyObject *self, PyObject *args)
 {
     PyObject *obj, *res;
-    unsigned int w, h, bits, format;
+    unsigned int w, h, c, bits, format;
     erd_image *img = NULL;
     erd_buffer buf;
     erd_error err;
     erd_status st;
     (void)self;
-    if (!PyArg_ParseTuple(args, "OIIII", &obj, &w, &h, &bits, &format))
+    if (!PyArg_ParseTuple(args, "OIIIII", &obj, &w, &h, &c, &bits, &format))
         return NULL;
-    if (image_from_buffer(obj, w, h, bits, &img) != 0)
+    if (image_from_buffer(obj, w, h, c, bits, &img) != 0)
         return NULL;
     err_clear(&err);
     erd_buffer_init(&buf, NULL);
@@ -338,17 +350,17 @@ static PyObject *py_encode_image(PyObject *self, PyObject *args)
 static PyObject *py_psnr(PyObject *self, PyObject *args)
 {
     PyObject *a, *b;
-    unsigned int w, h, bits;
+    unsigned int w, h, c, bits;
     erd_image *ia = NULL, *ib = NULL;
     erd_image_metrics m;
     erd_error err;
     erd_status st;
     (void)self;
-    if (!PyArg_ParseTuple(args, "OOIII", &a, &b, &w, &h, &bits))
+    if (!PyArg_ParseTuple(args, "OOIIII", &a, &b, &w, &h, &c, &bits))
         return NULL;
-    if (image_from_buffer(a, w, h, bits, &ia) != 0)
+    if (image_from_buffer(a, w, h, c, bits, &ia) != 0)
         return NULL;
-    if (image_from_buffer(b, w, h, bits, &ib) != 0) {
+    if (image_from_buffer(b, w, h, c, bits, &ib) != 0) {
         erd_image_destroy(ia);
         return NULL;
     }
@@ -390,16 +402,117 @@ static void MeshHandle_dealloc(MeshHandle *self)
     PyObject_Free(self);
 }
 
-/* (width, height, bits, vertices, triangles, constrained edges, wedges) */
+/* (width, height, bits, vertices, triangles, constrained edges, wedges,
+ *  channels) */
 static PyObject *mh_info(MeshHandle *self, PyObject *unused)
 {
     const erd_mesh *m = self->mesh;
     (void)unused;
-    return Py_BuildValue("(IIIIIII)", (unsigned)erd_mesh_width(m), (unsigned)erd_mesh_height(m),
-                         (unsigned)erd_mesh_bits(m), (unsigned)erd_mesh_vertex_count(m),
+    return Py_BuildValue("(IIIIIIII)", (unsigned)erd_mesh_width(m),
+                         (unsigned)erd_mesh_height(m), (unsigned)erd_mesh_bits(m),
+                         (unsigned)erd_mesh_vertex_count(m),
                          (unsigned)erd_mesh_triangle_count(m),
                          (unsigned)erd_mesh_constrained_edge_count(m),
-                         (unsigned)erd_mesh_wedge_count(m));
+                         (unsigned)erd_mesh_wedge_count(m), (unsigned)erd_mesh_channels(m));
+}
+
+/* channel_values(channel, out): copy the K wedge values of one channel into
+ * a uint16 buffer of K items. */
+static PyObject *mh_channel_values(MeshHandle *self, PyObject *args)
+{
+    const erd_mesh *m = self->mesh;
+    uint32_t nk = erd_mesh_wedge_count(m);
+    unsigned int channel;
+    const uint16_t *values;
+    PyObject *obj;
+    Py_buffer view;
+    if (!PyArg_ParseTuple(args, "IO", &channel, &obj))
+        return NULL;
+    values = erd_mesh_channel_values(m, channel);
+    if (values == NULL) {
+        PyErr_Format(PyExc_IndexError, "channel %u: the mesh has %u", channel,
+                     (unsigned)erd_mesh_channels(m));
+        return NULL;
+    }
+    if (get_items(obj, &view, "H", nk, 1, "channel values") != 0)
+        return NULL;
+    Py_BEGIN_ALLOW_THREADS
+    if (nk)
+        memcpy(view.buf, values, (size_t)nk * sizeof(uint16_t));
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&view);
+    Py_RETURN_NONE;
+}
+
+/* A deep copy of the handle's mesh, for the calls that make a changed mesh
+ * (the handle itself never changes); NULL with an exception set. */
+static erd_mesh *clone_mesh(const MeshHandle *self)
+{
+    erd_mesh *copy = NULL;
+    erd_status st;
+    Py_BEGIN_ALLOW_THREADS
+    st = erd_mesh_clone(self->mesh, &copy);
+    Py_END_ALLOW_THREADS
+    if (st != ERD_OK) {
+        raise_status(st, "");
+        return NULL;
+    }
+    return copy;
+}
+
+/* Wrap `copy` after a change, or raise the library's error and free it. */
+static PyObject *finish_change(erd_mesh *copy, erd_status st)
+{
+    if (st != ERD_OK) {
+        PyObject *res = raise_status(st, erd_mesh_last_error(copy));
+        erd_mesh_destroy(copy);
+        return res;
+    }
+    return wrap_mesh(copy);
+}
+
+/* with_channel_values(channel, values) -> a new handle: a copy of the mesh
+ * with one channel's K wedge values replaced (uint16 buffer of K items). */
+static PyObject *mh_with_channel_values(MeshHandle *self, PyObject *args)
+{
+    unsigned int channel;
+    PyObject *obj;
+    Py_buffer view;
+    erd_mesh *copy;
+    erd_status st;
+    if (!PyArg_ParseTuple(args, "IO", &channel, &obj))
+        return NULL;
+    if (get_items(obj, &view, "H", erd_mesh_wedge_count(self->mesh), 0, "channel values") != 0)
+        return NULL;
+    copy = clone_mesh(self);
+    if (copy == NULL) {
+        PyBuffer_Release(&view);
+        return NULL;
+    }
+    Py_BEGIN_ALLOW_THREADS
+    st = erd_mesh_set_channel_values(copy, channel, (const uint16_t *)view.buf,
+                                     erd_mesh_wedge_count(copy));
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&view);
+    return finish_change(copy, st);
+}
+
+/* with_channels(channels) -> a new handle: a copy of the mesh with that many
+ * value channels (erd_mesh_set_channels: new ones neutral). */
+static PyObject *mh_with_channels(MeshHandle *self, PyObject *args)
+{
+    unsigned int channels;
+    erd_mesh *copy;
+    erd_status st;
+    if (!PyArg_ParseTuple(args, "I", &channels))
+        return NULL;
+    copy = clone_mesh(self);
+    if (copy == NULL)
+        return NULL;
+    Py_BEGIN_ALLOW_THREADS
+    st = erd_mesh_set_channels(copy, channels);
+    Py_END_ALLOW_THREADS
+    return finish_change(copy, st);
 }
 
 /* The fills below write int32 arrays the Python side allocated with the
@@ -598,7 +711,8 @@ fail:
     return NULL;
 }
 
-/* render(alloc): the bit-exact raster, copied into alloc(h, w, bits). */
+/* render(alloc): the bit-exact raster, copied into alloc(h, w, channels,
+ * bits). */
 static PyObject *mh_render(MeshHandle *self, PyObject *alloc)
 {
     erd_image *img = NULL;
@@ -615,7 +729,7 @@ static PyObject *mh_render(MeshHandle *self, PyObject *alloc)
 }
 
 /* render_scaled(alloc, width, height): the raster at another size
- * (formats/resample.md), copied into alloc(height, width, bits). */
+ * (formats/resample.md), copied into alloc(height, width, channels, bits). */
 static PyObject *mh_render_scaled(MeshHandle *self, PyObject *args)
 {
     erd_image *img = NULL;
@@ -662,7 +776,7 @@ static PyObject *mh_encode(MeshHandle *self, PyObject *args)
 }
 
 /* psnr(image, bits): the exact PSNR of the model against an image of the
- * mesh's size, without rendering it. */
+ * mesh's size and channels (grey meshes: without rendering it). */
 static PyObject *mh_psnr(MeshHandle *self, PyObject *args)
 {
     PyObject *obj;
@@ -672,8 +786,8 @@ static PyObject *mh_psnr(MeshHandle *self, PyObject *args)
     double psnr = 0;
     if (!PyArg_ParseTuple(args, "OI", &obj, &bits))
         return NULL;
-    if (image_from_buffer(obj, erd_mesh_width(self->mesh), erd_mesh_height(self->mesh), bits,
-                          &img) != 0)
+    if (image_from_buffer(obj, erd_mesh_width(self->mesh), erd_mesh_height(self->mesh),
+                          erd_mesh_channels(self->mesh), bits, &img) != 0)
         return NULL;
     Py_BEGIN_ALLOW_THREADS
     st = erd_mesh_psnr(self->mesh, img, &psnr);
@@ -691,6 +805,9 @@ static PyMethodDef MeshHandle_methods[] = {
     {"constrained", (PyCFunction)mh_constrained, METH_O, NULL},
     {"corner_wedges", (PyCFunction)mh_corner_wedges, METH_O, NULL},
     {"wedges", (PyCFunction)mh_wedges, METH_VARARGS, NULL},
+    {"channel_values", (PyCFunction)mh_channel_values, METH_VARARGS, NULL},
+    {"with_channel_values", (PyCFunction)mh_with_channel_values, METH_VARARGS, NULL},
+    {"with_channels", (PyCFunction)mh_with_channels, METH_VARARGS, NULL},
     {"render", (PyCFunction)mh_render, METH_O, NULL},
     {"render_scaled", (PyCFunction)mh_render_scaled, METH_VARARGS, NULL},
     {"encode", (PyCFunction)mh_encode, METH_VARARGS, NULL},
@@ -703,18 +820,18 @@ static PyTypeObject MeshHandle_Type = {
     .tp_basicsize = sizeof(MeshHandle),
     .tp_dealloc = (destructor)MeshHandle_dealloc,
     .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_doc = "An erd_mesh owned by Python (made by generate or decode only).",
+    .tp_doc = "An erd_mesh owned by Python (made by generate, decode or the with_* copies).",
     .tp_methods = MeshHandle_methods,
 };
 
 /* ------------------------------------------------- generate and decode */
 
-/* generate(image, width, height, bits, codec, points, density, method,
+/* generate(image, width, height, channels, bits, codec, points, density, method,
  *          value_step (-1: the preset's), [(name, value), ...]) */
 static PyObject *py_generate(PyObject *self, PyObject *args)
 {
     PyObject *obj, *tuning, *seq;
-    unsigned int w, h, bits, points, method;
+    unsigned int w, h, c, bits, points, method;
     int codec, step;
     double density;
     erd_generate_options o;
@@ -724,8 +841,8 @@ static PyObject *py_generate(PyObject *self, PyObject *args)
     erd_status st;
     Py_ssize_t i, n;
     (void)self;
-    if (!PyArg_ParseTuple(args, "OIIIpIdIiO", &obj, &w, &h, &bits, &codec, &points, &density,
-                          &method, &step, &tuning))
+    if (!PyArg_ParseTuple(args, "OIIIIpIdIiO", &obj, &w, &h, &c, &bits, &codec, &points,
+                          &density, &method, &step, &tuning))
         return NULL;
     if (codec)
         erd_generate_options_init_codec(&o);
@@ -756,7 +873,7 @@ static PyObject *py_generate(PyObject *self, PyObject *args)
         }
     }
     Py_DECREF(seq);
-    if (image_from_buffer(obj, w, h, bits, &img) != 0)
+    if (image_from_buffer(obj, w, h, c, bits, &img) != 0)
         return NULL;
     err_clear(&err);
     Py_BEGIN_ALLOW_THREADS
@@ -938,6 +1055,7 @@ PyMODINIT_FUNC PyInit__erd(void)
         PyModule_AddIntConstant(m, "FORMAT_PNG", ERD_FORMAT_PNG) < 0 ||
         PyModule_AddIntConstant(m, "FORMAT_TIFF", ERD_FORMAT_TIFF) < 0 ||
         PyModule_AddIntConstant(m, "FORMAT_PGM", ERD_FORMAT_PGM) < 0 ||
+        PyModule_AddIntConstant(m, "FORMAT_PPM", ERD_FORMAT_PPM) < 0 ||
         PyModule_AddIntConstant(m, "METHOD_JOINT", ERD_METHOD_JOINT) < 0 ||
         PyModule_AddIntConstant(m, "METHOD_PAPER", ERD_METHOD_PAPER) < 0 ||
         PyModule_AddIntConstant(m, "METHOD_ERDED", ERD_METHOD_ERDED) < 0 ||

@@ -84,16 +84,24 @@ def test_out_of_range_samples():
         erd.generate(np.full((4, 4), 5000, np.int64), 12)
 
 
-@pytest.mark.parametrize("shape", [(), (5,), (4, 4, 3), (1, 4, 4), (0, 4), (4, 0), (65536, 1)])
+@pytest.mark.parametrize("shape", [(), (5,), (4, 4, 5), (4, 4, 0), (2, 2, 2, 2), (0, 4), (4, 0),
+                                   (65536, 1), (0, 4, 3)])
 def test_bad_shapes(shape):
-    a = np.zeros(shape, np.uint8) if shape != (65536, 1) else np.zeros(shape, np.uint8)
+    a = np.zeros(shape, np.uint8)
     with pytest.raises(ValueError):
         erd.generate(a)
 
 
-def test_colour_array_hint():
-    with pytest.raises(ValueError, match="grey=True"):
-        erd.generate(np.zeros((4, 4, 3), np.uint8))
+@pytest.mark.parametrize("shape", [(5,), (4, 4, 5), (2, 2, 2, 2)])
+def test_bad_shape_message_names_the_layouts(shape):
+    a = np.zeros(shape, np.uint8)
+    layouts = r"image must be \(H, W\) or \(H, W, C\) with C in 1..4"
+    with pytest.raises(ValueError, match=layouts):
+        erd.generate(a)
+    with pytest.raises(ValueError, match=layouts):
+        erd.write_image("x.png", a)
+    with pytest.raises(ValueError, match=r"a must be \(H, W\) or"):
+        erd.psnr(a, a)
 
 
 @pytest.mark.parametrize("bits,exc", [(0, ValueError), (17, ValueError), (8.0, TypeError),

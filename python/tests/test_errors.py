@@ -124,13 +124,17 @@ def test_exceptions_from_c_are_the_registered_classes():
         _erd.decode(b"", 0, 0, 0, 0)
     # Direct misuse of the private layer is refused, not crashed.
     with pytest.raises(TypeError):
-        _erd.generate(np.zeros((2, 2), np.float32), 2, 2, 8, False, 0, 0.0, 0, -1, [])
+        _erd.generate(np.zeros((2, 2), np.float32), 2, 2, 1, 8, False, 0, 0.0, 0, -1, [])
     with pytest.raises(ValueError):
-        _erd.generate(np.zeros((2, 2), np.uint8), 3, 2, 8, False, 0, 0.0, 0, -1, [])
+        _erd.generate(np.zeros((2, 2), np.uint8), 3, 2, 1, 8, False, 0, 0.0, 0, -1, [])
     with pytest.raises(ValueError):
-        _erd.generate(np.zeros((2, 2), np.uint8), 2, 2, 0, False, 0, 0.0, 0, -1, [])
+        _erd.generate(np.zeros((2, 2), np.uint8), 2, 2, 3, 8, False, 0, 0.0, 0, -1, [])
+    with pytest.raises(ValueError):
+        _erd.generate(np.zeros((2, 2), np.uint8), 2, 2, 5, 8, False, 0, 0.0, 0, -1, [])
+    with pytest.raises(ValueError):
+        _erd.generate(np.zeros((2, 2), np.uint8), 2, 2, 1, 0, False, 0, 0.0, 0, -1, [])
     with pytest.raises(erd.InvalidArgumentError):
-        _erd.generate(np.zeros((2, 2), np.uint8), 2, 2, 8, False, 0, 0.0, 9, -1, [])
+        _erd.generate(np.zeros((2, 2), np.uint8), 2, 2, 1, 8, False, 0, 0.0, 9, -1, [])
     m = erd.generate(np.zeros((4, 4), np.uint8), density=1)
     with pytest.raises(ValueError):
         m._h.vertices(np.empty((3, 2), np.int32))
@@ -139,6 +143,14 @@ def test_exceptions_from_c_are_the_registered_classes():
     with pytest.raises((ValueError, BufferError)):
         m._h.vertices(np.empty((16, 2), np.int32)[:, :1])
     with pytest.raises(TypeError):
-        m._h.render(lambda h, w, b: np.empty((h, w), np.float32))
+        m._h.render(lambda h, w, c, b: np.empty((h, w), np.float32))
     with pytest.raises(ZeroDivisionError):
-        m._h.render(lambda h, w, b: 1 / 0)
+        m._h.render(lambda h, w, c, b: 1 / 0)
+    with pytest.raises(ValueError):  # the allocator's array must hold every channel
+        m.with_channels(3)._h.render(lambda h, w, c, b: np.empty((h, w), np.uint8))
+    with pytest.raises(IndexError):
+        m._h.channel_values(1, np.empty(m.wedge_count, np.uint16))
+    with pytest.raises(erd.InvalidArgumentError):  # no such channel: the library says so
+        m._h.with_channel_values(1, np.zeros(m.wedge_count, np.uint16))
+    with pytest.raises(erd.InvalidArgumentError):
+        m._h.with_channels(5)

@@ -12,7 +12,7 @@ FORMATS = sorted(erd.image_formats())
 
 
 def test_formats():
-    assert "pgm" in erd.image_formats() <= {"png", "tiff", "pgm"}
+    assert {"pgm", "ppm"} <= erd.image_formats() <= {"png", "tiff", "pgm", "ppm"}
 
 
 @pytest.mark.parametrize("fmt", FORMATS)
@@ -86,14 +86,14 @@ def test_pgm_maxval_depth():
 
 
 @pytest.mark.skipif("png" not in erd.image_formats(), reason="built without libpng")
-def test_colour_needs_grey():
+def test_colour_is_read_as_colour_or_as_luma():
     rgb = np.zeros((3, 4, 3), np.uint8)
     rgb[..., 0], rgb[..., 1], rgb[..., 2] = 200, 100, 50
     rgb[0, 0] = (7, 7, 7)
     colour = _png(4, 3, 8, rgb.reshape(3, 12), colour=True)
-    with pytest.raises(erd.UnsupportedError) as e:
-        erd.read_image(colour)
-    assert e.value.status == "ERD_E_UNSUPPORTED" and e.value.message
+    img, bits = erd.read_image(colour)
+    assert bits == 8 and img.shape == (3, 4, 3) and img.dtype == np.uint8
+    assert np.array_equal(img, rgb)
     img, bits = erd.read_image(colour, grey=True)
     assert bits == 8 and img.shape == (3, 4)
     # BT.709, integer-exact (include/erd/image.h): grey stays grey.
