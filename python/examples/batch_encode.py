@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Encode every image of a folder as .erd files, in parallel, with a progress bar.
 
-    python batch_encode.py IMAGES OUT [--density 0.02] [--workers N] [--processes]
+    python batch_encode.py IMAGES OUT [--density 0.02] [--grey] [--workers N] [--processes]
 
-Each image (PNG, TIFF or PGM, read with liberd's true-depth rules; colour
-images converted to grey) becomes OUT/<name>.erd, the bytes erd-encode would
-write. erd releases the GIL while it works, so a thread pool uses every core
+Each image (PNG, TIFF, PGM, PPM or PAM, read with liberd's true-depth rules;
+colour and alpha kept as they are, or with --grey converted to their BT.709
+luma) becomes OUT/<name>.erd, the bytes erd-encode (with the same --grey)
+would write. erd releases the GIL while it works, so a thread pool uses every core
 (the default, --workers = the number of CPUs); --processes uses a process
 pool instead (meshes and bytes pickle, so the same code runs on Dask or Ray
 workers). The progress bar is tqdm's when tqdm is installed, else a counter.
@@ -19,16 +20,16 @@ import time
 
 import erd
 
-SUFFIXES = {".png", ".tif", ".tiff", ".pgm"}
+SUFFIXES = {".png", ".tif", ".tiff", ".pgm", ".ppm", ".pam"}
 
 
-def encode_one(src: pathlib.Path, dst: pathlib.Path, density: float):
+def encode_one(src: pathlib.Path, dst: pathlib.Path, density: float, grey: bool):
     """Encode one image; returns (name, pixels, bytes, PSNR in dB)."""
-    image, bits = erd.read_image(src, grey=True)
+    image, bits = erd.read_image(src, grey=grey)
     mesh = erd.generate(image, bits, density=density, codec=True)
     data = mesh.to_bytes()
     dst.write_bytes(data)
-    return src.name, image.size, len(data), mesh.psnr(image)
+    return src.name, mesh.width * mesh.height, len(data), mesh.psnr(image)
 
 
 class Counter:
@@ -60,13 +61,15 @@ def main(argv=None):
     ap.add_argument("out", type=pathlib.Path)
     ap.add_argument("--density", type=float, default=0.02,
                     help="fraction of the pixels that become vertices (default 0.02)")
+    ap.add_argument("--grey", action="store_true",
+                    help="encode the BT.709 luma of colour images (as erd-encode --grey)")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--processes", action="store_true", help="a process pool, not threads")
     args = ap.parse_args(argv)
 
     sources = sorted(p for p in args.images.iterdir() if p.suffix.lower() in SUFFIXES)
     if not sources:
-        ap.error(f"no PNG, TIFF or PGM images in {args.images}")
+        ap.error(f"no PNG, TIFF, PGM, PPM or PAM images in {args.images}")
     args.out.mkdir(parents=True, exist_ok=True)
     pool_type = (concurrent.futures.ProcessPoolExecutor if args.processes
                  else concurrent.futures.ThreadPoolExecutor)
@@ -74,7 +77,8 @@ def main(argv=None):
     results, failures = [], []
     bar = progress(len(sources))
     with pool_type(args.workers) as pool:
-        futures = {pool.submit(encode_one, p, args.out / (p.stem + ".erd"), args.density): p
+        futures = {pool.submit(encode_one, p, args.out / (p.stem + ".erd"), args.density,
+                               args.grey): p
                    for p in sources}
         for fut in concurrent.futures.as_completed(futures):
             try:

@@ -3,6 +3,7 @@ import pathlib
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import erd
@@ -18,6 +19,7 @@ def test_batch_encode(tmp_path, mode):
     src = tmp_path / "in"
     src.mkdir()
     imgs = {f"im{i}.pgm": synthetic(40 + i, 30, seed=i) for i in range(4)}
+    imgs["rgb.ppm"] = np.stack([synthetic(36, 28, seed=s) for s in (7, 8, 9)], axis=-1)
     for name, img in imgs.items():
         erd.write_image(src / name, img)
     (src / "broken.png").write_bytes(b"not a png")
@@ -27,8 +29,8 @@ def test_batch_encode(tmp_path, mode):
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 1, p.stderr  # the broken image is reported
     assert "broken.png\tfailed:" in p.stderr
-    assert "5/5" in p.stderr or "5it" in p.stderr or "5/5 " in p.stderr
+    assert "6/6" in p.stderr or "6it" in p.stderr
     for name, img in imgs.items():
-        data = (tmp_path / "out" / name.replace(".pgm", ".erd")).read_bytes()
+        data = (tmp_path / "out" / (name[:-4] + ".erd")).read_bytes()
         assert data == erd.encode(img, 8, density=0.05)
         assert name in p.stdout
