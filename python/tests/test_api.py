@@ -117,6 +117,11 @@ try:
 except erd.FormatError as e:
     s: str = e.status + e.message
 m2 = pickle.loads(pickle.dumps(m))
+rgb: erd.Mesh = erd.generate(np.zeros((8, 8, 3), np.uint8)).with_channels(4)
+n: int = rgb.channels
+co: np.ndarray = rgb.channel_values(1)
+m3: erd.Mesh = rgb.with_channel_values(1, co).with_channel_values(2, [128] * rgb.wedge_count)
+erd.write_image("x.ppm", m3.render(), 8, format="pam")
 """
 
 
