@@ -310,3 +310,11 @@ def test_colour_pickle_keeps_channels():
     back = pickle.loads(pickle.dumps(m))
     assert back.channels == 3
     assert np.array_equal(back.render(), m.render())
+
+
+def test_colour_benchmark_image(images_dir):
+    rgb, bits = erd.read_image(images_dir / "color" / "lena_color.png")
+    assert bits == 8 and rgb.shape == (512, 512, 3) and rgb.dtype == np.uint8
+    m = erd.generate(rgb, bits, density=0.02)
+    assert m.channels == 3 and m.render().shape == rgb.shape
+    assert m.psnr(rgb) > 25

@@ -58,3 +58,28 @@ def test_tools_decode_what_python_writes(tools_dir, tmp_path):
                     str(tmp_path / "m.pgm")], check=True)
     back, bits = erd.read_image(tmp_path / "m.pgm")
     assert bits == 12 and np.array_equal(back, m.render())
+
+
+def _rgb_file(tmp_path):
+    rgb = np.stack([synthetic(60, 44, seed=s) for s in (1, 2, 3)], axis=-1)
+    path = tmp_path / "rgb.ppm"
+    erd.write_image(path, rgb)
+    return rgb, path
+
+
+def test_encode_equals_erd_encode_colour(tools_dir, tmp_path):
+    rgb, path = _rgb_file(tmp_path)
+    assert erd.encode(rgb, density=0.05) == tool_bytes(tools_dir, tmp_path, path, ["-d", "5"])
+    grey, bits = erd.read_image(path, grey=True)
+    assert erd.encode(grey, bits, density=0.05) == tool_bytes(
+        tools_dir, tmp_path, path, ["-d", "5", "--grey"])
+
+
+def test_tools_decode_colour_as_python_does(tools_dir, tmp_path):
+    rgb, _ = _rgb_file(tmp_path)
+    data = erd.encode(rgb, density=0.05)
+    (tmp_path / "m.erd").write_bytes(data)
+    subprocess.run([str(tools_dir / "erd-decode"), str(tmp_path / "m.erd"), "-o",
+                    str(tmp_path / "m.ppm")], check=True)
+    back, bits = erd.read_image(tmp_path / "m.ppm")
+    assert bits == 8 and np.array_equal(back, erd.decode(data).render())
