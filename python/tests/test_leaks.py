@@ -89,3 +89,39 @@ def test_memory_flat_over_10000_cycles():
     growth = rss_bytes() - start
     print(f"RSS growth over 10,000 cycles: {growth / 1e6:.2f} MB")
     assert growth < 5e6, f"RSS grew by {growth / 1e6:.1f} MB over 10,000 cycles"
+
+
+def test_colour_calls_keep_nothing(tmp_path):
+    """The colour paths (images of 2..4 channels, channel values, the
+    with_* copies and their errors) keep no reference and no memory."""
+    rgb = np.stack([synthetic(24, 20, seed=s) for s in (1, 2, 3)], axis=-1)
+    m = erd.generate(rgb, density=0.1)
+    vals = m.channel_values(1)
+    bad_vals = np.full(m.wedge_count, 300, np.uint16)
+
+    def cycle():
+        c = erd.generate(rgb, density=0.1)
+        c.render(), c.render(1.5), c.psnr(rgb), erd.psnr(rgb, rgb)
+        c.with_channel_values(2, vals).with_channels(4).channel_values(3)
+        erd.read_image(erd.encode_image(rgb, format="ppm"))
+        for call in (lambda: m._h.with_channel_values(1, bad_vals),  # library refuses
+                     lambda: m._h.with_channels(0), lambda: c.channel_values(3),
+                     lambda: erd.write_image(tmp_path / "x.pgm", rgb)):
+            try:
+                call()
+            except (erd.Error, ValueError, IndexError):
+                pass
+
+    objs = [rgb, vals, bad_vals, m._h, erd._new_image]
+    for _ in range(200):
+        cycle()
+    gc.collect()
+    before = [sys.getrefcount(o) for o in objs] if hasattr(sys, "getrefcount") else None
+    start = rss_bytes()
+    for _ in range(2000):
+        cycle()
+    gc.collect()
+    if before is not None:
+        assert [sys.getrefcount(o) for o in objs] == before
+    growth = rss_bytes() - start
+    assert growth < 5e6, f"RSS grew by {growth / 1e6:.1f} MB over 2,000 colour cycles"
