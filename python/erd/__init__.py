@@ -702,7 +702,9 @@ def encode(array, bits: int | None = None, *, density: float | None = None,
            value_step=None, **options) -> bytes:
     """generate(...).to_bytes() with the compression preset by default:
     the bytes ``erd-encode IN -o OUT -d 2`` writes for the same image and
-    options."""
+    options (a colour image as colour, as erd-encode without --grey; the
+    luma of read_image(path, grey=True) is what erd-encode --grey
+    encodes)."""
     h = _generate("encode", array, bits, density, n, method, codec, value_step, options)
     return h.encode(0)
 
