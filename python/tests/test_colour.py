@@ -197,8 +197,9 @@ def test_encode_colour(tmp_path):
     data = erd.encode(img, density=0.05)
     assert data == erd.generate(img, density=0.05, codec=True).to_bytes()
     assert erd.encode(img, density=0.05, value_step="auto") == data
-    coarse = erd.encode(img, density=0.05, value_step=16)
-    assert len(coarse) <= len(data)
+    coarse = erd.decode(erd.encode(img, density=0.05, value_step=32))
+    v = coarse.wedges.value.astype(int)  # Y on the value grid
+    assert ((v % 32 == 0) | (v == 255)).all()
     fine = erd.generate(img, density=0.05, codec=True, value_step=1)
     assert erd.encode(img, density=0.05, value_step=1) == fine.to_bytes()
 
