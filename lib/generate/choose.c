@@ -83,11 +83,18 @@ static erd_status greedy_wins(const erd_image *image, const erd_generate_options
         erd_generate_report r2;
         size_t b2 = 0;
         double p2 = 0.0, scaled = floor((double)n0 * exp(slope * (target - lb0)) + 0.5);
+        /* a secant through tiny files can ask for every pixel: a probe
+         * moves N by at most a factor of 4 */
+        scaled = scaled > 4.0 * n0 ? 4.0 * n0 : scaled < 0.25 * n0 ? 0.25 * n0 : scaled;
         n1 = scaled < 4.0 ? 4u : scaled > (double)npix ? npix : (uint32_t)scaled;
         if (n1 == n0)
             break;
         st = one(image, use, 1, n1, &m2, &r2, &b2, &p2, err);
         erd_mesh_destroy(m2);
+        if (st == ERD_E_INVALID_ARG || st == ERD_E_LIMIT) {
+            *wins = 0; /* that size cannot be made: no estimate, keep the cheap points */
+            return ERD_OK;
+        }
         if (st != ERD_OK)
             return st;
         if (isinf(p2)) {

@@ -99,14 +99,14 @@ static const knob knobs[] = {
     {"greedy_sweeps", ERD_OPTION_INTEGER, 0.0, 8.0, 0, RULE_RANGE, 1.0, 1.0,
      CFG(greedy_sweeps),
      "greedy insertion: sweeps of the local value update after each insertion or removal"},
-    {"chroma_step_ratio", ERD_OPTION_REAL, 0.25, 16.0, 0, RULE_RANGE, 1.0, 2.0,
+    {"chroma_step_ratio", ERD_OPTION_REAL, 0.25, 16.0, 0, RULE_RANGE, 1.0, 1.0,
      CFG(chroma_step_ratio),
      "colour images: the chroma (Co, Cg) value grid step is the largest power of two at "
      "most this times the luma step (powers of two keep neutral chroma on the grid)"},
     {"colour_edges", ERD_OPTION_BOOLEAN, 0.0, 1.0, 0, RULE_RANGE, 1.0, 1.0, CFG(colour_edges),
      "colour images: detect edges on every channel (Di Zenzo's colour gradient) instead of "
      "on the geometry plane alone"},
-    {"chroma_rdo", ERD_OPTION_REAL, 0.0, 64.0, 0, RULE_RANGE, 0.0, 1.0, CFG(chroma_rdo),
+    {"chroma_rdo", ERD_OPTION_REAL, 0.0, 64.0, 0, RULE_RANGE, 0.0, 4.0, CFG(chroma_rdo),
      "colour images: lambda of the rate-distortion rounding of the chroma values towards "
      "the file's prediction, in squared steps per bit (0: off)"},
     {"threads", ERD_OPTION_INTEGER, 0.0, 64.0, 0, RULE_RANGE, 1.0, 1.0, CFG(threads),

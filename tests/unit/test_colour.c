@@ -425,6 +425,55 @@ START_TEST(isoluminant_edge)
 }
 END_TEST
 
+/* A smooth image whose error-diffusion file is far smaller than the greedy
+ * one at a coarse value step: the codec's per-byte comparison probes error
+ * diffusion at larger sizes, and once asked for every pixel (which the
+ * dither cannot make) and failed the whole call. */
+START_TEST(codec_choice_on_a_smooth_image)
+{
+    erd_image *img;
+    erd_generate_options o;
+    erd_mesh *m;
+    erd_error err;
+    uint32_t x, y, step, grey;
+    for (grey = 0; grey <= 1; grey++) {
+        ck_assert_status(erd_image_create(64, 48, 3, 8, NULL, &img), ERD_OK);
+        for (y = 0; y < 48; y++)
+            for (x = 0; x < 64; x++) {
+                double fx = x / 63.0, fy = y / 47.0;
+                double blob = exp(-((fx - 0.6) * (fx - 0.6) + (fy - 0.4) * (fy - 0.4)) * 8);
+                uint16_t *p = erd_image_data(img) + 3 * ((size_t)y * 64 + x);
+                p[0] = (uint16_t)lround(255 * (0.2 + 0.6 * fx));
+                p[1] = (uint16_t)lround(255 * (0.1 + 0.5 * fy + 0.3 * blob));
+                p[2] = (uint16_t)lround(255 * (0.8 - 0.5 * fx * fy));
+            }
+        if (grey) { /* its luma, as erd-encode --grey */
+            erd_image *g;
+            erd_buffer b;
+            erd_read_options ro;
+            erd_buffer_init(&b, NULL);
+            ck_assert_status(erd_image_write_buffer(img, ERD_FORMAT_PPM, &b, NULL), ERD_OK);
+            erd_read_options_init(&ro);
+            ro.flags = ERD_READ_TO_GREY;
+            ck_assert_status(erd_image_read_memory(b.data, b.size, &ro, &g, NULL), ERD_OK);
+            erd_buffer_free(&b);
+            erd_image_destroy(img);
+            img = g;
+        }
+        for (step = 4; step <= 32; step *= 2) {
+            erd_generate_options_init_codec(&o);
+            o.density = 0.05;
+            o.value_step = step;
+            err.message[0] = '\0';
+            ck_assert_msg(erd_generate(img, &o, &m, &err) == ERD_OK, "%s, step %u: %s",
+                          grey ? "grey" : "RGB", step, err.message);
+            erd_mesh_destroy(m);
+        }
+        erd_image_destroy(img);
+    }
+}
+END_TEST
+
 static Suite *colour_suite(void)
 {
     Suite *s = suite_create("colour");
@@ -438,6 +487,7 @@ static Suite *colour_suite(void)
     tcase_add_test(tc, generate_grey_as_rgb);
     tcase_add_test(tc, generate_colour_and_alpha);
     tcase_add_test(tc, isoluminant_edge);
+    tcase_add_test(tc, codec_choice_on_a_smooth_image);
     suite_add_tcase(s, tc);
     return s;
 }
