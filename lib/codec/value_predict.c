@@ -139,6 +139,26 @@ static uint64_t neighbour_weight(uint32_t d, int constrained)
     return (uint64_t)(constrained ? 3 : 2) * (((uint32_t)1 << 20) / d);
 }
 
+/* Append neighbour (uw, wt) of the wedge being planned. */
+static int plan_add(erdp_pred_plan *pl, const erd_allocator *a, uint32_t uw, uint32_t wt)
+{
+    if (pl->n == pl->cap) {
+        size_t ncap = pl->cap < 64 ? 64 : 2 * pl->cap;
+        uint32_t *nb = erdp_realloc_array(a, pl->nb, ncap, sizeof *nb), *nw;
+        if (nb == NULL)
+            return -1;
+        pl->nb = nb;
+        nw = erdp_realloc_array(a, pl->wt, ncap, sizeof *nw);
+        if (nw == NULL)
+            return -1;
+        pl->wt = nw;
+        pl->cap = ncap;
+    }
+    pl->nb[pl->n] = uw;
+    pl->wt[pl->n++] = wt;
+    return 0;
+}
+
 static void gather(erdp_pred *p, uint32_t v, uint32_t w, int all, gather_sums *g)
 {
     const int32_t *pv = p->mesh->vxy + 2 * (size_t)v;
@@ -172,6 +192,41 @@ static void gather(erdp_pred *p, uint32_t v, uint32_t w, int all, gather_sums *g
     }
 }
 
+/* Record what gather() just summed for wedge w (the neighbours it took are
+ * the decoded ones it stamped w + 1), with `all` as it was called. */
+static erd_status plan_record(erdp_pred *p, const erd_allocator *a, uint32_t v, uint32_t w,
+                              int all)
+{
+    erdp_pred_plan *pl = p->plan;
+    const int32_t *pv = p->mesh->vxy + 2 * (size_t)v;
+    uint32_t i, j;
+    pl->start[w] = (uint32_t)pl->n;
+    pl->side[w] = (uint8_t)!all;
+    for (i = 0; i < p->count; i++) {
+        const uint32_t *f = &p->fw[FW * i];
+        if (!all && f[0] != w)
+            continue;
+        for (j = 1; j <= 2; j++) {
+            uint32_t uw = f[j], d, k2;
+            const int32_t *pu;
+            int dup = 0;
+            if (!p->done[uw] || p->stamp[uw] != w + 1)
+                continue;
+            for (k2 = pl->start[w]; k2 < pl->n; k2++)
+                dup |= pl->nb[k2] == uw;
+            if (dup)
+                continue;
+            pu = p->mesh->vxy + 2 * (size_t)p->mesh->wedge_vert[uw];
+            d = (uint32_t)abs(pu[0] - pv[0]) + (uint32_t)abs(pu[1] - pv[1]);
+            if (plan_add(pl, a, uw,
+                         (uint32_t)neighbour_weight(d, (int)((f[3] >> (j - 1)) & 1u))) != 0)
+                return ERD_E_NOMEM;
+        }
+    }
+    pl->len[w] = (uint32_t)(pl->n - pl->start[w]);
+    return ERD_OK;
+}
+
 erd_status erdp_pred_wedge(erdp_pred *p, const erd_allocator *a, uint32_t v, uint32_t first,
                            uint32_t k, uint32_t *pred, int *cls)
 {
@@ -183,6 +238,11 @@ erd_status erdp_pred_wedge(erdp_pred *p, const erd_allocator *a, uint32_t v, uin
             return st;
     }
     gather(p, v, w, 0, &g);
+    if (p->plan != NULL && g.n > 0) {
+        erd_status st = plan_record(p, a, v, w, 0);
+        if (st != ERD_OK)
+            return st;
+    }
     if (g.n > 0) {
         uint64_t am = (g.mag + g.n / 2) / g.n;
         *pred = (uint32_t)((g.weighted + g.weight / 2) / g.weight);
@@ -192,6 +252,11 @@ erd_status erdp_pred_wedge(erdp_pred *p, const erd_allocator *a, uint32_t v, uin
     /* Nothing decoded on this side yet: the same weighted mean over every
      * face of v (across its constrained edges), else the previous value. */
     gather(p, v, w, 1, &g);
+    if (p->plan != NULL) {
+        erd_status st = plan_record(p, a, v, w, 1);
+        if (st != ERD_OK)
+            return st;
+    }
     if (g.n > 0)
         *pred = (uint32_t)((g.weighted + g.weight / 2) / g.weight);
     else
@@ -207,4 +272,57 @@ void erdp_pred_store(erdp_pred *p, uint32_t wedge, uint32_t q, int32_t residual)
     p->q[wedge] = (uint16_t)q;
     p->mag[wedge] = (uint16_t)(m > 65535 ? 65535 : m);
     p->last = q;
+}
+
+erd_status erdp_pred_plan_init(erdp_pred_plan *plan, const erd_mesh *mesh,
+                               const erd_allocator *a)
+{
+    size_t n = (size_t)erd_mesh_wedge_count(mesh) + 1;
+    memset(plan, 0, sizeof *plan);
+    plan->start = erdp_calloc(a, n, sizeof *plan->start);
+    plan->len = erdp_calloc(a, n, sizeof *plan->len);
+    plan->side = erdp_calloc(a, n, 1);
+    if (plan->start == NULL || plan->len == NULL || plan->side == NULL) {
+        erdp_pred_plan_free(plan, a);
+        return ERD_E_NOMEM;
+    }
+    return ERD_OK;
+}
+
+void erdp_pred_plan_free(erdp_pred_plan *plan, const erd_allocator *a)
+{
+    erdp_free(a, plan->start);
+    erdp_free(a, plan->len);
+    erdp_free(a, plan->side);
+    erdp_free(a, plan->nb);
+    erdp_free(a, plan->wt);
+    memset(plan, 0, sizeof *plan);
+}
+
+void erdp_pred_wedge_planned(const erdp_pred *p, const erdp_pred_plan *plan, uint32_t first,
+                             uint32_t k, uint32_t *pred, int *cls)
+{
+    uint32_t w = first + k, n = plan->len[w], i, lo = 0xFFFFu, hi = 0;
+    const uint32_t *nb = plan->nb + plan->start[w], *wt = plan->wt + plan->start[w];
+    uint64_t weight = 0, weighted = 0, mag = 0;
+    if (n == 0) {
+        *pred = k > 0 ? p->q[w - 1] : p->last;
+        *cls = 0;
+        return;
+    }
+    for (i = 0; i < n; i++) {
+        uint32_t q = p->q[nb[i]];
+        weight += wt[i];
+        weighted += (uint64_t)wt[i] * q;
+        mag += p->mag[nb[i]];
+        lo = q < lo ? q : lo;
+        hi = q > hi ? q : hi;
+    }
+    *pred = (uint32_t)((weighted + weight / 2) / weight);
+    if (plan->side[w]) {
+        uint64_t am = (mag + n / 2) / n;
+        *cls = activity_class((3 * am + (hi - lo)) / 4);
+    } else {
+        *cls = 0;
+    }
 }

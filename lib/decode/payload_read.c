@@ -14,8 +14,9 @@
  * segments, predictor state) plus the CDT and wedges of the mesh. */
 #define BYTES_PER_VERTEX 320u
 /* and per vertex for each channel after the first: its wedge values in the
- * decoder and in the mesh, and its residual classes */
-#define BYTES_PER_VERTEX_CHANNEL 32u
+ * decoder and in the mesh, its residual classes, and (once) the predictor's
+ * plan of neighbours that the further channels share */
+#define BYTES_PER_VERTEX_CHANNEL 64u
 
 typedef struct dec_ctx {
     erd_allocator a;
@@ -375,7 +376,10 @@ static erd_status vertex_order(dec_ctx *c, const erd_mesh *mesh, uint32_t *order
 /* One channel's values into c->values + ch * nw (formats/erd.md 5.4); xcls
  * as in the encoder's put_channel: written by channel 0, read by the
  * others. */
-static erd_status get_channel(dec_ctx *c, erd_mesh *mesh, uint32_t ch, uint8_t *xcls)
+/* Channel ch's values. Channel 0 records the predictor's plan when further
+ * channels follow; they read it (value_predict.h). */
+static erd_status get_channel(dec_ctx *c, erd_mesh *mesh, uint32_t ch, uint8_t *xcls,
+                              erdp_pred_plan *plan)
 {
     uint32_t step = c->steps[erdp_channel_group(c->channels, ch)];
     uint32_t qmax = erdp_qmax(c->bits, step), maxv = (1u << c->bits) - 1u, i;
@@ -385,6 +389,8 @@ static erd_status get_channel(dec_ctx *c, erd_mesh *mesh, uint32_t ch, uint8_t *
     erd_status st = erdp_pred_init(&p, mesh, (qmax + 1) / 2, &c->a);
     if (st != ERD_OK)
         return erdp_fail(c->err, st, "out of memory");
+    if (ch == 0)
+        p.plan = plan;
     for (i = 0; i < c->nv && st == ERD_OK; i++) {
         uint32_t v = c->order[i];
         uint32_t first, count, k;
@@ -401,8 +407,9 @@ static erd_status get_channel(dec_ctx *c, erd_mesh *mesh, uint32_t ch, uint8_t *
             int32_t r;
             int cls;
             erdp_signed *model;
-            st = erdp_pred_wedge(&p, &c->a, v, first, k, &pred, &cls);
-            if (st != ERD_OK) {
+            if (ch > 0 && plan != NULL)
+                erdp_pred_wedge_planned(&p, plan, first, k, &pred, &cls);
+            else if ((st = erdp_pred_wedge(&p, &c->a, v, first, k, &pred, &cls)) != ERD_OK) {
                 st = erdp_fail(c->err, st, "wedge prediction failed");
                 break;
             }
@@ -440,9 +447,19 @@ static erd_status get_values(dec_ctx *c, erd_mesh *mesh)
     xcls = erdp_malloc_array(&c->a, (size_t)nw + 1, 1);
     if (xcls == NULL)
         return erdp_fail(c->err, ERD_E_NOMEM, "out of memory");
-    for (ch = 0; ch < c->channels && st == ERD_OK; ch++) {
-        c->tvals[ch] = erdp_rc_dec_tell(&c->rc);
-        st = get_channel(c, mesh, ch, xcls);
+    {
+        erdp_pred_plan plan;
+        int planned = c->channels > 1;
+        if (planned && erdp_pred_plan_init(&plan, mesh, &c->a) != ERD_OK) {
+            erdp_free(&c->a, xcls);
+            return erdp_fail(c->err, ERD_E_NOMEM, "out of memory");
+        }
+        for (ch = 0; ch < c->channels && st == ERD_OK; ch++) {
+            c->tvals[ch] = erdp_rc_dec_tell(&c->rc);
+            st = get_channel(c, mesh, ch, xcls, planned ? &plan : NULL);
+        }
+        if (planned)
+            erdp_pred_plan_free(&plan, &c->a);
     }
     c->tvals[c->channels] = erdp_rc_dec_tell(&c->rc);
     erdp_free(&c->a, xcls);

@@ -152,7 +152,8 @@ static void put_occupancy(enc_ctx *c, uint32_t remaining)
  * wedge's residual, which picks the models of that wedge in the later
  * channels (an edge or texture the luma predictor missed is usually there
  * in chroma and alpha too). */
-static erd_status put_channel(enc_ctx *c, uint32_t ch, uint8_t *xcls)
+/* Channel ch's values; channel 0 records the plan the others read. */
+static erd_status put_channel(enc_ctx *c, uint32_t ch, uint8_t *xcls, erdp_pred_plan *plan)
 {
     const uint16_t *z = erd_mesh_channel_values(c->mesh, ch);
     uint32_t step = c->step[ch], qmax = erdp_qmax(c->bits, step), i;
@@ -163,6 +164,8 @@ static erd_status put_channel(enc_ctx *c, uint32_t ch, uint8_t *xcls)
     st = erdp_pred_init(&p, c->mesh, (qmax + 1) / 2, &c->a);
     if (st != ERD_OK)
         return st;
+    if (ch == 0)
+        p.plan = plan;
     for (i = 0; i < c->nv && st == ERD_OK; i++) {
         uint32_t v = c->order[i], first, count, k;
         st = erd_mesh_vertex_wedges(c->mesh, v, &first, &count);
@@ -172,8 +175,9 @@ static erd_status put_channel(enc_ctx *c, uint32_t ch, uint8_t *xcls)
             int cls;
             if (q > qmax)
                 q = qmax;
-            st = erdp_pred_wedge(&p, &c->a, v, first, k, &pred, &cls);
-            if (st != ERD_OK)
+            if (ch > 0 && plan != NULL)
+                erdp_pred_wedge_planned(&p, plan, first, k, &pred, &cls);
+            else if ((st = erdp_pred_wedge(&p, &c->a, v, first, k, &pred, &cls)) != ERD_OK)
                 break;
             r = (int32_t)q - (int32_t)pred;
             if (ch == 0)
@@ -196,8 +200,18 @@ static erd_status put_values(enc_ctx *c)
     uint8_t *xcls = erdp_malloc_array(&c->a, (size_t)nw + 1, 1);
     if (xcls == NULL)
         return ERD_E_NOMEM;
-    for (ch = 0; ch < c->channels && st == ERD_OK; ch++)
-        st = put_channel(c, ch, xcls);
+    {
+        erdp_pred_plan plan;
+        int planned = c->channels > 1;
+        if (planned && erdp_pred_plan_init(&plan, c->mesh, &c->a) != ERD_OK) {
+            erdp_free(&c->a, xcls);
+            return ERD_E_NOMEM;
+        }
+        for (ch = 0; ch < c->channels && st == ERD_OK; ch++)
+            st = put_channel(c, ch, xcls, planned ? &plan : NULL);
+        if (planned)
+            erdp_pred_plan_free(&plan, &c->a);
+    }
     erdp_free(&c->a, xcls);
     return st;
 }

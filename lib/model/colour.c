@@ -38,12 +38,57 @@ void erdp_colour_forward(const uint16_t *samples, size_t npix, uint32_t channels
     }
 }
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+
+/* Pixels [0, n) (n a multiple of 8) of the inverse for bits <= 14, eight
+ * at a time in 16-bit lanes: every intermediate lies in [-2h, M + 2h], which
+ * int16 holds up to 14 bits, and the clamp is a signed min and max. */
+static void inverse_sse2(const uint16_t *py, const uint16_t *pco, const uint16_t *pcg, size_t n,
+                         uint32_t channels, uint32_t bits, const uint16_t *pa,
+                         uint16_t *samples)
+{
+    const __m128i half = _mm_set1_epi16((short)(1 << (bits - 1)));
+    const __m128i maxv = _mm_set1_epi16((short)((1 << bits) - 1)), zero = _mm_setzero_si128();
+    size_t i;
+    int k;
+    for (i = 0; i < n; i += 8) {
+        uint16_t r[8], g[8], b[8];
+        __m128i y = _mm_loadu_si128((const __m128i *)(const void *)(py + i));
+        __m128i u = _mm_sub_epi16(_mm_loadu_si128((const __m128i *)(const void *)(pco + i)), half);
+        __m128i v = _mm_sub_epi16(_mm_loadu_si128((const __m128i *)(const void *)(pcg + i)), half);
+        __m128i t = _mm_sub_epi16(y, v);
+        __m128i gg = _mm_min_epi16(_mm_max_epi16(_mm_add_epi16(y, v), zero), maxv);
+        __m128i rr = _mm_min_epi16(_mm_max_epi16(_mm_add_epi16(t, u), zero), maxv);
+        __m128i bb = _mm_min_epi16(_mm_max_epi16(_mm_sub_epi16(t, u), zero), maxv);
+        uint16_t *p = samples + i * channels;
+        _mm_storeu_si128((__m128i *)(void *)r, rr);
+        _mm_storeu_si128((__m128i *)(void *)g, gg);
+        _mm_storeu_si128((__m128i *)(void *)b, bb);
+        if (channels == 3) {
+            for (k = 0; k < 8; k++, p += 3) {
+                p[0] = r[k];
+                p[1] = g[k];
+                p[2] = b[k];
+            }
+        } else {
+            for (k = 0; k < 8; k++, p += 4) {
+                p[0] = r[k];
+                p[1] = g[k];
+                p[2] = b[k];
+                p[3] = pa[i + (size_t)k];
+            }
+        }
+    }
+}
+#endif
+
 void erdp_colour_inverse(const uint16_t *planes, size_t npix, uint32_t channels,
                          uint32_t bits, uint16_t *samples)
 {
     int32_t maxv = (int32_t)((1u << bits) - 1u), half = (int32_t)(1u << (bits - 1));
     const uint16_t *py = planes, *pco = planes + npix, *pcg = planes + 2 * npix;
-    size_t i;
+    size_t i = 0;
     uint32_t c;
     if (channels < 3) {
         for (i = 0; i < npix; i++)
@@ -51,7 +96,13 @@ void erdp_colour_inverse(const uint16_t *planes, size_t npix, uint32_t channels,
                 samples[i * channels + c] = planes[c * npix + i];
         return;
     }
-    for (i = 0; i < npix; i++) {
+#if defined(__SSE2__)
+    if (bits <= 14) {
+        i = npix & ~(size_t)7;
+        inverse_sse2(py, pco, pcg, i, channels, bits, planes + 3 * npix, samples);
+    }
+#endif
+    for (; i < npix; i++) {
         int32_t y = py[i], u = (int32_t)pco[i] - half, v = (int32_t)pcg[i] - half;
         int32_t g = y + v, t = y - v, r = t + u, b = t - u;
         uint16_t *p = samples + i * channels;

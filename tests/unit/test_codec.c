@@ -1086,13 +1086,13 @@ START_TEST(colour_memory_estimate_is_checked_before_allocating)
     ck_assert_status(tu_colour_channels(m, 4, 1, steps), ERD_OK);
     tu_encode(m, 0, &b);
     fi = inspect_ok(&b);
-    /* formats/erd.md 7: P + 64W + (320 + 32 (C - 1)) V */
+    /* formats/erd.md 7: P + 64W + (320 + 64 (C - 1)) V */
     grey = 64 * 64 + 64 * 64 + 320ull * fi.vertices;
     erd_decode_limits_init(&l);
-    l.max_memory = grey + 32ull * 3 * fi.vertices - 1;
+    l.max_memory = grey + 64ull * 3 * fi.vertices - 1;
     ck_assert_status(erd_decode(b.data, b.size, &l, NULL, &d, NULL), ERD_E_LIMIT);
     ck_assert_ptr_null(d);
-    l.max_memory = grey + 32ull * 3 * fi.vertices;
+    l.max_memory = grey + 64ull * 3 * fi.vertices;
     ck_assert_status(erd_decode(b.data, b.size, &l, NULL, &d, NULL), ERD_OK);
     erd_mesh_destroy(d);
     erd_buffer_free(&b);

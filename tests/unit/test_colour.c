@@ -82,6 +82,20 @@ START_TEST(transform_round_trip)
                 }
         erdp_colour_forward(px, n, 3, bits, planes);
         erdp_colour_inverse(planes, n, 3, bits, back);
+        /* formats/raster.md 6, written out here: the library's vector path
+         * must give exactly this */
+        for (i = 0; i < n; i++) {
+            int32_t h = 1 << (bits - 1), M = (int32_t)maxv, y = planes[i];
+            int32_t u = planes[n + i] - h, v = planes[2 * n + i] - h, rgb[3], c;
+            rgb[1] = y + v;
+            rgb[0] = y - v + u;
+            rgb[2] = y - v - u;
+            for (c = 0; c < 3; c++) {
+                int32_t e = rgb[c] < 0 ? 0 : rgb[c] > M ? M : rgb[c];
+                ck_assert_msg(back[3 * i + c] == e, "bits %u pixel %u channel %d: %u, expected %d",
+                              bits, i, c, back[3 * i + c], e);
+            }
+        }
         for (i = 0; i < 3 * n; i++) {
             int d = (int)back[i] - (int)px[i];
             ck_assert_msg(d >= -1 && d <= 1, "bits %u sample %u: %u -> %u", bits, i, px[i],
