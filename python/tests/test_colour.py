@@ -12,13 +12,6 @@ from conftest import synthetic
 COLOUR_FORMATS = sorted(erd.image_formats() - {"pgm"})
 LAYOUTS = {2: "grey+alpha", 3: "RGB", 4: "RGBA"}
 
-# On this branch the .erd format stores channel 0 only (colour in the file
-# format is written on another branch): the tests of colour file round trips
-# pass once it lands.
-colour_format = pytest.mark.xfail(
-    strict=False, reason="the .erd format does not store colour channels yet")
-
-
 def colour_image(channels, width=40, height=30, bits=8, seed=0):
     """Synthetic (H, W, C) samples: each channel a different synthetic image."""
     planes = [synthetic(width, height, bits, seed=seed + c) for c in range(channels)]
@@ -295,7 +288,6 @@ def test_copy_keeps_channels():
 
 # -------------------------------------------- .erd files of colour meshes
 
-@colour_format
 @pytest.mark.parametrize("channels", sorted(LAYOUTS))
 def test_colour_file_round_trip(channels):
     m = erd.generate(colour_image(channels), density=0.05)
@@ -305,7 +297,6 @@ def test_colour_file_round_trip(channels):
     assert d.to_bytes() == m.to_bytes()
 
 
-@colour_format
 def test_colour_pickle_keeps_channels():
     m = erd.generate(smooth_rgb(), density=0.05)
     back = pickle.loads(pickle.dumps(m))
