@@ -26,6 +26,8 @@
 #include "generate/greedy.h"
 #include "generate/refine.h"
 #include "generate/sample.h"
+#include "image/image_impl.h"
+#include "model/colour.h"
 #include "model/mesh_impl.h"
 #include "model/span.h"
 
@@ -492,6 +494,39 @@ static erd_status by_bytes(const erd_image *image, const erd_generate_options *o
     return st;
 }
 
+/* Colour (the geometry plane of a colour image, colour.c): add to the
+ * geometry plane's MMSODD that of every further plane of Y, Co, Cg (and
+ * alpha), weighted by what their errors cost in R, G, B relative to luma's
+ * (formats/raster.md 6: Co 2/3, Cg 1) and alpha 1, so that error diffusion
+ * also puts points where the colour bends. Planes without curvature add
+ * exactly 0: a grey image keeps its density. */
+static erd_status add_colour_density(const erd_image *src, const erdp_mmsodd_params *mp,
+                                     const erd_allocator *a, float *mm)
+{
+    size_t npix = (size_t)src->width * src->height, i;
+    uint16_t *planes = erdp_malloc_array(a, npix, (size_t)src->channels * sizeof *planes);
+    erd_image *plane = NULL;
+    erd_status st;
+    uint32_t c;
+    if (planes == NULL)
+        return ERD_E_NOMEM;
+    erdp_colour_forward(src->data, npix, src->channels, src->bits, planes);
+    st = erd_image_create(src->width, src->height, 1, src->bits, a, &plane);
+    for (c = 1; st == ERD_OK && c < src->channels; c++) {
+        float *m2 = NULL;
+        double wc = src->channels >= 3 && c == 1 ? 2.0 / 3.0 : 1.0;
+        memcpy(plane->data, planes + c * npix, npix * sizeof *planes);
+        st = erdp_mmsodd(plane, mp, a, &m2);
+        if (st == ERD_OK)
+            for (i = 0; i < npix; i++)
+                mm[i] += (float)(wc * m2[i]);
+        erdp_free(a, m2);
+    }
+    erd_image_destroy(plane);
+    erdp_free(a, planes);
+    return st;
+}
+
 /* Greedy insertion and thinning (greedy.h), then the wedge values. */
 static erd_status greedy(gen_ctx *g, erd_mesh **out, erd_generate_report *report)
 {
@@ -567,6 +602,8 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     mp.binomial_taps = cfg.mmsodd_taps;
     mp.symmetric_ext = cfg.mmsodd_symmetric != 0;
     st = erdp_mmsodd(image, &mp, g.a, &mm);
+    if (st == ERD_OK && cfg.colour_density && image->edge_source != NULL)
+        st = add_colour_density(image->edge_source, &mp, g.a, mm);
     if (st != ERD_OK) {
         erdp_fail(err, st, "MMSODD map failed");
         goto done;

@@ -106,6 +106,9 @@ static const knob knobs[] = {
     {"colour_edges", ERD_OPTION_BOOLEAN, 0.0, 1.0, 0, RULE_RANGE, 1.0, 1.0, CFG(colour_edges),
      "colour images: detect edges on every channel (Di Zenzo's colour gradient) instead of "
      "on the geometry plane alone"},
+    {"colour_density", ERD_OPTION_BOOLEAN, 0.0, 1.0, 0, RULE_RANGE, 0.0, 0.0, CFG(colour_density),
+     "colour images (with colour_edges): error diffusion's density adds the MMSODD of the "
+     "chroma and alpha planes to the geometry plane's"},
     {"chroma_rdo", ERD_OPTION_REAL, 0.0, 64.0, 0, RULE_RANGE, 0.0, 4.0, CFG(chroma_rdo),
      "colour images: lambda of the rate-distortion rounding of the chroma values towards "
      "the file's prediction, in squared steps per bit (0: off)"},

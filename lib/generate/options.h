@@ -37,6 +37,7 @@ typedef struct erdp_gen_config {
     int joint_all_free;
     double chroma_step_ratio;  /* colour: Co, Cg grid step over the luma step */
     int colour_edges;          /* colour: edges from every channel (Di Zenzo) */
+    int colour_density;        /* colour: MMSODD of every channel (error diffusion) */
     double chroma_rdo;         /* colour: lambda of the chroma values' RD rounding */
 
     /* error-driven refinement of the point set */

@@ -17,11 +17,33 @@
 #       6, no oversampling, Douglas-Peucker tolerance 1.0): the
 #       mean PSNR difference at equal file size (BD-PSNR, linear in log bytes
 #       over the overlap of the curves).
+#   tune.sh BUILD colour [--set NAME=VALUE]...
+#       erd-encode on the colour images (lena, peppers and mandrill in
+#       colour/) at 0.5, 1, 2, 3, 4 %, with these options against the same
+#       runs with the codec's defaults: BD-PSNR of the RGB PSNR, as rd.
 #
 # BUILD is a meson build directory; images come from $ERD_SHARED_IMAGES or
 # the folder BUILD was configured with (-Dshared_images). Single-threaded;
 # takes 10-60 s.
 set -eu
+
+# BD-PSNR of the "new" rows of FILE (variant image bytes psnr) against the
+# "ref" rows, per image and in the mean.
+bd_psnr() {
+  awk '{ n = ++cnt[$1 " " $2]; x[$1 " " $2, n] = log($3); y[$1 " " $2, n] = $4; img[$2] = 1 }
+    function at(key, v,   k) { for (k = 1; k < cnt[key]; k++)
+        if (x[key, k] <= v && v <= x[key, k + 1])
+          return y[key, k] + (y[key, k + 1] - y[key, k]) * (v - x[key, k]) / (x[key, k + 1] - x[key, k]);
+      return "" }
+    END { tot = 0; ni = 0
+      for (i in img) { r = "ref " i; e = "new " i
+        lo = x[r, 1] > x[e, 1] ? x[r, 1] : x[e, 1]
+        hi = x[r, cnt[r]] < x[e, cnt[e]] ? x[r, cnt[r]] : x[e, cnt[e]]
+        s = 0; for (k = 0; k <= 20; k++) { v = lo + (hi - lo) * k / 20; s += at(e, v) - at(r, v) }
+        printf "%-10s BD-PSNR %+.3f dB\n", i, s / 21; tot += s / 21; ni++ }
+      printf "mean       BD-PSNR %+.3f dB\n", tot / ni }' "$1"
+}
+
 build=$1 mode=$2
 shift 2
 src=$(cd "$(dirname "$0")/../.." && pwd)
@@ -60,18 +82,22 @@ rd)
       done
     done
   done >"$tmp/rd.txt"
-  awk '{ n = ++cnt[$1 " " $2]; x[$1 " " $2, n] = log($3); y[$1 " " $2, n] = $4; img[$2] = 1 }
-    function at(key, v,   k) { for (k = 1; k < cnt[key]; k++)
-        if (x[key, k] <= v && v <= x[key, k + 1])
-          return y[key, k] + (y[key, k + 1] - y[key, k]) * (v - x[key, k]) / (x[key, k + 1] - x[key, k]);
-      return "" }
-    END { tot = 0; ni = 0
-      for (i in img) { r = "ref " i; e = "new " i
-        lo = x[r, 1] > x[e, 1] ? x[r, 1] : x[e, 1]
-        hi = x[r, cnt[r]] < x[e, cnt[e]] ? x[r, cnt[r]] : x[e, cnt[e]]
-        s = 0; for (k = 0; k <= 20; k++) { v = lo + (hi - lo) * k / 20; s += at(e, v) - at(r, v) }
-        printf "%-10s BD-PSNR %+.3f dB\n", i, s / 21; tot += s / 21; ni++ }
-      printf "mean       BD-PSNR %+.3f dB\n", tot / ni }' "$tmp/rd.txt"
+  bd_psnr "$tmp/rd.txt"
   ;;
-*) echo "usage: tune.sh BUILD mesh|rd [options]" >&2; exit 2 ;;
+colour)
+  new_opts="$*"
+  for img in lena peppers mandrill; do
+    for d in 0.5 1 2 3 4; do
+      for variant in ref new; do
+        if [ $variant = ref ]; then opts=; else opts=$new_opts; fi
+        # shellcheck disable=SC2086
+        "$build/tools/erd-encode" "$images/color/${img}_color.png" -o "$tmp/x.erd" -d $d -v \
+          -j 1 $opts 2>&1 |
+          awk -v i=$img -v v=$variant '/^bytes/ { b = $2 } /^psnr/ { p = $2 } END { print v, i, b, p }'
+      done
+    done
+  done >"$tmp/colour.txt"
+  bd_psnr "$tmp/colour.txt"
+  ;;
+*) echo "usage: tune.sh BUILD mesh|rd|colour [options]" >&2; exit 2 ;;
 esac
