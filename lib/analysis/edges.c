@@ -22,6 +22,7 @@ void erdp_edge_params_default(erdp_edge_params *p, uint32_t bits)
     p->dp_eps_growth = 1.5;
     p->budget_fraction = 0.8;
     p->side = ERDP_SIDE_CENTRE; /* measured: see erdp_edge_side */
+    p->colour = 0;
 }
 
 uint32_t erdp_pslg_budget(const erdp_edge_params *p, uint32_t n)
@@ -114,7 +115,7 @@ static erd_status extract(const erd_image *img, const erdp_edge_params *p, uint3
     hi = p->high * scale * erdp_step_response(p->sigma);
     lo = p->low_ratio * hi;
 
-    if ((st = erdp_gradient_compute(img, p->sigma, &ra, &g)) != ERD_OK)
+    if ((st = erdp_gradient_compute(img, p->sigma, p->colour, &ra, &g)) != ERD_OK)
         return st;
     map = erdp_malloc(&ra, n);
     if (map == NULL) {

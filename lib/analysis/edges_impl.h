@@ -31,7 +31,9 @@ typedef struct erdp_gradient {
     float *gx, *gy, *mag;
 } erdp_gradient;
 
-erd_status erdp_gradient_compute(const erd_image *img, double sigma,
+/* colour: take the colour gradient of img's colour source when it has one
+ * (gauss.c, colour_gradient). */
+erd_status erdp_gradient_compute(const erd_image *img, double sigma, int colour,
                                  const erd_allocator *a, erdp_gradient *g);
 void erdp_gradient_free(erdp_gradient *g, const erd_allocator *a);
 

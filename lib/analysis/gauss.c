@@ -216,17 +216,16 @@ static void colour_gradient(const erd_image *src, uint32_t w, uint32_t h, const 
     }
 }
 
-erd_status erdp_gradient_compute(const erd_image *img, double sigma,
+erd_status erdp_gradient_compute(const erd_image *img, double sigma, int colour,
                                  const erd_allocator *a, erdp_gradient *g)
 {
     double k[2 * GAUSS_MAX_RADIUS + 1];
     uint32_t w = erd_image_width(img), h = erd_image_height(img), r, rr;
     const uint16_t *data = erd_image_cdata(img);
-    const erd_image *src = img->edge_source;
+    const erd_image *src = colour ? img->colour_source : NULL;
     size_t n = (size_t)w * h, nscratch;
     float *s = NULL;
     uint32_t *ext_x = NULL, *ext_y = NULL;
-    int colour;
 
     memset(g, 0, sizeof *g);
     if (data == NULL || w == 0 || h == 0 || !(sigma >= 0.0))

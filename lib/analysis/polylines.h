@@ -71,6 +71,8 @@ typedef struct erdp_edge_params {
                                measured better than coarser polylines
                                (docs/algorithms.md 2.9, docs/tuning.md 2.3) */
     erdp_edge_side side;    /* polyline placement; default ERDP_SIDE_CENTRE */
+    int colour;             /* 1: the gradient of a geometry plane's colour
+                               source (Di Zenzo); default 0 */
 } erdp_edge_params;
 
 /* Default high threshold as a fraction of the peak 2^bits - 1: about 15

@@ -73,8 +73,7 @@ erd_status erdp_generate_colour(const erd_image *image, const erd_generate_optio
         for (i = 0; i < npix; i++)
             geo->data[i] = (uint16_t)(((uint32_t)planes[i] + alpha[i] + 1) >> 1);
     }
-    if (cfg.colour_edges)
-        geo->edge_source = image;
+    geo->colour_source = image;
     erd_generate_report_init(&rep);
     st = erd_generate_with_report(geo, o, &mesh, &rep, err);
     if (st != ERD_OK)

@@ -128,6 +128,7 @@ void erdp_generate_edge_params(const erdp_gen_config *c, uint32_t bits, erdp_edg
     if (ep->dp_eps_max < ep->dp_eps)
         ep->dp_eps_max = ep->dp_eps;
     ep->budget_fraction = c->edge_budget;
+    ep->colour = c->colour_edges;
 }
 
 static erd_wedge_method wedge_method(erd_generate_method m)
@@ -602,8 +603,8 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     mp.binomial_taps = cfg.mmsodd_taps;
     mp.symmetric_ext = cfg.mmsodd_symmetric != 0;
     st = erdp_mmsodd(image, &mp, g.a, &mm);
-    if (st == ERD_OK && cfg.colour_density && image->edge_source != NULL)
-        st = add_colour_density(image->edge_source, &mp, g.a, mm);
+    if (st == ERD_OK && cfg.colour_density && image->colour_source != NULL)
+        st = add_colour_density(image->colour_source, &mp, g.a, mm);
     if (st != ERD_OK) {
         erdp_fail(err, st, "MMSODD map failed");
         goto done;

@@ -47,7 +47,7 @@ erd_status erd_image_create(uint32_t width, uint32_t height, uint32_t channels,
     img->height = height;
     img->channels = channels;
     img->bits = bits;
-    img->edge_source = NULL;
+    img->colour_source = NULL;
     *out = img;
     return ERD_OK;
 }

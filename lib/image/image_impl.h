@@ -8,10 +8,11 @@ struct erd_image {
     erd_allocator alloc;
     uint32_t width, height, channels, bits;
     uint16_t *data;
-    /* Internal, NULL but in the generator: the image whose channels the
-     * edge detector reads instead of this one (the colour image behind a
-     * one-channel geometry plane). Not owned; clones drop it. */
-    const struct erd_image *edge_source;
+    /* Internal, NULL but in the generator: the colour image behind this
+     * one-channel geometry plane, whose channels the edge detector, the
+     * density and greedy insertion may read (their colour_* options). Not
+     * owned; clones drop it. */
+    const struct erd_image *colour_source;
 };
 
 /* Validate dimensions and compute the sample count; ERD_E_INVALID_ARG or

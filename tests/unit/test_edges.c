@@ -144,7 +144,7 @@ START_TEST(test_step_response_matches_gradient)
             for (x = 0; x < 32; x++)
                 set_px(img, x, y, x >= 16 ? 150 : 50);
         ck_assert_status(erdp_allocator_resolve(NULL, &a), ERD_OK);
-        ck_assert_status(erdp_gradient_compute(img, sigmas[k], &a, &g), ERD_OK);
+        ck_assert_status(erdp_gradient_compute(img, sigmas[k], 0, &a, &g), ERD_OK);
         for (x = 0; x < 32; x++)
             if (g.mag[4 * 32 + x] > peak)
                 peak = g.mag[4 * 32 + x];
