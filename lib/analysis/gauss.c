@@ -150,18 +150,6 @@ static void channel_gradient(const uint16_t *data, uint32_t channels, uint32_t c
     }
 }
 
-/* 1 when every pixel's channels are equal (a grey image stored as colour). */
-static int channels_equal(const erd_image *img)
-{
-    size_t n = (size_t)img->width * img->height, i;
-    uint32_t c, nc = img->channels;
-    for (i = 0; i < n; i++)
-        for (c = 1; c < nc; c++)
-            if (img->data[i * nc + c] != img->data[i * nc])
-                return 0;
-    return 1;
-}
-
 /* Di Zenzo's colour gradient: the largest eigenvalue lambda of the mean of
  * the channels' structure tensors [dx^2, dx dy; dx dy, dy^2] gives the
  * magnitude sqrt(lambda) (one channel's own gradient when all are equal),
@@ -231,7 +219,7 @@ erd_status erdp_gradient_compute(const erd_image *img, double sigma, int colour,
     if (data == NULL || w == 0 || h == 0 || !(sigma >= 0.0))
         return ERD_E_INVALID_ARG;
     colour = src != NULL && src->width == w && src->height == h && src->channels > 1 &&
-             !channels_equal(src);
+             !erdp_image_channels_equal(src);
     r = kernel_radius(sigma);
     kernel_fill(sigma, r, k);
     /* The index tables are built for radius max(r, 1): the difference step

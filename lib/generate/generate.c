@@ -568,8 +568,6 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     if (report != NULL && report->size < sizeof *report) /* 0.1 is the smallest layout */
         return erdp_fail(err, ERD_E_INVALID_ARG,
                          "report not initialised (call erd_generate_report_init)");
-    if (erd_image_channels(image) != 1)
-        return erdp_generate_colour(image, o, out, report, err);
     st = erdp_gen_config_resolve(o, &cfg, err);
     if (st != ERD_OK)
         return st;
@@ -591,9 +589,13 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     st = target_size(&cfg, (uint32_t)np, ncorner, &g.n, err);
     if (st != ERD_OK)
         return st;
+    /* the per-byte choice compares whole files, colour ones for colour */
+    if (cfg.method != ERD_METHOD_ED && g.w >= 2 && g.h >= 2 &&
+        cfg.point_selection == ERDP_POINTS_BYTES)
+        return by_bytes(image, o, g.n, cfg.threads, out, report, err);
+    if (erd_image_channels(image) != 1)
+        return erdp_generate_colour(image, o, out, report, err);
     if (cfg.method != ERD_METHOD_ED && g.w >= 2 && g.h >= 2) {
-        if (cfg.point_selection == ERDP_POINTS_BYTES)
-            return by_bytes(image, o, g.n, cfg.threads, out, report, err);
         if (cfg.point_selection == ERDP_POINTS_GREEDY ||
             (cfg.point_selection == ERDP_POINTS_AUTO && cfg.method == ERD_METHOD_JOINT))
             return greedy(&g, out, report);

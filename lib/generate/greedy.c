@@ -149,8 +149,9 @@ static erd_status best_pixel(ins *s, uint32_t t, int pieces, size_t *at, size_t 
     erdp_gstate *g = s->g;
     erdp_face_iter it;
     erdp_span sp;
-    const double *z = g->cv + 3 * (size_t)t;
-    double inv, dv, best = -1.0, best_edge = -1.0;
+    const double *z = g->cv + 3 * (size_t)g->nch * t; /* corner i, channel c: z[i * nch + c] */
+    double inv, dv[4], best = -1.0, best_edge = -1.0;
+    uint32_t c, n = g->nch;
     int32_t x[3], y[3];
     uint32_t nr = 0, r, k;
     unsigned cons = g->tc[t];
@@ -164,10 +165,13 @@ static erd_status best_pixel(ins *s, uint32_t t, int pieces, size_t *at, size_t 
     }
     erdp_tri_iter_init(&it, g->w, g->h, x, y);
     inv = 1.0 / (double)it.d;
-    dv = ((double)it.de[0] * z[0] + (double)it.de[1] * z[1] + (double)it.de[2] * z[2]) * inv;
+    for (c = 0; c < n; c++)
+        dv[c] = ((double)it.de[0] * z[c] + (double)it.de[1] * z[n + c] +
+                 (double)it.de[2] * z[2 * n + c]) *
+                inv;
     while (erdp_face_iter_next(&it, &sp)) {
         int64_t e[3];
-        double v, acc = 0.0, *pre;
+        double v[4], acc = 0.0, *pre;
         st = runs_reserve(s, nr + 1, np + sp.count + 1);
         if (st != ERD_OK)
             return st;
@@ -177,12 +181,18 @@ static erd_status best_pixel(ins *s, uint32_t t, int pieces, size_t *at, size_t 
         s->roff[nr] = (uint32_t)np;
         pre = s->pre + np;
         erdp_span_e(&it, &sp, e);
-        v = ((double)e[0] * z[0] + (double)e[1] * z[1] + (double)e[2] * z[2]) * inv;
+        for (c = 0; c < n; c++)
+            v[c] = ((double)e[0] * z[c] + (double)e[1] * z[n + c] + (double)e[2] * z[2 * n + c]) *
+                   inv;
         pre[0] = 0.0;
-        for (k = 0; k < sp.count; k++, v += dv) {
-            double d = (double)g->img[sp.start + k] - v;
+        for (k = 0; k < sp.count; k++) {
             if (!on_constraint(cons, e, it.de, k))
-                acc += d * d;
+                for (c = 0; c < n; c++) {
+                    double d = (double)g->imgs[c][sp.start + k] - v[c];
+                    acc += g->wch[c] * (d * d);
+                }
+            for (c = 0; c < n; c++)
+                v[c] += dv[c];
             pre[k + 1] = acc;
         }
         np += (size_t)sp.count + 1;
@@ -699,7 +709,7 @@ static erd_status select_points(const erd_image *image, const erdp_gen_config *u
     erdp_gstate g;
     erdp_greedy_params gp;
     erdp_greedy_stats gs;
-    erd_status st = erdp_gstate_init(&g, image, n_ins, a);
+    erd_status st = erdp_gstate_init(&g, image, use->greedy_colour, n_ins, a);
     gp.n = n_ins;
     gp.piece_limit = n;
     gp.edge_dist = use->greedy_edge_dist;

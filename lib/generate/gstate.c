@@ -4,22 +4,52 @@
 
 #include "fit/fit_moments.h"
 #include "generate/gstate.h"
+#include "image/image_impl.h"
+#include "model/colour.h"
 #include "model/span.h"
 
 static const int midx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
 
-erd_status erdp_gstate_init(erdp_gstate *g, const erd_image *image, uint32_t nmax,
+/* The channels of a colour source as planes (Y, Co, Cg, alpha), weighted
+ * by their cost in R, G, B relative to luma: 3 dY^2 + 2 dCo^2 + 3 dCg^2
+ * (formats/raster.md 6), alpha as luma. */
+static erd_status colour_planes(erdp_gstate *g, const erd_image *src)
+{
+    size_t npix = (size_t)g->w * g->h;
+    uint32_t c;
+    g->planes = erdp_malloc_array(g->a, npix, (size_t)src->channels * sizeof *g->planes);
+    if (g->planes == NULL)
+        return ERD_E_NOMEM;
+    erdp_colour_forward(src->data, npix, src->channels, src->bits, g->planes);
+    g->nch = src->channels;
+    for (c = 0; c < g->nch; c++) {
+        g->imgs[c] = g->planes + c * npix;
+        g->wch[c] = g->nch >= 3 && c == 1 ? 2.0 / 3.0 : 1.0;
+    }
+    return ERD_OK;
+}
+
+erd_status erdp_gstate_init(erdp_gstate *g, const erd_image *image, int colour, uint32_t nmax,
                             const erd_allocator *a)
 {
+    const erd_image *src = image->colour_source;
     size_t npix;
     erd_status st;
     memset(g, 0, sizeof *g);
     g->a = a;
-    g->img = erd_image_cdata(image);
     g->w = erd_image_width(image);
     g->h = erd_image_height(image);
     g->maxv = erd_image_max_value(image);
     g->nmax = nmax;
+    g->nch = 1;
+    g->imgs[0] = erd_image_cdata(image);
+    g->wch[0] = 1.0;
+    if (colour && src != NULL && src->width == g->w && src->height == g->h &&
+        src->bits == image->bits && src->channels > 1 && !erdp_image_channels_equal(src) &&
+        (st = colour_planes(g, src)) != ERD_OK)
+        return st;
+    g->img = g->imgs[0];
+    g->ms = 6 + 4 * g->nch;
     erdp_iheap_init(&g->faces, 0);
     erdp_vec_init(&g->chg, sizeof(uint32_t));
     erdp_vec_init(&g->dirty, sizeof(uint32_t));
@@ -70,6 +100,7 @@ void erdp_gstate_free(erdp_gstate *g)
     erdp_free(a, g->tc);
     erdp_free(a, g->mo);
     erdp_free(a, g->cv);
+    erdp_free(a, g->planes);
     erdp_free(a, g->tmark);
     erdp_free(a, g->occ);
     erdp_iheap_free(&g->faces, a);
@@ -101,8 +132,8 @@ erd_status erdp_gstate_slots(erdp_gstate *g, uint32_t nt)
     } while (0)
     GROW(g->tv, 3);
     GROW(g->tc, 1);
-    GROW(g->mo, 10);
-    GROW(g->cv, 3);
+    GROW(g->mo, g->ms);
+    GROW(g->cv, 3 * g->nch);
     GROW(g->tmark, 1);
 #undef GROW
     st = erdp_iheap_reserve(&g->faces, cap, g->a);
@@ -122,9 +153,9 @@ static erd_status push_u32(erdp_gstate *g, erdp_vec *v, uint32_t x)
     return erdp_vec_push(v, g->a, &x);
 }
 
-static double phi(const erdp_gstate *g, uint32_t v)
+static double phi(const erdp_gstate *g, uint32_t v, uint32_t c)
 {
-    return (double)g->img[(size_t)g->vy[v] * g->w + (size_t)g->vx[v]];
+    return (double)g->imgs[c][(size_t)g->vy[v] * g->w + (size_t)g->vx[v]];
 }
 
 /* The moments of the pixels triangle t owns (its record must be current). */
@@ -132,8 +163,10 @@ static void tri_moments(erdp_gstate *g, uint32_t t)
 {
     erdp_face_iter it;
     erdp_span s;
-    double M[9] = {0}, R[3] = {0}, S = 0.0, inv, de[3], *out = g->mo + 10 * (size_t)t;
+    double M[9] = {0}, Mc[9], R[3 * 4] = {0}, S[4] = {0}, inv, de[3];
+    double *out = g->mo + (size_t)g->ms * t;
     int32_t x[3], y[3];
+    uint32_t c;
     int i;
     for (i = 0; i < 3; i++) {
         x[i] = g->vx[g->tv[3 * (size_t)t + (size_t)i]];
@@ -144,36 +177,45 @@ static void tri_moments(erdp_gstate *g, uint32_t t)
     for (i = 0; i < 3; i++)
         de[i] = (double)it.de[i] * inv;
     while (erdp_face_iter_next(&it, &s))
-        erdp_span_moments_add(&it, &s, g->img, inv, de, M, R, &S);
+        for (c = 0; c < g->nch; c++) /* the matrix once: it is the geometry's */
+            erdp_span_moments_add(&it, &s, g->imgs[c], inv, de, c == 0 ? M : Mc, R + 3 * c,
+                                  &S[c]);
     out[0] = M[0];
     out[1] = M[1];
     out[2] = M[2];
     out[3] = M[4];
     out[4] = M[5];
     out[5] = M[8];
-    out[6] = R[0];
-    out[7] = R[1];
-    out[8] = R[2];
-    out[9] = S;
+    for (c = 0; c < g->nch; c++) {
+        out[6 + 4 * c] = R[3 * c];
+        out[7 + 4 * c] = R[3 * c + 1];
+        out[8 + 4 * c] = R[3 * c + 2];
+        out[9 + 4 * c] = S[c];
+    }
 }
 
 double erdp_gstate_tri_se(const erdp_gstate *g, uint32_t t)
 {
-    const double *m = g->mo + 10 * (size_t)t, *z = g->cv + 3 * (size_t)t;
-    double q = m[9];
+    const double *m = g->mo + (size_t)g->ms * t, *cv = g->cv + 3 * (size_t)g->nch * t;
+    double total = 0.0;
+    uint32_t c, n = g->nch;
     int i, j;
-    for (i = 0; i < 3; i++) {
-        double row = 0.0;
-        for (j = 0; j < 3; j++)
-            row += m[midx[i][j]] * z[j];
-        q += z[i] * (row - 2.0 * m[6 + i]);
+    for (c = 0; c < n; c++) {
+        double q = m[9 + 4 * c];
+        for (i = 0; i < 3; i++) {
+            double row = 0.0;
+            for (j = 0; j < 3; j++)
+                row += m[midx[i][j]] * cv[(size_t)j * n + c];
+            q += cv[(size_t)i * n + c] * (row - 2.0 * m[6 + 4 * c + (uint32_t)i]);
+        }
+        total += g->wch[c] * (q > 0.0 ? q : 0.0);
     }
-    return q > 0.0 ? q : 0.0;
+    return total;
 }
 
 double erdp_gstate_tri_pixels(const erdp_gstate *g, uint32_t t)
 {
-    const double *m = g->mo + 10 * (size_t)t; /* sum of (l0 + l1 + l2)^2 = 1 per pixel */
+    const double *m = g->mo + (size_t)g->ms * t; /* sum of (l0 + l1 + l2)^2 = 1 per pixel */
     return m[0] + m[3] + m[5] + 2.0 * (m[1] + m[2] + m[4]);
 }
 
@@ -280,17 +322,24 @@ erd_status erdp_gstate_find_changed(erdp_gstate *g, const uint32_t *vertices, ui
     return ERD_OK;
 }
 
-/* Set every corner of wedge wi of a star to z. */
+/* Set every corner of wedge wi of a star to z[0 .. nch). */
 static erd_status wedge_set(erdp_gstate *g, const uint32_t *star, const uint32_t *swid,
-                            uint32_t k, uint32_t wi, double z)
+                            uint32_t k, uint32_t wi, const double *z)
 {
-    uint32_t j;
+    uint32_t j, c, n = g->nch;
     for (j = 0; j < k; j++) {
-        double *c = g->cv + star[j]; /* corner i of t: half-edge 3t + i */
+        double *cz = g->cv + (size_t)star[j] * n; /* corner i of t: half-edge 3t + i */
+        int moved = 0;
         erd_status st;
-        if (swid[j] != wi || *c == z)
+        if (swid[j] != wi)
             continue;
-        *c = z;
+        for (c = 0; c < n; c++)
+            if (cz[c] != z[c]) {
+                cz[c] = z[c];
+                moved = 1;
+            }
+        if (!moved)
+            continue;
         st = mark_dirty(g, star[j] / 3u);
         if (st != ERD_OK)
             return st;
@@ -298,47 +347,53 @@ static erd_status wedge_set(erdp_gstate *g, const uint32_t *star, const uint32_t
     return ERD_OK;
 }
 
-/* Least-squares value of wedge wi of a star with every other corner fixed,
- * a weak pull towards `prev`, clamped to [0, maxv]. */
-static double wedge_solve(const erdp_gstate *g, const uint32_t *star, const uint32_t *swid,
-                          uint32_t k, uint32_t wi, double prev)
+/* Least-squares values z[0 .. nch) of wedge wi of a star with every other
+ * corner fixed, a weak pull towards prev[], clamped to [0, maxv]. */
+static void wedge_solve(const erdp_gstate *g, const uint32_t *star, const uint32_t *swid,
+                        uint32_t k, uint32_t wi, const double *prev, double *z)
 {
-    double num = 0.0, den = 0.0, mu, z;
-    uint32_t j;
+    double num[4] = {0.0, 0.0, 0.0, 0.0}, den = 0.0, mu;
+    uint32_t j, c, n = g->nch;
     for (j = 0; j < k; j++) {
         uint32_t he = star[j], t = he / 3u, i = he % 3u, o;
-        const double *m = g->mo + 10 * (size_t)t, *c = g->cv + 3 * (size_t)t;
+        const double *m = g->mo + (size_t)g->ms * t, *cv = g->cv + 3 * (size_t)n * t;
         if (swid[j] != wi)
             continue;
         den += m[midx[i][i]];
-        num += m[6 + i];
-        for (o = 0; o < 3; o++)
-            if (o != i)
-                num -= m[midx[i][o]] * c[o];
+        for (c = 0; c < n; c++) {
+            num[c] += m[6 + 4 * c + i];
+            for (o = 0; o < 3; o++)
+                if (o != i)
+                    num[c] -= m[midx[i][o]] * cv[(size_t)o * n + c];
+        }
     }
     mu = den < 0.25 ? 1.0 : 1e-9 * den;
-    z = (num + mu * prev) / (den + mu);
-    if (!(z >= 0.0))
-        z = 0.0;
-    if (z > (double)g->maxv)
-        z = (double)g->maxv;
-    return z;
+    for (c = 0; c < n; c++) {
+        double zc = (num[c] + mu * prev[c]) / (den + mu);
+        if (!(zc >= 0.0))
+            zc = 0.0;
+        if (zc > (double)g->maxv)
+            zc = (double)g->maxv;
+        z[c] = zc;
+    }
 }
 
 /* Re-solve every wedge of a star (k entries, nw wedges). */
 static erd_status solve_star(erdp_gstate *g, const uint32_t *star, const uint32_t *swid,
                              uint32_t k, uint32_t nw)
 {
-    uint32_t wi, j;
+    uint32_t wi, j, c;
     for (wi = 0; wi < nw; wi++) {
-        double prev = 0.0;
+        double prev[4] = {0.0, 0.0, 0.0, 0.0}, z[4];
         erd_status st;
         for (j = 0; j < k; j++)
             if (swid[j] == wi) {
-                prev = g->cv[star[j]];
+                for (c = 0; c < g->nch; c++)
+                    prev[c] = g->cv[(size_t)star[j] * g->nch + c];
                 break;
             }
-        st = wedge_set(g, star, swid, k, wi, wedge_solve(g, star, swid, k, wi, prev));
+        wedge_solve(g, star, swid, k, wi, prev, z);
+        st = wedge_set(g, star, swid, k, wi, z);
         if (st != ERD_OK)
             return st;
     }
@@ -366,8 +421,8 @@ erd_status erdp_gstate_commit(erdp_gstate *g, uint32_t sweeps)
         if (st != ERD_OK)
             return st;
         tri_moments(g, t);
-        for (i = 0; i < 3; i++)
-            g->cv[3 * (size_t)t + i] = NAN;
+        for (i = 0; i < 3 * g->nch; i++)
+            g->cv[3 * (size_t)g->nch * t + i] = NAN;
         st = mark_dirty(g, t);
         if (st != ERD_OK)
             return st;
@@ -409,18 +464,23 @@ erd_status erdp_gstate_commit(erdp_gstate *g, uint32_t sweeps)
         uint32_t k = (off[2 * c + 2] - off[2 * c]) / 2;
         const uint32_t *star = (const uint32_t *)g->sbuf.data + off[2 * c], *swid = star + k;
         for (wi = 0; wi < nw; wi++) {
-            double z = NAN;
-            for (j = 0; j < k && isnan(z); j++)
-                if (swid[j] == wi)
-                    z = g->cv[star[j]];
-            if (isnan(z)) {
-                z = phi(g, u);
+            const double *z = NULL;
+            double fresh[4];
+            uint32_t ch, n = g->nch;
+            for (j = 0; j < k && z == NULL; j++)
+                if (swid[j] == wi && !isnan(g->cv[(size_t)star[j] * n]))
+                    z = g->cv + (size_t)star[j] * n;
+            if (z == NULL) {
+                for (ch = 0; ch < n; ch++)
+                    fresh[ch] = phi(g, u, ch);
+                z = fresh;
                 g->vnew[u] = 1;
             }
             for (j = 0; j < k; j++) {
-                double *cz = g->cv + star[j];
-                if (swid[j] == wi && isnan(*cz))
-                    *cz = z;
+                double *cz = g->cv + (size_t)star[j] * n;
+                if (swid[j] == wi && isnan(*cz) && cz != z)
+                    for (ch = 0; ch < n; ch++)
+                        cz[ch] = z[ch];
             }
         }
     }

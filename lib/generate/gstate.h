@@ -13,6 +13,14 @@
  * wedge (a vertex's fan between two boundary edges, formats/raster.md 2)
  * hold the same value.
  *
+ * Colour (a geometry plane with a colour source, and greedy_colour): the
+ * model keeps one value per corner and channel of the source's Y, Co, Cg
+ * (and alpha) planes, and a triangle's error is the sum of the channels'
+ * errors weighted by what they cost in R, G, B (formats/raster.md 6), so
+ * points go where the colour is worst approximated, not luma alone. The
+ * moments' matrix part is the geometry's and shared; each channel has its
+ * own linear and constant terms.
+ *
  * After a change the caller lists the changed triangles in `chg` and calls
  * erdp_gstate_commit: their records and moments are renewed (one pass over
  * their pixels), each corner of theirs takes the value its wedge has in an
@@ -32,8 +40,14 @@
 
 typedef struct erdp_gstate {
     const erd_allocator *a;
-    const uint16_t *img;
+    const uint16_t *img;   /* channel 0's samples */
     uint32_t w, h, maxv;
+    /* channels: nch planes imgs[c] (planes: owned storage, or NULL), the
+     * weight of each one's squared error, and the moments per slot */
+    uint32_t nch, ms;
+    const uint16_t *imgs[4];
+    double wch[4];
+    uint16_t *planes;
     erd_cdt *cdt;
     /* per vertex id, room for nmax */
     uint32_t nmax;
@@ -45,8 +59,9 @@ typedef struct erdp_gstate {
     uint32_t tcap;
     uint32_t *tv;    /* 3 per slot: corners as last seen, ERDP_GS_NONE: none */
     uint8_t *tc;     /* constrained mask as last seen */
-    double *mo;      /* 10 per slot: M00 M01 M02 M11 M12 M22 r0 r1 r2 s */
-    double *cv;      /* 3 per slot: the value of each corner's wedge */
+    double *mo;      /* ms per slot: M00 M01 M02 M11 M12 M22, then r0 r1 r2 s per channel */
+    double *cv;      /* 3 nch per slot: the value of each corner's wedge, channel by
+                        channel: corner (half-edge) he, channel c at he * nch + c */
     uint32_t *tmark; /* epoch marks */
     /* per pixel: a vertex sits there */
     uint8_t *occ;
@@ -62,8 +77,9 @@ typedef struct erdp_gstate {
 } erdp_gstate;
 
 /* The state of the two-triangle CDT of `image`'s lattice (width and height
- * >= 2), with room for nmax vertices. */
-erd_status erdp_gstate_init(erdp_gstate *g, const erd_image *image, uint32_t nmax,
+ * >= 2), with room for nmax vertices; colour: the channels of its colour
+ * source, if it has one whose channels differ (else image alone). */
+erd_status erdp_gstate_init(erdp_gstate *g, const erd_image *image, int colour, uint32_t nmax,
                             const erd_allocator *a);
 void erdp_gstate_free(erdp_gstate *g);
 

@@ -109,6 +109,9 @@ static const knob knobs[] = {
     {"colour_density", ERD_OPTION_BOOLEAN, 0.0, 1.0, 0, RULE_RANGE, 0.0, 0.0, CFG(colour_density),
      "colour images (with colour_edges): error diffusion's density adds the MMSODD of the "
      "chroma and alpha planes to the geometry plane's"},
+    {"greedy_colour", ERD_OPTION_BOOLEAN, 0.0, 1.0, 0, RULE_RANGE, 1.0, 1.0, CFG(greedy_colour),
+     "colour images: greedy insertion and thinning follow the error of every channel (Y, "
+     "Co, Cg, alpha, weighted by their cost in R, G, B), not of the geometry plane alone"},
     {"chroma_rdo", ERD_OPTION_REAL, 0.0, 64.0, 0, RULE_RANGE, 0.0, 4.0, CFG(chroma_rdo),
      "colour images: lambda of the rate-distortion rounding of the chroma values towards "
      "the file's prediction, in squared steps per bit (0: off)"},

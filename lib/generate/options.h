@@ -38,6 +38,7 @@ typedef struct erdp_gen_config {
     double chroma_step_ratio;  /* colour: Co, Cg grid step over the luma step */
     int colour_edges;          /* colour: edges from every channel (Di Zenzo) */
     int colour_density;        /* colour: MMSODD of every channel (error diffusion) */
+    int greedy_colour;         /* colour: greedy insertion on every channel's error */
     double chroma_rdo;         /* colour: lambda of the chroma values' RD rounding */
 
     /* error-driven refinement of the point set */

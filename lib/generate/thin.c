@@ -12,7 +12,8 @@ static erd_status significance(erdp_gstate *g, uint32_t u, double *sig)
     uint32_t k, nw, j;
     int32_t ux = g->vx[u], uy = g->vy[u];
     int fan = ux == 0 || uy == 0 || (uint32_t)ux == g->w - 1 || (uint32_t)uy == g->h - 1;
-    double A[6] = {0}, B[3] = {0}, area = 0.0, zu, det, a0;
+    double A[6] = {0}, B[3 * 4] = {0}, area = 0.0, zu[4], det, sum;
+    uint32_t c, n = g->nch;
     erd_status st;
     *sig = INFINITY;
     if (u < 4)
@@ -20,7 +21,8 @@ static erd_status significance(erdp_gstate *g, uint32_t u, double *sig)
     st = erdp_gstate_star(g, u, &k, &nw);
     if (st != ERD_OK)
         return st;
-    zu = g->cv[g->star[0]];
+    for (c = 0; c < n; c++)
+        zu[c] = g->cv[(size_t)g->star[0] * n + c];
     for (j = 0; j < k; j++) {
         uint32_t he = g->star[j], t = he / 3u, i = he % 3u, i1 = (i + 1) % 3u, i2 = (i + 2) % 3u;
         uint32_t nb[2], q, cnt = 1, v1 = g->tv[3 * (size_t)t + i1], v2 = g->tv[3 * (size_t)t + i2];
@@ -34,16 +36,18 @@ static erd_status significance(erdp_gstate *g, uint32_t u, double *sig)
         for (q = 0; q < cnt; q++) {
             uint32_t o = g->tv[3 * (size_t)t + nb[q]];
             double dx = (double)(g->vx[o] - ux), dy = (double)(g->vy[o] - uy);
-            double z = g->cv[3 * (size_t)t + nb[q]];
+            const double *z = g->cv + (3 * (size_t)t + nb[q]) * n;
             A[0] += 1.0;
             A[1] += dx;
             A[2] += dy;
             A[3] += dx * dx;
             A[4] += dx * dy;
             A[5] += dy * dy;
-            B[0] += z;
-            B[1] += dx * z;
-            B[2] += dy * z;
+            for (c = 0; c < n; c++) {
+                B[3 * c] += z[c];
+                B[3 * c + 1] += dx * z[c];
+                B[3 * c + 2] += dy * z[c];
+            }
         }
     }
     /* the plane a0 + b dx + c dy: a0 by Cramer's rule */
@@ -51,10 +55,16 @@ static erd_status significance(erdp_gstate *g, uint32_t u, double *sig)
           A[2] * (A[1] * A[4] - A[3] * A[2]);
     if (!(fabs(det) > 1e-9 * (A[3] * A[5] + 1.0)))
         return ERD_OK;
-    a0 = (B[0] * (A[3] * A[5] - A[4] * A[4]) - A[1] * (B[1] * A[5] - A[4] * B[2]) +
-          A[2] * (B[1] * A[4] - A[3] * B[2])) /
-         det;
-    *sig = (zu - a0) * (zu - a0) * area / 6.0;
+    /* per channel: a0 by Cramer's rule; the channels' errors weighted */
+    sum = 0.0;
+    for (c = 0; c < n; c++) {
+        const double *b = B + 3 * c;
+        double a0 = (b[0] * (A[3] * A[5] - A[4] * A[4]) - A[1] * (b[1] * A[5] - A[4] * b[2]) +
+                     A[2] * (b[1] * A[4] - A[3] * b[2])) /
+                    det;
+        sum += g->wch[c] * ((zu[c] - a0) * (zu[c] - a0) * area / 6.0);
+    }
+    *sig = sum;
     return ERD_OK;
 }
 
@@ -89,8 +99,9 @@ static erd_status remove_vertex(erdp_gstate *g, erdp_iheap *h, uint32_t v, uint3
     for (j = 0; j < ntm; j++) {
         uint32_t from = tm[2 * j], to = tm[2 * j + 1];
         memcpy(g->tv + 3 * (size_t)to, g->tv + 3 * (size_t)from, 3 * sizeof *g->tv);
-        memcpy(g->mo + 10 * (size_t)to, g->mo + 10 * (size_t)from, 10 * sizeof *g->mo);
-        memcpy(g->cv + 3 * (size_t)to, g->cv + 3 * (size_t)from, 3 * sizeof *g->cv);
+        memcpy(g->mo + (size_t)g->ms * to, g->mo + (size_t)g->ms * from, g->ms * sizeof *g->mo);
+        memcpy(g->cv + 3 * (size_t)g->nch * to, g->cv + 3 * (size_t)g->nch * from,
+               3 * g->nch * sizeof *g->cv);
         g->tc[to] = g->tc[from];
     }
     nt = erd_cdt_triangle_count(g->cdt);

@@ -90,3 +90,14 @@ uint32_t erd_image_max_value(const erd_image *image)
 
 uint16_t *erd_image_data(erd_image *image) { return image ? image->data : NULL; }
 const uint16_t *erd_image_cdata(const erd_image *image) { return image ? image->data : NULL; }
+
+int erdp_image_channels_equal(const erd_image *img)
+{
+    size_t n = (size_t)img->width * img->height, i;
+    uint32_t c, nc = img->channels;
+    for (i = 0; i < n; i++)
+        for (c = 1; c < nc; c++)
+            if (img->data[i * nc + c] != img->data[i * nc])
+                return 0;
+    return 1;
+}

@@ -15,6 +15,9 @@ struct erd_image {
     const struct erd_image *colour_source;
 };
 
+/* 1 when every pixel's channels are equal (a grey image stored as colour). */
+int erdp_image_channels_equal(const erd_image *img);
+
 /* Validate dimensions and compute the sample count; ERD_E_INVALID_ARG or
  * ERD_E_LIMIT on failure. */
 erd_status erdp_image_check_size(uint32_t width, uint32_t height,

@@ -17,10 +17,11 @@
 #       6, no oversampling, Douglas-Peucker tolerance 1.0): the
 #       mean PSNR difference at equal file size (BD-PSNR, linear in log bytes
 #       over the overlap of the curves).
-#   tune.sh BUILD colour [--set NAME=VALUE]...
+#   [REF_ENCODE=PATH] tune.sh BUILD colour [--set NAME=VALUE]...
 #       erd-encode on the colour images (lena, peppers and mandrill in
 #       colour/) at 0.5, 1, 2, 3, 4 %, with these options against the same
-#       runs with the codec's defaults: BD-PSNR of the RGB PSNR, as rd.
+#       runs with the codec's defaults (or the erd-encode at PATH with its
+#       own): BD-PSNR of the RGB PSNR, as rd.
 #
 # BUILD is a meson build directory; images come from $ERD_SHARED_IMAGES or
 # the folder BUILD was configured with (-Dshared_images). Single-threaded;
@@ -89,9 +90,11 @@ colour)
   for img in lena peppers mandrill; do
     for d in 0.5 1 2 3 4; do
       for variant in ref new; do
+        enc="$build/tools/erd-encode"
         if [ $variant = ref ]; then opts=; else opts=$new_opts; fi
+        if [ $variant = ref ] && [ -n "${REF_ENCODE:-}" ]; then enc=$REF_ENCODE; fi
         # shellcheck disable=SC2086
-        "$build/tools/erd-encode" "$images/color/${img}_color.png" -o "$tmp/x.erd" -d $d -v \
+        "$enc" "$images/color/${img}_color.png" -o "$tmp/x.erd" -d $d -v \
           -j 1 $opts 2>&1 |
           awk -v i=$img -v v=$variant '/^bytes/ { b = $2 } /^psnr/ { p = $2 } END { print v, i, b, p }'
       done

@@ -106,7 +106,7 @@ START_TEST(local_updates_match_a_full_refit)
         erdp_gstate g;
         erdp_greedy_params gp;
         ck_assert_status(erdp_allocator_resolve(NULL, &a), ERD_OK);
-        ck_assert_status(erdp_gstate_init(&g, img, 90, &a), ERD_OK);
+        ck_assert_status(erdp_gstate_init(&g, img, 0, 90, &a), ERD_OK);
         memset(&gp, 0, sizeof gp);
         gp.n = 90;
         gp.piece_limit = 90;
