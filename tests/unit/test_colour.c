@@ -439,6 +439,43 @@ START_TEST(isoluminant_edge)
 }
 END_TEST
 
+/* Colour that luma does not see (a chroma blob on constant luma): greedy
+ * insertion that follows every channel's error puts points there and fits
+ * the colour far better than greedy insertion on luma alone. */
+START_TEST(greedy_follows_colour)
+{
+    erd_image *img;
+    erd_generate_options o;
+    erd_mesh *m;
+    double p_colour, p_luma;
+    uint32_t x, y;
+    ck_assert_status(erd_image_create(64, 48, 3, 8, NULL, &img), ERD_OK);
+    for (y = 0; y < 48; y++)
+        for (x = 0; x < 64; x++) {
+            double fx = x / 63.0 - 0.6, fy = y / 47.0 - 0.4;
+            double blob = 90.0 * exp(-(fx * fx + fy * fy) * 30.0);
+            uint16_t *p = erd_image_data(img) + 3 * ((size_t)y * 64 + x);
+            /* R + 2G + B constant: luma 128 everywhere */
+            p[0] = (uint16_t)lround(128 + blob);
+            p[1] = 128;
+            p[2] = (uint16_t)lround(128 - blob);
+        }
+    erd_generate_options_init(&o);
+    o.points = 40;
+    tu_set_option(&o, "point_selection", 2);
+    ck_assert_status(erd_generate(img, &o, &m, NULL), ERD_OK);
+    ck_assert_status(erd_mesh_psnr(m, img, &p_colour), ERD_OK);
+    erd_mesh_destroy(m);
+    tu_set_option(&o, "greedy_colour", 0);
+    ck_assert_status(erd_generate(img, &o, &m, NULL), ERD_OK);
+    ck_assert_status(erd_mesh_psnr(m, img, &p_luma), ERD_OK);
+    erd_mesh_destroy(m);
+    ck_assert_msg(p_colour > p_luma + 3.0, "RGB PSNR %.2f dB following colour, %.2f on luma",
+                  p_colour, p_luma);
+    erd_image_destroy(img);
+}
+END_TEST
+
 /* A smooth image whose error-diffusion file is far smaller than the greedy
  * one at a coarse value step: the codec's per-byte comparison probes error
  * diffusion at larger sizes, and once asked for every pixel (which the
@@ -502,6 +539,7 @@ static Suite *colour_suite(void)
     tcase_add_test(tc, generate_colour_and_alpha);
     tcase_add_test(tc, isoluminant_edge);
     tcase_add_test(tc, codec_choice_on_a_smooth_image);
+    tcase_add_test(tc, greedy_follows_colour);
     suite_add_tcase(s, tc);
     return s;
 }
