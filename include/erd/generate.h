@@ -207,9 +207,11 @@ ERD_API void erd_generate_report_init(erd_generate_report *r);
  * Generate the ERD mesh of `image`.
  * @param image 1..16 bits, any size from 1 x 1; grey, grey+alpha, RGB or
  *        RGBA: a colour or alpha image gets a mesh of its channels
- *        (mesh.h) on one triangulation, chosen on luma (with alpha: the
- *        mean of luma and alpha) with edges from every channel (Di Zenzo's
- *        colour gradient), each channel then fitted on it
+ *        (mesh.h) on one triangulation, its edges from every channel (Di
+ *        Zenzo's colour gradient), its points where the error of every
+ *        channel is largest, each channel then fitted on it
+ *        (docs/algorithms.md 14; tuning options colour_edges, greedy_colour,
+ *        colour_density, chroma_step_ratio, chroma_rdo)
  * @param o options (NULL: defaults)
  * @param out receives the new mesh (free with erd_mesh_destroy); it uses the
  *        image's bit depth; untouched on error

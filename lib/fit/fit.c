@@ -68,6 +68,19 @@ void erdp_fit_cache_free(erdp_fit_cache *cache, const erd_allocator *a)
     cache->mesh = NULL;
 }
 
+/* The caller's options over the defaults (0.1's layout ends before
+ * chroma_value_step). */
+static erd_status read_options(erd_mesh *mesh, const erd_fit_options *opts, erd_fit_options *o)
+{
+    erd_fit_options_init(o);
+    if (opts != NULL && erdp_options_read(o, sizeof *o, opts,
+                                          offsetof(erd_fit_options, chroma_value_step)) != ERD_OK)
+        return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
+                              "fit: options not initialised (erd_fit_options_init) or unknown "
+                              "fields set");
+    return ERD_OK;
+}
+
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t channel,
                               const erd_fit_options *opts, erd_fit_report *report,
                               double *u_out, unsigned flags, erdp_fit_cache *cache)
@@ -91,12 +104,8 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t c
                               "fit: the image must be %ux%u, %u channel%s, %u bits", mesh->width,
                               mesh->height, mesh->channels, mesh->channels > 1 ? "s" : "",
                               mesh->bits);
-    erd_fit_options_init(&o);
-    if (opts != NULL && erdp_options_read(&o, sizeof o, opts,
-                                          offsetof(erd_fit_options, chroma_value_step)) != ERD_OK)
-        return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
-                              "fit: options not initialised (erd_fit_options_init) or unknown "
-                              "fields set");
+    if (read_options(mesh, opts, &o) != ERD_OK)
+        return ERD_E_INVALID_ARG;
     if (o.method != ERD_WEDGES_LINE_SEARCH && o.method != ERD_WEDGES_FACE_LS &&
         o.method != ERD_WEDGES_JOINT_LS)
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "fit: unknown wedge method %d", (int)o.method);
@@ -204,12 +213,8 @@ erd_status erdp_mesh_fit_channels(erd_mesh *mesh, const erd_image *image,
     if (report != NULL && report->size < sizeof *report)
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
                               "fit: report not initialised (call erd_fit_report_init)");
-    erd_fit_options_init(&o);
-    if (opts != NULL && erdp_options_read(&o, sizeof o, opts,
-                                          offsetof(erd_fit_options, chroma_value_step)) != ERD_OK)
-        return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
-                              "fit: options not initialised (erd_fit_options_init) or unknown "
-                              "fields set");
+    if (read_options(mesh, opts, &o) != ERD_OK)
+        return ERD_E_INVALID_ARG;
     if (o.chroma_value_step > (1u << mesh->bits))
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "fit: chroma_value_step %u is not in 0..%u",
                               o.chroma_value_step, 1u << mesh->bits);
