@@ -303,13 +303,15 @@ void erdp_pred_wedge_planned(const erdp_pred *p, const erdp_pred_plan *plan, uin
                              uint32_t k, uint32_t *pred, int *cls)
 {
     uint32_t w = first + k, n = plan->len[w], i, lo = 0xFFFFu, hi = 0;
-    const uint32_t *nb = plan->nb + plan->start[w], *wt = plan->wt + plan->start[w];
+    const uint32_t *nb, *wt;
     uint64_t weight = 0, weighted = 0, mag = 0;
-    if (n == 0) {
+    if (n == 0) { /* (the arrays may still be NULL: nothing recorded yet) */
         *pred = k > 0 ? p->q[w - 1] : p->last;
         *cls = 0;
         return;
     }
+    nb = plan->nb + plan->start[w];
+    wt = plan->wt + plan->start[w];
     for (i = 0; i < n; i++) {
         uint32_t q = p->q[nb[i]];
         weight += wt[i];
