@@ -1,5 +1,6 @@
 /* erd-encode IN -o OUT.erd, or IN... -O DIR: generate the ERD mesh of each
  * image and write it as an .erd file. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +9,7 @@
 
 #include "cli.h"
 #include "cli_io.h"
+#include "util/threads.h"
 
 enum {
     O_OUTPUT,
@@ -65,8 +67,9 @@ static const cli_opt options[] = {
      "encode the BT.709 luma of colour input as a grey file (alpha is\n"
      "dropped); without it colour and alpha are encoded as they are"},
     {"threads", 'j', "N", O_THREADS,
-     "threads for the parts of the generator that run in parallel (0,\n"
-     "the default: every core; the file is the same for every count)"},
+     "threads (0, the default: every core): for several inputs with -O,\n"
+     "images encoded N at a time; else the parts of the generator that\n"
+     "run in parallel (files are the same for every count)"},
     {"verbose", 'v', NULL, O_VERBOSE,
      "print points, wedges, bytes, bits per vertex, bpp, PSNR and time on\n"
      "stderr"},
@@ -230,33 +233,59 @@ static int check_for_image(const args *a, const char *in, const erd_image *img)
     return 0;
 }
 
-static int encode_one(const args *a, const char *in, const char *out)
-{
-    erd_generate_options go = a->go;
-    erd_rate_options rate;
+/* One input's file, made in memory: what emit() writes and reports. */
+typedef struct encoded {
+    erd_buffer buf;
     erd_rate_report rep;
+    uint32_t channels, points, wedges, cons;
+    double pixels, seconds;
+    int rc; /* 0, or the exit status of an error already printed */
+} encoded;
+
+/* CPU seconds of the calling thread (several encode at once in a batch). */
+static double thread_seconds(void)
+{
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+    struct timespec ts;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) == 0)
+        return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+#endif
+    return (double)clock() / CLOCKS_PER_SEC;
+}
+
+/* Read, generate and encode `in` into e (errors are printed here, one line
+ * each, naming the input). Safe to run for several inputs at once: the
+ * library keeps no shared state and nothing here writes a file. */
+static void encode_mem(const args *a, const erd_generate_options *use, const char *in,
+                       encoded *e)
+{
+    erd_generate_options go = *use;
+    erd_rate_options rate;
     erd_read_options ro;
     erd_image *img = NULL;
     erd_mesh *mesh = NULL;
-    erd_buffer buf;
     erd_error err;
     erd_status st;
     uint8_t *data = NULL;
     size_t size = 0;
-    int rc;
-    clock_t t0, t1;
+    double t0;
 
+    erd_buffer_init(&e->buf, NULL);
+    erd_rate_report_init(&e->rep);
+    e->rc = 1;
     cli_read_options(&a->lim, a->flags, &ro);
     if (cli_read_all(in, ro.max_bytes, &data, &size) != 0)
-        return 1;
+        return;
     err.message[0] = '\0';
     st = erd_image_read_memory(data, size, &ro, &img, &err);
     free(data);
-    if (st != ERD_OK)
-        return cli_status_error(in, st, &err);
-    if ((rc = check_for_image(a, in, img)) != 0) {
+    if (st != ERD_OK) {
+        e->rc = cli_status_error(in, st, &err);
+        return;
+    }
+    if ((e->rc = check_for_image(a, in, img)) != 0) {
         erd_image_destroy(img);
-        return rc;
+        return;
     }
     if (a->points > 0)
         go.points = (uint32_t)a->points;
@@ -266,42 +295,76 @@ static int encode_one(const args *a, const char *in, const char *out)
     rate.max_bytes = a->size_target;
     rate.min_psnr = a->psnr_target;
     rate.effort = (uint32_t)a->effort;
-    erd_rate_report_init(&rep);
-    erd_buffer_init(&buf, NULL);
-    t0 = clock();
-    st = erd_encode_image(img, &go, &rate, &buf, &mesh, &rep, &err);
-    t1 = clock();
-    rc = st != ERD_OK ? cli_status_error(in, st, &err) : cli_write_all(out, buf.data, buf.size);
+    t0 = thread_seconds();
+    st = erd_encode_image(img, &go, &rate, &e->buf, &mesh, &e->rep, &err);
+    e->seconds = thread_seconds() - t0;
+    if (st != ERD_OK) {
+        e->rc = cli_status_error(in, st, &err);
+    } else {
+        e->rc = 0;
+        e->channels = erd_mesh_channels(mesh);
+        e->points = erd_mesh_vertex_count(mesh);
+        e->wedges = erd_mesh_wedge_count(mesh);
+        e->cons = erd_mesh_constrained_edge_count(mesh);
+        e->pixels = (double)erd_image_width(img) * erd_image_height(img);
+    }
+    erd_mesh_destroy(mesh);
+    erd_image_destroy(img);
+}
+
+/* Write e's file to `out` and report it, as one input's results; frees e. */
+static int emit(const args *a, const char *in, const char *out, encoded *e)
+{
+    const erd_rate_report *rep = &e->rep;
+    int rc = e->rc != 0 ? e->rc : cli_write_all(out, e->buf.data, e->buf.size);
     if (rc == 0 && a->verbose) {
-        double pixels = (double)erd_image_width(img) * erd_image_height(img);
-        uint32_t nv = erd_mesh_vertex_count(mesh);
         if (a->ninputs > 1)
             fprintf(stderr, "file %s\n", in);
         fprintf(stderr,
                 "channels %u\npoints %u\nwedges %u\nconstrained_edges %u\nvalue_step %lu\n"
                 "bytes %zu\nbits_per_vertex %.3f\nbpp %.4f\npsnr %.3f dB\n",
-                (unsigned)erd_mesh_channels(mesh), (unsigned)nv,
-                (unsigned)erd_mesh_wedge_count(mesh),
-                (unsigned)erd_mesh_constrained_edge_count(mesh), (unsigned long)rep.value_step,
-                buf.size, 8.0 * (double)buf.size / nv, 8.0 * (double)buf.size / pixels,
-                rep.psnr);
+                (unsigned)e->channels, (unsigned)e->points, (unsigned)e->wedges,
+                (unsigned)e->cons, (unsigned long)rep->value_step, e->buf.size,
+                8.0 * (double)e->buf.size / e->points, 8.0 * (double)e->buf.size / e->pixels,
+                rep->psnr);
         if (a->size_target != 0 || a->psnr_target > 0) {
             double grid = 0, budget = 0;
-            erd_generate_options_get(&rep.options, "ed_grid_block", &grid, NULL);
-            erd_generate_options_get(&rep.options, "edge_budget", &budget, NULL);
+            erd_generate_options_get(&rep->options, "ed_grid_block", &grid, NULL);
+            erd_generate_options_get(&rep->options, "edge_budget", &budget, NULL);
             /* with -n, --step and these --set, erd-encode makes the same file */
             fprintf(stderr, "trials %u\ntarget_met %d\ned_grid_block %g\nedge_budget %g\n",
-                    (unsigned)rep.trials, rep.target_met, grid, budget);
+                    (unsigned)rep->trials, rep->target_met, grid, budget);
         }
-        fprintf(stderr, "time %.3f s\n", (double)(t1 - t0) / CLOCKS_PER_SEC);
+        fprintf(stderr, "time %.3f s\n", e->seconds);
     }
-    if (rc == 0 && !rep.target_met)
+    if (rc == 0 && !rep->target_met)
         fprintf(stderr, "%s: %s: the size target was not met within %u trials: %zu bytes\n",
-                cli_tool_name, in, (unsigned)rep.trials, buf.size);
-    erd_buffer_free(&buf);
-    erd_mesh_destroy(mesh);
-    erd_image_destroy(img);
+                cli_tool_name, in, (unsigned)rep->trials, e->buf.size);
+    erd_buffer_free(&e->buf);
     return rc;
+}
+
+/* A batch of inputs (-O DIR) encoded several at a time: each image on one
+ * thread of the generator, the files written afterwards in input order. */
+typedef struct batch {
+    const args *a;
+    erd_generate_options one_thread;
+    const int *todo; /* inputs to encode (others refused already) */
+    encoded *res;
+} batch;
+
+static void batch_task(void *ctx, uint32_t i)
+{
+    batch *b = ctx;
+    if (b->todo[i])
+        encode_mem(b->a, &b->one_thread, b->a->inputs[i], &b->res[i]);
+}
+
+static int encode_one(const args *a, const char *in, const char *out)
+{
+    encoded e;
+    encode_mem(a, &a->go, in, &e);
+    return emit(a, in, out, &e);
 }
 
 int main(int argc, char **argv)
@@ -353,29 +416,64 @@ int main(int argc, char **argv)
         free(a.inputs);
         return 1;
     }
-    for (i = 0; i < a.ninputs; i++) {
-        const char *in = a.inputs[i], *out = a.out;
-        int r = 0, dup = 0;
-        names[i][0] = '\0';
-        if (a.outdir != NULL) {
-            if (cli_output_name(a.outdir, in, ".erd", names[i], sizeof names[i]) != 0) {
-                rc = rc > 1 ? rc : 1;
-                continue;
+    {
+        int *todo = calloc((size_t)a.ninputs, sizeof *todo);
+        encoded *res = calloc((size_t)a.ninputs, sizeof *res);
+        double threads = 1;
+        int parallel;
+        if (todo == NULL || res == NULL) {
+            cli_error(NULL, "out of memory");
+            free(todo);
+            free(res);
+            free(names);
+            free(a.inputs);
+            return 1;
+        }
+        (void)erd_generate_options_get(&a.go, "threads", &threads, NULL);
+        /* several inputs: one image per thread beats threads inside one */
+        parallel = a.outdir != NULL && a.ninputs > 1 && erdp_thread_count((uint32_t)threads) > 1;
+        for (i = 0; i < a.ninputs; i++) {
+            const char *in = a.inputs[i], *out = a.out;
+            int r = 0, dup = 0;
+            names[i][0] = '\0';
+            if (a.outdir != NULL) {
+                if (cli_output_name(a.outdir, in, ".erd", names[i], sizeof names[i]) != 0) {
+                    rc = rc > 1 ? rc : 1;
+                    continue;
+                }
+                out = names[i];
+                for (j = 0; j < i; j++)
+                    dup |= strcmp(names[j], out) == 0;
             }
-            out = names[i];
-            for (j = 0; j < i; j++)
-                dup |= strcmp(names[j], out) == 0;
+            if (dup) {
+                cli_errorf(out, "written already (from another input of the same name)");
+                r = 1;
+            } else if (cli_same_file(in, out)) {
+                cli_errorf(out, "is the input file itself: refused");
+                r = 1;
+            } else if (parallel) {
+                todo[i] = 1;
+            } else {
+                r = encode_one(&a, in, out);
+            }
+            rc = r > rc ? r : rc;
         }
-        if (dup) {
-            cli_errorf(out, "written already (from another input of the same name)");
-            r = 1;
-        } else if (cli_same_file(in, out)) {
-            cli_errorf(out, "is the input file itself: refused");
-            r = 1;
-        } else {
-            r = encode_one(&a, in, out);
+        if (parallel) {
+            batch b;
+            b.a = &a;
+            b.one_thread = a.go;
+            (void)erd_generate_options_set_number(&b.one_thread, "threads", 1.0, NULL);
+            b.todo = todo;
+            b.res = res;
+            erdp_parallel_for((uint32_t)threads, (uint32_t)a.ninputs, batch_task, &b);
+            for (i = 0; i < a.ninputs; i++)
+                if (todo[i]) {
+                    int r = emit(&a, a.inputs[i], names[i], &res[i]);
+                    rc = r > rc ? r : rc;
+                }
         }
-        rc = r > rc ? r : rc;
+        free(todo);
+        free(res);
     }
     free(names);
     free(a.inputs);

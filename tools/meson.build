@@ -1,12 +1,15 @@
 # Tools link the shared library, so they can only use the exported API.
 # cli_io.c writes outputs through the library's own replace-file code
 # (lib/util/replace_file.c: plain POSIX, no liberd types), compiled in here
-# because the tools' signal handler needs its temporary paths.
-cli_lib = static_library('erdcli', ['cli.c', 'cli_io.c', '../lib/util/replace_file.c'],
-  include_directories: include_directories('../lib'),
-  dependencies: [liberd_dep, m_dep])
-cli_dep = declare_dependency(link_with: cli_lib, dependencies: liberd_dep,
-  include_directories: include_directories('.'))
+# because the tools' signal handler needs its temporary paths; batches of
+# inputs run on the library's thread helper (lib/util/threads.c, the same).
+cli_lib = static_library('erdcli',
+  ['cli.c', 'cli_io.c', '../lib/util/replace_file.c', '../lib/util/threads.c'],
+  include_directories: include_directories('../lib', '..'),
+  dependencies: [liberd_dep, m_dep] + (have_threads ? [threads_dep] : []))
+cli_dep = declare_dependency(link_with: cli_lib,
+  dependencies: [liberd_dep] + (have_threads ? [threads_dep] : []),
+  include_directories: include_directories('.', '../lib'))
 
 tool_names = [
   'erd-compare',

@@ -82,6 +82,14 @@ case $(cat "$tmp/err") in *"--format png|tif|ppm"*) ok "colour pgm message" ;;
 run "encode colour --grey" "$enc" "$tmp/colour.ppm" -o "$tmp/grey.erd" --grey -d 5
 "$info" "$tmp/grey.erd" | grep -q '^channels 1$' && ok "--grey file has 1 channel" || bad "--grey channels"
 run "decode colour with error image" "$dec" "$tmp/colour.erd" --error-image "$tmp/colour.ppm" "$tmp/err.png"
+# A batch encodes its images several at a time: the same files as one at a time.
+mkdir "$tmp/bj1" "$tmp/bj2"
+run "batch -j 1" "$enc" "$sample" "$tmp/colour.ppm" "$tmp/cartoon.pgm" -O "$tmp/bj1" -d 3 -j 1
+run "batch -j 2" "$enc" "$sample" "$tmp/colour.ppm" "$tmp/cartoon.pgm" -O "$tmp/bj2" -d 3 -j 2
+for f in camera colour cartoon; do
+  cmp -s "$tmp/bj1/$f.erd" "$tmp/bj2/$f.erd" && ok "batch $f.erd the same for -j 1 and 2" ||
+    bad "batch $f.erd differs between -j 1 and 2"
+done
 for t in "$enc" "$dec" "$info"; do
   "$t" --help | grep -q '^usage:' && ok "$(basename "$t") --help" || bad "$(basename "$t") --help"
   "$t" --version | grep -q 'liberd' && ok "$(basename "$t") --version" || bad "$(basename "$t") --version"
