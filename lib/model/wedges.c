@@ -170,6 +170,56 @@ static uint32_t walk_fan(uint32_t v, uint32_t any_corner, uint32_t deg, const ui
     return deg;
 }
 
+/* The wedge starts of a walked fan into f->starts: for a hull vertex e_0
+ * and every interior boundary edge e_1..e_{k-1}; for an interior vertex
+ * every constrained edge, but only when there are at least two of them.
+ * Returns their number, 0 for a single wedge. */
+static uint32_t fan_starts(fan *f, uint32_t deg, int hull)
+{
+    uint32_t j, ns = 0;
+    for (j = 0; j < deg; j++)
+        if (f->bound[j])
+            f->starts[ns++] = j;
+    return !hull && ns < 2 ? 0 : ns;
+}
+
+/* Canonical numbering of a fan with ns >= 1 starts (formats/raster.md 2):
+ * wedge 0 begins at the start edge of smallest angle; each corner sees the
+ * last start at or before it (cyclically), numbered from `total` into
+ * corner_w. Returns the position in starts of wedge 0. */
+static uint32_t fan_number(const fan *f, uint32_t ns, uint32_t deg, uint32_t v,
+                           const int32_t *xy, uint32_t total, uint32_t *corner_w)
+{
+    uint32_t j, first = 0, pos = ns - 1;
+    for (j = 1; j < ns; j++) {
+        uint32_t e1 = f->edge_end[f->starts[j]], e0 = f->edge_end[f->starts[first]];
+        if (erdp_dir_less((int64_t)xy[2 * e1] - xy[2 * v], (int64_t)xy[2 * e1 + 1] - xy[2 * v + 1],
+                          (int64_t)xy[2 * e0] - xy[2 * v], (int64_t)xy[2 * e0 + 1] - xy[2 * v + 1]))
+            first = j;
+    }
+    for (j = 0; j < deg; j++) {
+        if (pos + 1 < ns && f->starts[pos + 1] == j)
+            pos++;
+        else if (j == f->starts[0])
+            pos = 0;
+        corner_w[f->corner[j]] = total + (pos + ns - first) % ns;
+    }
+    return first;
+}
+
+/* The bounding edges of wedge j (canonical) of a numbered fan: the other
+ * ends of the boundary edges it begins and ends at. */
+static void fan_bounds(const fan *f, uint32_t ns, uint32_t deg, int hull, uint32_t first,
+                       uint32_t j, uint32_t *from, uint32_t *to)
+{
+    uint32_t s = (first + j) % ns;
+    *from = f->edge_end[f->starts[s]];
+    if (s + 1 < ns)
+        *to = f->edge_end[f->starts[s + 1]];
+    else
+        *to = hull ? f->edge_end[deg] : f->edge_end[f->starts[0]];
+}
+
 erd_status erdp_wedges_build(uint32_t nverts, const int32_t *xy, uint32_t ntris,
                              const uint32_t *tri_v, const uint32_t *nbr,
                              const uint8_t *tri_cons, const erd_allocator *a,
@@ -205,7 +255,7 @@ erd_status erdp_wedges_build(uint32_t nverts, const int32_t *xy, uint32_t ntris,
     }
 
     for (v = 0; v < nverts && st == ERD_OK; v++) {
-        uint32_t deg = cstart[v + 1] - cstart[v], ns = 0, j, first, nw, pos;
+        uint32_t deg = cstart[v + 1] - cstart[v], ns, j, first;
         int hull = 0;
         w->vert_wfirst[v] = total;
         if (deg == 0) { /* isolated vertex (1-D domains): one wedge */
@@ -220,14 +270,7 @@ erd_status erdp_wedges_build(uint32_t nverts, const int32_t *xy, uint32_t ntris,
             st = ERD_E_INTERNAL;
             break;
         }
-        /* wedge starts: for a hull vertex e_0 and every interior boundary
-         * edge e_1..e_{k-1}; for an interior vertex every constrained edge,
-         * but only when there are at least two of them */
-        for (j = 0; j < deg; j++)
-            if (f.bound[j])
-                f.starts[ns++] = j;
-        if (!hull && ns < 2)
-            ns = 0;
+        ns = fan_starts(&f, deg, hull);
         if (ns == 0) {
             uint32_t none = ERD_NONE;
             for (j = 0; j < deg; j++)
@@ -238,36 +281,16 @@ erd_status erdp_wedges_build(uint32_t nverts, const int32_t *xy, uint32_t ntris,
             total++;
             continue;
         }
-        /* canonical first wedge: the start edge of smallest angle */
-        first = 0;
-        for (j = 1; j < ns; j++) {
-            uint32_t e1 = f.edge_end[f.starts[j]], e0 = f.edge_end[f.starts[first]];
-            if (erdp_dir_less((int64_t)xy[2 * e1] - xy[2 * v], (int64_t)xy[2 * e1 + 1] - xy[2 * v + 1],
-                              (int64_t)xy[2 * e0] - xy[2 * v], (int64_t)xy[2 * e0 + 1] - xy[2 * v + 1]))
-                first = j;
-        }
-        nw = ns;
-        /* corners: the wedge of corner j is the last start <= j (cyclic) */
-        pos = ns - 1;
-        for (j = 0; j < deg; j++) {
-            if (pos + 1 < ns && f.starts[pos + 1] == j)
-                pos++;
-            else if (j == f.starts[0])
-                pos = 0;
-            w->corner_w[f.corner[j]] = total + (pos + ns - first) % ns;
-        }
-        for (j = 0; j < nw && st == ERD_OK; j++) {
-            uint32_t s = (first + j) % ns, from = f.edge_end[f.starts[s]], to;
-            if (s + 1 < ns)
-                to = f.edge_end[f.starts[s + 1]];
-            else
-                to = hull ? f.edge_end[deg] : f.edge_end[f.starts[0]];
+        first = fan_number(&f, ns, deg, v, xy, total, w->corner_w);
+        for (j = 0; j < ns && st == ERD_OK; j++) {
+            uint32_t from, to;
+            fan_bounds(&f, ns, deg, hull, first, j, &from, &to);
             if (erdp_vec_push(&wv, a, &v) || erdp_vec_push(&wf, a, &from) ||
                 erdp_vec_push(&wt, a, &to))
                 st = ERD_E_NOMEM;
         }
-        total += nw;
-        if (nw >= 2)
+        total += ns;
+        if (ns >= 2)
             w->nmulti++;
     }
     if (st != ERD_OK)
@@ -389,7 +412,7 @@ erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_a
         goto done;
     }
     for (v = 0; v < nverts; v++) {
-        uint32_t deg = 0, ns = 0, j, first, pos, h, h0, guard;
+        uint32_t deg = 0, ns, j, first, h, h0, guard;
         int hull = 0;
         w->vert_wfirst[v] = total;
         if (nt == 0) { /* 1-D: one wedge without a boundary */
@@ -422,11 +445,7 @@ erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_a
             f.edge_end[deg] = CDTP_HV(c, erdp_cdt_prev(h));
             f.bound[deg] = 1;
         }
-        for (j = 0; j < deg; j++)
-            if (f.bound[j])
-                f.starts[ns++] = j;
-        if (!hull && ns < 2)
-            ns = 0;
+        ns = fan_starts(&f, deg, hull);
         if (ns == 0) {
             for (j = 0; j < deg; j++)
                 w->corner_w[f.corner[j]] = total;
@@ -439,30 +458,11 @@ erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_a
             st = ERD_E_INTERNAL;
             goto done;
         }
-        first = 0;
-        for (j = 1; j < ns; j++) {
-            uint32_t e1 = f.edge_end[f.starts[j]], e0 = f.edge_end[f.starts[first]];
-            if (erdp_dir_less((int64_t)xy[2 * e1] - xy[2 * v], (int64_t)xy[2 * e1 + 1] - xy[2 * v + 1],
-                              (int64_t)xy[2 * e0] - xy[2 * v], (int64_t)xy[2 * e0 + 1] - xy[2 * v + 1]))
-                first = j;
-        }
-        pos = ns - 1;
-        for (j = 0; j < deg; j++) {
-            if (pos + 1 < ns && f.starts[pos + 1] == j)
-                pos++;
-            else if (j == f.starts[0])
-                pos = 0;
-            w->corner_w[f.corner[j]] = total + (pos + ns - first) % ns;
-        }
+        first = fan_number(&f, ns, deg, v, xy, total, w->corner_w);
         for (j = 0; j < ns; j++) {
-            uint32_t s = (first + j) % ns, to;
-            if (s + 1 < ns)
-                to = f.edge_end[f.starts[s + 1]];
-            else
-                to = hull ? f.edge_end[deg] : f.edge_end[f.starts[0]];
             w->wedge_vert[total + j] = v;
-            w->wedge_from[total + j] = f.edge_end[f.starts[s]];
-            w->wedge_to[total + j] = to;
+            fan_bounds(&f, ns, deg, hull, first, j, &w->wedge_from[total + j],
+                       &w->wedge_to[total + j]);
         }
         total += ns;
         if (ns >= 2)
