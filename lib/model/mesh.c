@@ -358,6 +358,20 @@ static erd_status insert_segments(erd_cdt *cdt, const uint32_t *ids, uint32_t n,
     return ERD_OK;
 }
 
+/* The resolved allocator and an empty triangulation of the lattice, for
+ * the two constructions from points. */
+static erd_status empty_cdt(uint32_t width, uint32_t height, const erd_allocator *alloc,
+                            erd_allocator *a, erd_cdt **cdt, erd_error *err)
+{
+    erd_status st = erdp_allocator_resolve(alloc, a);
+    if (st != ERD_OK)
+        return erdp_fail(err, st, "mesh: incomplete allocator");
+    st = erd_cdt_create(width, height, a, cdt);
+    if (st != ERD_OK)
+        return erdp_fail(err, st, "mesh: cannot create the triangulation (%ux%u)", width, height);
+    return ERD_OK;
+}
+
 void erd_mesh_desc_init(erd_mesh_desc *d)
 {
     if (d == NULL)
@@ -400,12 +414,8 @@ erd_status erd_mesh_create(const erd_mesh_desc *desc, const erd_allocator *alloc
         return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: %u channels (1..4)", d.channels);
     if (nsegments > 0 && (width == 1 || height == 1))
         return erdp_fail(err, ERD_E_UNSUPPORTED, "mesh: constraints on a 1-D domain");
-    st = erdp_allocator_resolve(alloc, &a);
-    if (st != ERD_OK)
-        return erdp_fail(err, st, "mesh: incomplete allocator");
-    st = erd_cdt_create(width, height, &a, &cdt);
-    if (st != ERD_OK)
-        return erdp_fail(err, st, "mesh: cannot create the triangulation (%ux%u)", width, height);
+    if ((st = empty_cdt(width, height, alloc, &a, &cdt, err)) != ERD_OK)
+        return st;
     ids = erdp_malloc_array(&a, npoints ? npoints : 1, sizeof *ids);
     if (ids == NULL) {
         st = erdp_fail(err, ERD_E_NOMEM, "mesh: out of memory");
@@ -472,12 +482,8 @@ erd_status erdp_mesh_create_sorted(uint32_t width, uint32_t height, uint32_t bit
     if (out == NULL || bits < 1 || bits > 16 || (n > 0 && xy == NULL) ||
         (nsegments > 0 && segments == NULL))
         return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: NULL array or bad bit depth");
-    st = erdp_allocator_resolve(alloc, &a);
-    if (st != ERD_OK)
-        return erdp_fail(err, st, "mesh: incomplete allocator");
-    st = erd_cdt_create(width, height, &a, &cdt);
-    if (st != ERD_OK)
-        return erdp_fail(err, st, "mesh: cannot create the triangulation (%ux%u)", width, height);
+    if ((st = empty_cdt(width, height, alloc, &a, &cdt, err)) != ERD_OK)
+        return st;
     st = erdp_cdt_build_sorted(cdt, n, xy, NULL);
     if (st != ERD_OK) {
         st = erdp_fail(err, st, "mesh: point insertion failed: %s", erd_cdt_last_error(cdt));
