@@ -15,19 +15,13 @@
 
 #include "fit/fit.h"
 #include "generate/colour.h"
+#include "generate/generate_impl.h"
 #include "generate/options.h"
 #include "generate/value_rdo.h"
 #include "image/image_impl.h"
 #include "model/colour.h"
 #include "model/mesh_impl.h"
 #include "model/span.h"
-
-static erd_wedge_method colour_wedge_method(erd_generate_method m)
-{
-    return m == ERD_METHOD_JOINT ? ERD_WEDGES_JOINT_LS
-           : m == ERD_METHOD_PAPER ? ERD_WEDGES_FACE_LS
-                                   : ERD_WEDGES_LINE_SEARCH;
-}
 
 /* The largest power of two at most ratio * step, at least 1 and at most
  * 2^bits: 2^(bits-1), the neutral chroma, is then on the grid. */
@@ -74,6 +68,7 @@ erd_status erdp_generate_colour(const erd_image *image, const erd_generate_optio
             geo->data[i] = (uint16_t)(((uint32_t)planes[i] + alpha[i] + 1) >> 1);
     }
     geo->colour_source = image;
+    geo->colour_planes = planes;
     erd_generate_report_init(&rep);
     st = erd_generate_with_report(geo, o, &mesh, &rep, err);
     if (st != ERD_OK)
@@ -84,7 +79,7 @@ erd_status erdp_generate_colour(const erd_image *image, const erd_generate_optio
         goto done;
     }
     erd_fit_options_init(&fo);
-    fo.method = colour_wedge_method(cfg.method);
+    fo.method = erdp_generate_wedge_method(cfg.method);
     fo.all_free = cfg.joint_all_free != 0;
     fo.value_step = rep.value_step;
     /* RGB: channel 0 is the geometry plane itself, fitted already */

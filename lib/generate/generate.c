@@ -131,7 +131,7 @@ void erdp_generate_edge_params(const erdp_gen_config *c, uint32_t bits, erdp_edg
     ep->colour = c->colour_edges;
 }
 
-static erd_wedge_method wedge_method(erd_generate_method m)
+erd_wedge_method erdp_generate_wedge_method(erd_generate_method m)
 {
     switch (m) {
     case ERD_METHOD_PAPER:
@@ -377,7 +377,7 @@ static erd_status final_values(const gen_ctx *g, candidate *cand, uint32_t *step
     erd_fit_options fo;
     erd_status st = ERD_OK;
     erd_fit_options_init(&fo);
-    fo.method = wedge_method(c->method);
+    fo.method = erdp_generate_wedge_method(c->method);
     fo.all_free = c->joint_all_free != 0;
     fo.mmsodd = g->mm;
     fo.value_step = c->value_step == 0 ? 1 : c->value_step;
@@ -501,22 +501,19 @@ static erd_status by_bytes(const erd_image *image, const erd_generate_options *o
  * (formats/raster.md 6: Co 2/3, Cg 1) and alpha 1, so that error diffusion
  * also puts points where the colour bends. Planes without curvature add
  * exactly 0: a grey image keeps its density. */
-static erd_status add_colour_density(const erd_image *src, const erdp_mmsodd_params *mp,
+static erd_status add_colour_density(const erd_image *geo, const erdp_mmsodd_params *mp,
                                      const erd_allocator *a, float *mm)
 {
+    const erd_image *src = geo->colour_source;
     size_t npix = (size_t)src->width * src->height, i;
-    uint16_t *planes = erdp_malloc_array(a, npix, (size_t)src->channels * sizeof *planes);
     erd_image *plane = NULL;
     erd_status st;
     uint32_t c;
-    if (planes == NULL)
-        return ERD_E_NOMEM;
-    erdp_colour_forward(src->data, npix, src->channels, src->bits, planes);
     st = erd_image_create(src->width, src->height, 1, src->bits, a, &plane);
     for (c = 1; st == ERD_OK && c < src->channels; c++) {
         float *m2 = NULL;
-        double wc = src->channels >= 3 && c == 1 ? 2.0 / 3.0 : 1.0;
-        memcpy(plane->data, planes + c * npix, npix * sizeof *planes);
+        double wc = erdp_colour_weight(src->channels, c);
+        memcpy(plane->data, geo->colour_planes + c * npix, npix * sizeof *plane->data);
         st = erdp_mmsodd(plane, mp, a, &m2);
         if (st == ERD_OK)
             for (i = 0; i < npix; i++)
@@ -524,7 +521,6 @@ static erd_status add_colour_density(const erd_image *src, const erdp_mmsodd_par
         erdp_free(a, m2);
     }
     erd_image_destroy(plane);
-    erdp_free(a, planes);
     return st;
 }
 
@@ -605,8 +601,8 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     mp.binomial_taps = cfg.mmsodd_taps;
     mp.symmetric_ext = cfg.mmsodd_symmetric != 0;
     st = erdp_mmsodd(image, &mp, g.a, &mm);
-    if (st == ERD_OK && cfg.colour_density && image->colour_source != NULL)
-        st = add_colour_density(image->colour_source, &mp, g.a, mm);
+    if (st == ERD_OK && cfg.colour_density && image->colour_planes != NULL)
+        st = add_colour_density(image, &mp, g.a, mm);
     if (st != ERD_OK) {
         erdp_fail(err, st, "MMSODD map failed");
         goto done;

@@ -9,4 +9,7 @@
  * and bit depth. */
 void erdp_generate_edge_params(const erdp_gen_config *c, uint32_t bits, erdp_edge_params *ep);
 
+/* The wedge-value method of a generation method. */
+erd_wedge_method erdp_generate_wedge_method(erd_generate_method m);
+
 #endif

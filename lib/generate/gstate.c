@@ -10,25 +10,6 @@
 
 static const int midx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
 
-/* The channels of a colour source as planes (Y, Co, Cg, alpha), weighted
- * by their cost in R, G, B relative to luma: 3 dY^2 + 2 dCo^2 + 3 dCg^2
- * (formats/raster.md 6), alpha as luma. */
-static erd_status colour_planes(erdp_gstate *g, const erd_image *src)
-{
-    size_t npix = (size_t)g->w * g->h;
-    uint32_t c;
-    g->planes = erdp_malloc_array(g->a, npix, (size_t)src->channels * sizeof *g->planes);
-    if (g->planes == NULL)
-        return ERD_E_NOMEM;
-    erdp_colour_forward(src->data, npix, src->channels, src->bits, g->planes);
-    g->nch = src->channels;
-    for (c = 0; c < g->nch; c++) {
-        g->imgs[c] = g->planes + c * npix;
-        g->wch[c] = g->nch >= 3 && c == 1 ? 2.0 / 3.0 : 1.0;
-    }
-    return ERD_OK;
-}
-
 erd_status erdp_gstate_init(erdp_gstate *g, const erd_image *image, int colour, uint32_t nmax,
                             const erd_allocator *a)
 {
@@ -44,12 +25,6 @@ erd_status erdp_gstate_init(erdp_gstate *g, const erd_image *image, int colour, 
     g->nch = 1;
     g->imgs[0] = erd_image_cdata(image);
     g->wch[0] = 1.0;
-    if (colour && src != NULL && src->width == g->w && src->height == g->h &&
-        src->bits == image->bits && src->channels > 1 && !erdp_image_channels_equal(src) &&
-        (st = colour_planes(g, src)) != ERD_OK)
-        return st;
-    g->img = g->imgs[0];
-    g->ms = 6 + 4 * g->nch;
     erdp_iheap_init(&g->faces, 0);
     erdp_vec_init(&g->chg, sizeof(uint32_t));
     erdp_vec_init(&g->dirty, sizeof(uint32_t));
@@ -58,6 +33,18 @@ erd_status erdp_gstate_init(erdp_gstate *g, const erd_image *image, int colour, 
     erdp_vec_init(&g->soff, sizeof(uint32_t));
     if (erdp_mul_overflow(g->w, g->h, &npix) || nmax < 4)
         return ERD_E_INVALID_ARG;
+    if (colour && src != NULL && image->colour_planes != NULL && src->channels > 1 &&
+        !erdp_image_channels_equal(src)) {
+        /* the source's planes, weighted by their cost in R, G, B */
+        uint32_t c;
+        g->nch = src->channels;
+        for (c = 0; c < g->nch; c++) {
+            g->imgs[c] = image->colour_planes + c * npix;
+            g->wch[c] = erdp_colour_weight(g->nch, c);
+        }
+    }
+    g->img = g->imgs[0];
+    g->ms = 6 + 4 * g->nch;
     st = erd_cdt_create(g->w, g->h, a, &g->cdt);
     if (st == ERD_OK)
         st = erd_cdt_reserve(g->cdt, nmax);
@@ -100,7 +87,6 @@ void erdp_gstate_free(erdp_gstate *g)
     erdp_free(a, g->tc);
     erdp_free(a, g->mo);
     erdp_free(a, g->cv);
-    erdp_free(a, g->planes);
     erdp_free(a, g->tmark);
     erdp_free(a, g->occ);
     erdp_iheap_free(&g->faces, a);

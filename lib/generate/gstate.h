@@ -42,12 +42,12 @@ typedef struct erdp_gstate {
     const erd_allocator *a;
     const uint16_t *img;   /* channel 0's samples */
     uint32_t w, h, maxv;
-    /* channels: nch planes imgs[c] (planes: owned storage, or NULL), the
-     * weight of each one's squared error, and the moments per slot */
+    /* channels: nch planes imgs[c] (a colour source's are the geometry
+     * plane's colour_planes), the weight of each one's squared error, and
+     * the moments per slot */
     uint32_t nch, ms;
     const uint16_t *imgs[4];
     double wch[4];
-    uint16_t *planes;
     erd_cdt *cdt;
     /* per vertex id, room for nmax */
     uint32_t nmax;

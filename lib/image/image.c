@@ -48,6 +48,7 @@ erd_status erd_image_create(uint32_t width, uint32_t height, uint32_t channels,
     img->channels = channels;
     img->bits = bits;
     img->colour_source = NULL;
+    img->colour_planes = NULL;
     *out = img;
     return ERD_OK;
 }

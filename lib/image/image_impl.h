@@ -13,6 +13,8 @@ struct erd_image {
      * density and greedy insertion may read (their colour_* options). Not
      * owned; clones drop it. */
     const struct erd_image *colour_source;
+    /* With colour_source: its planes (model/colour.h), made once for all. */
+    const uint16_t *colour_planes;
 };
 
 /* 1 when every pixel's channels are equal (a grey image stored as colour). */

@@ -1,6 +1,11 @@
 /* R, G, B <-> Y, Co, Cg (colour.h). */
 #include "model/colour.h"
 
+double erdp_colour_weight(uint32_t channels, uint32_t c)
+{
+    return channels >= 3 && c == 1 ? 2.0 / 3.0 : 1.0;
+}
+
 uint16_t erdp_colour_neutral(uint32_t channels, uint32_t c, uint32_t bits)
 {
     uint32_t maxv = (1u << bits) - 1u;

@@ -21,6 +21,11 @@ void erdp_colour_forward(const uint16_t *samples, size_t npix, uint32_t channels
 void erdp_colour_inverse(const uint16_t *planes, size_t npix, uint32_t channels,
                          uint32_t bits, uint16_t *samples);
 
+/* What an error in channel c of a `channels`-channel model costs in the
+ * image's samples relative to one in channel 0 (formats/raster.md 6: R, G,
+ * B take 3 dY^2 + 2 dCo^2 + 3 dCg^2, so Co 2/3; Cg and alpha 1). */
+double erdp_colour_weight(uint32_t channels, uint32_t c);
+
 /* The neutral value of channel c of a `channels`-channel model. */
 uint16_t erdp_colour_neutral(uint32_t channels, uint32_t c, uint32_t bits);
 
