@@ -39,6 +39,12 @@ int bench_scale(int argc, char **argv);
  * anything. */
 double bench_now(void);
 
+/* 1 when the shell finds program `name`. */
+int bench_have_prog(const char *name);
+
+/* Size of the file at path in bytes, -1 when it cannot be read. */
+long bench_file_size(const char *path);
+
 /* SplitMix64, the project's deterministic generator. */
 uint64_t bench_rand(uint64_t *state);
 

@@ -27,7 +27,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -64,19 +63,6 @@ static void usage(FILE *f)
         "  cpu_vs_erd   the same for CPU time\n"
         "A decoder that is not installed, cannot make a file that small, or cannot write\n"
         "that output prints NA.\n");
-}
-
-static int have_prog(const char *name)
-{
-    char cmd[256];
-    snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", name);
-    return system(cmd) == 0;
-}
-
-static long file_size(const char *path)
-{
-    struct stat sb;
-    return stat(path, &sb) == 0 ? (long)sb.st_size : -1;
 }
 
 /* Run argv (NULL-terminated) with stdin, stdout and stderr on /dev/null;
@@ -161,7 +147,7 @@ static int bisect_quality(const char *fmt_cmd, const char *in, const char *coded
         int q = a + (b - a) / 2;
         long n;
         snprintf(cmd, sizeof cmd, fmt_cmd, q, q, in, coded);
-        if (run_quiet(cmd) != 0 || (n = file_size(coded)) < 0)
+        if (run_quiet(cmd) != 0 || (n = bench_file_size(coded)) < 0)
             return -1;
         if (n <= target) {
             best = q;
@@ -180,7 +166,7 @@ static int bisect_quality(const char *fmt_cmd, const char *in, const char *coded
     snprintf(cmd, sizeof cmd, fmt_cmd, best, best, in, coded);
     if (run_quiet(cmd) != 0)
         return -1;
-    *bytes = file_size(coded);
+    *bytes = bench_file_size(coded);
     return best;
 }
 
@@ -291,7 +277,7 @@ static int bench_image(const char *dir, const char *name, double density, int ru
     dc[0].bytes = target;
     erd_buffer_free(&buf);
     /* the others at matched size */
-    if (have_prog("cwebp") && have_prog("dwebp")) {
+    if (bench_have_prog("cwebp") && bench_have_prog("dwebp")) {
         /* cwebp's own size search (-size, 10 passes), its target lowered
          * until the file fits; the quality steps are too coarse at these
          * rates (lena: q 0 gives 2800 bytes, q 5 4794) */
@@ -303,14 +289,14 @@ static int bench_image(const char *dir, const char *name, double density, int ru
                      in_png, dc[1].file);
             if (run_quiet(cmd) != 0)
                 break;
-            dc[1].bytes = file_size(dc[1].file);
+            dc[1].bytes = bench_file_size(dc[1].file);
             dc[1].ok = dc[1].bytes > 0 && dc[1].bytes <= target;
         }
         if (!dc[1].ok)
             dc[1].ok = bisect_quality("cwebp -quiet -m 6 -q %d -alpha_q %d %s -o %s", in_png,
                                       dc[1].file, 0, 100, 1, target, &dc[1].bytes) >= 0;
     }
-    if (have_prog("opj_compress") && have_prog("opj_decompress")) {
+    if (bench_have_prog("opj_compress") && bench_have_prog("opj_decompress")) {
         double raw = (double)erd_image_width(img) * erd_image_height(img) *
                      (erd_image_bits(img) > 8 ? 2 : 1), ratio = raw / (double)target;
         int tries;
@@ -320,11 +306,11 @@ static int bench_image(const char *dir, const char *name, double density, int ru
                      in_pgm, dc[2].file, ratio);
             if (run_quiet(cmd) != 0)
                 break;
-            dc[2].bytes = file_size(dc[2].file);
+            dc[2].bytes = bench_file_size(dc[2].file);
             dc[2].ok = dc[2].bytes > 0 && dc[2].bytes <= target;
         }
     }
-    if (have_prog("avifenc") && have_prog("avifdec")) {
+    if (bench_have_prog("avifenc") && bench_have_prog("avifdec")) {
         snprintf(dc[3].file, sizeof dc[3].file, "%s/o.avif", tmp);
         /* a higher quantizer makes a smaller file: bisect downwards */
         dc[3].ok = bisect_quality("avifenc --min %d --max %d --yuv 400 %s %s >/dev/null 2>&1",

@@ -10,7 +10,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "bench.h"
@@ -52,19 +51,6 @@ static void rd_usage(FILE *f)
             "  decode_ms  erd only: decode + rasterise, best of 5 (noisy)\n"
             "  luma_psnr  of the BT.709 luma (grey: equal to psnr)\n"
             "A baseline that cannot make a file that small prints NA.\n");
-}
-
-static int have_prog(const char *name)
-{
-    char cmd[256];
-    snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", name);
-    return system(cmd) == 0;
-}
-
-static long file_size(const char *path)
-{
-    struct stat sb;
-    return stat(path, &sb) == 0 ? (long)sb.st_size : -1;
 }
 
 /* Read an image as this mode compares images: its luma, or exactly three
@@ -173,7 +159,7 @@ static void bench_quality_codec(rd_ctx *c, const quality_codec *qc, const char *
         int q = lo + (hi - lo) / 2;
         long n;
         qc->encode(c, cmd, sizeof cmd, q, coded);
-        if (run(cmd) != 0 || (n = file_size(coded)) < 0)
+        if (run(cmd) != 0 || (n = bench_file_size(coded)) < 0)
             break;
         if ((n <= target) == (qc->dir > 0)) {
             lo = q + 1;
@@ -189,7 +175,7 @@ static void bench_quality_codec(rd_ctx *c, const quality_codec *qc, const char *
         qc->encode(c, cmd, sizeof cmd, best, coded);
         qc->decode(dec, sizeof dec, coded, decoded);
         if (run(cmd) == 0 && run(dec) == 0 && psnr_of(c, ref, decoded, &psnr, &luma) == 0)
-            bytes = file_size(coded);
+            bytes = bench_file_size(coded);
     }
     snprintf(param, sizeof param, "%s=%d", qc->param, best);
     print_row(name, qc->name, param, target, bytes, ref, psnr, luma);
@@ -267,7 +253,7 @@ static void bench_j2k(rd_ctx *c, const char *name, const erd_image *ref, long ta
                  c->tmp, j2k, ratio);
         if (run(cmd) != 0)
             break;
-        bytes = file_size(j2k);
+        bytes = bench_file_size(j2k);
         if (bytes > 0 && bytes <= target)
             break;
         bytes = -1;
@@ -444,10 +430,10 @@ int bench_rd(int argc, char **argv)
         return 1;
     }
     if (baselines) {
-        c.have_jpeg = have_prog("cjpeg") && have_prog("djpeg");
-        c.have_j2k = have_prog("opj_compress") && have_prog("opj_decompress");
-        c.have_webp = have_prog("cwebp") && have_prog("dwebp");
-        if (have_prog("avifenc") && have_prog("avifdec"))
+        c.have_jpeg = bench_have_prog("cjpeg") && bench_have_prog("djpeg");
+        c.have_j2k = bench_have_prog("opj_compress") && bench_have_prog("opj_decompress");
+        c.have_webp = bench_have_prog("cwebp") && bench_have_prog("dwebp");
+        if (bench_have_prog("avifenc") && bench_have_prog("avifdec"))
             c.avif = system("avifenc --help 2>&1 | grep -q -- --qcolor") == 0 ? &avif_q_codec
                                                                               : &avif_qp_codec;
     }

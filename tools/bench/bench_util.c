@@ -1,7 +1,9 @@
-/* Helpers shared by the erd-bench subcommands: clock, generator, counting
- * allocator. */
+/* Helpers shared by the erd-bench subcommands: clock, programs and files,
+ * generator, counting allocator. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 #include "bench.h"
@@ -11,6 +13,19 @@ double bench_now(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+int bench_have_prog(const char *name)
+{
+    char cmd[256];
+    snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", name);
+    return system(cmd) == 0;
+}
+
+long bench_file_size(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 ? (long)sb.st_size : -1;
 }
 
 uint64_t bench_rand(uint64_t *state)
