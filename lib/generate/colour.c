@@ -1,15 +1,17 @@
 /*
- * Colour and alpha: one triangulation for every channel, its geometry
- * chosen on a single "geometry plane", then every channel fitted on it.
+ * Colour and alpha: one triangulation for every channel, then every
+ * channel fitted on it (docs/algorithms.md 14).
  *
- * The geometry plane is luma (the Y of Y, Co, Cg) for RGB: most of an
- * image's edges and detail are in luma, and a grey image given as RGB
- * (R = G = B) then gets exactly the mesh of its grey version, with neutral
- * chroma that the file codes for almost nothing. With alpha the plane is
- * the mean of luma and alpha, so that the edges of a mask (where luma may
- * not change at all) get constraints and points as well. The luma and
- * chroma values use the generator's value step and the chroma_step_ratio
- * grid (docs/tuning.md has the measurements behind both choices).
+ * The generator runs on a one-channel "geometry plane": luma (the Y of Y,
+ * Co, Cg) for RGB, the mean of luma and alpha with alpha, so that the edges
+ * of a mask get constraints and points where luma does not change. The
+ * plane carries the colour image and its planes, and the stages that can
+ * follow every channel read them (the colour gradient, greedy insertion's
+ * error, the density: the colour_* options). A grey image given as RGB
+ * (R = G = B) gets exactly the mesh of its grey version, with neutral
+ * chroma that the file codes for almost nothing. Luma and alpha keep the
+ * generator's value step, chroma takes the chroma_step_ratio grid and the
+ * rate-distortion rounding (docs/tuning.md 8).
  */
 #include <string.h>
 
@@ -94,11 +96,12 @@ erd_status erdp_generate_colour(const erd_image *image, const erd_generate_optio
         st = erdp_mesh_fit_core(mesh, &plane, c, &oc, NULL, NULL, ERDP_FIT_VALUES_ONLY, &cache);
         if (st != ERD_OK)
             erdp_fail(err, st, "wedge values: %s", erd_mesh_last_error(mesh));
-        else if (chroma && cfg.chroma_rdo > 0.0 &&
-                 (st = erdp_values_rdo(mesh, c, plane.data, oc.value_step, cfg.chroma_rdo,
-                                       &cfg.alloc)) != ERD_OK)
-            erdp_fail(err, st, "out of memory");
     }
+    if (st == ERD_OK && nch >= 3 && cfg.chroma_rdo > 0.0 &&
+        (st = erdp_values_rdo(mesh, 1, 3, planes,
+                              chroma_step(cfg.chroma_step_ratio, rep.value_step, image->bits),
+                              cfg.chroma_rdo, &cfg.alloc)) != ERD_OK)
+        erdp_fail(err, st, "out of memory");
     if (st != ERD_OK)
         goto done;
     erdp_mesh_drop_spans(mesh);

@@ -51,55 +51,33 @@ static int cmp_rank(const void *pa, const void *pb)
     return *a < *b ? -1 : *a > *b;
 }
 
-erd_status erdp_values_rdo(erd_mesh *m, uint32_t channel, const uint16_t *plane, uint32_t step,
-                           double lambda, const erd_allocator *a)
+/* What every channel's pass shares: the faces each wedge reaches
+ * (wf[first[w] .. first[w+1])) and the vertices in coding order. */
+typedef struct rdo_mesh {
+    const erd_mesh *m;
+    uint32_t *first, *wf;
+    uint64_t *order;
+} rdo_mesh;
+
+/* One channel's values z (against `plane`) in coding order, with the
+ * file's predictor over the values already decided. */
+static erd_status round_channel(const rdo_mesh *r, uint16_t *z, const uint16_t *plane,
+                                uint32_t step, double lambda, const erd_allocator *a)
 {
-    uint32_t K = m->nwedges, nf = m->nfaces, qmax = erdp_qmax(m->bits, step), i, f, k;
-    uint32_t *wf_first = NULL, *wf = NULL, *fill = NULL;
-    uint64_t *order = NULL;
-    uint16_t *z = erdp_mesh_plane(m, channel);
+    const erd_mesh *m = r->m;
+    uint32_t qmax = erdp_qmax(m->bits, step), i, k;
     double mu = lambda * (double)step * (double)step;
     erdp_pred p;
-    erd_status st;
-
-    if (!(lambda > 0.0) || K == 0 || m->one_d)
-        return ERD_OK;
-    /* faces by wedge: the faces whose corners see it */
-    wf_first = erdp_calloc(a, (size_t)K + 1, sizeof *wf_first);
-    fill = erdp_malloc_array(a, (size_t)K + 1, sizeof *fill);
-    wf = erdp_malloc_array(a, (size_t)nf * 3 + 1, sizeof *wf);
-    order = erdp_malloc_array(a, (size_t)m->nverts + 1, sizeof *order);
-    if (wf_first == NULL || fill == NULL || wf == NULL || order == NULL) {
-        st = ERD_E_NOMEM;
-        goto done;
-    }
-    for (i = 0; i < 3 * nf; i++)
-        wf_first[m->face_w[i] + 1]++;
-    for (k = 0; k < K; k++)
-        wf_first[k + 1] += wf_first[k];
-    memcpy(fill, wf_first, (size_t)K * sizeof *fill);
-    for (f = 0; f < nf; f++)
-        for (i = 0; i < 3; i++) {
-            uint32_t w = m->face_w[3 * (size_t)f + i];
-            /* a face lists a wedge once even if two corners saw it */
-            if (fill[w] == wf_first[w] || wf[fill[w] - 1] != f)
-                wf[fill[w]++] = f;
-        }
-    /* vertices by raster rank, as the encoder codes them */
-    for (i = 0; i < m->nverts; i++)
-        order[i] = ((uint64_t)((uint32_t)m->vxy[2 * (size_t)i + 1] * m->width +
-                               (uint32_t)m->vxy[2 * (size_t)i])
-                    << 32) | i;
-    qsort(order, m->nverts, sizeof *order, cmp_rank);
-    st = erdp_pred_init(&p, m, (qmax + 1) / 2, a);
+    erd_status st = erdp_pred_init(&p, m, (qmax + 1) / 2, a);
     if (st != ERD_OK)
-        goto done;
+        return st;
     for (i = 0; i < m->nverts && st == ERD_OK; i++) {
-        uint32_t v = (uint32_t)(order[i] & 0xffffffffu), first = m->vert_wfirst[v];
+        uint32_t v = (uint32_t)(r->order[i] & 0xffffffffu), first = m->vert_wfirst[v];
         uint32_t count = m->vert_wfirst[v + 1] - first;
         for (k = 0; k < count && st == ERD_OK; k++) {
             uint32_t w = first + k, pred, q = erdp_grid_index(z[w], step), cand[3], nc = 1, j;
-            uint32_t best;
+            const uint32_t *fl = r->wf + r->first[w];
+            uint32_t nfl = r->first[w + 1] - r->first[w], best;
             uint16_t own = z[w];
             uint64_t se0;
             double bestj;
@@ -117,13 +95,13 @@ erd_status erdp_values_rdo(erd_mesh *m, uint32_t channel, const uint16_t *plane,
                     cand[nc++] = q - 1;
                 else if (q + 1 < pred)
                     cand[nc++] = q + 1;
-                se0 = faces_se(m, z, plane, wf + wf_first[w], wf_first[w + 1] - wf_first[w]);
+                se0 = faces_se(m, z, plane, fl, nfl);
                 bestj = mu * residual_bits((int32_t)q - (int32_t)pred);
                 for (j = 1; j < nc; j++) {
                     uint64_t se;
                     double jj;
                     z[w] = erdp_grid_value(cand[j], m->maxval, step);
-                    se = faces_se(m, z, plane, wf + wf_first[w], wf_first[w + 1] - wf_first[w]);
+                    se = faces_se(m, z, plane, fl, nfl);
                     jj = (double)se - (double)se0 +
                          mu * residual_bits((int32_t)cand[j] - (int32_t)pred);
                     if (jj < bestj) {
@@ -137,10 +115,53 @@ erd_status erdp_values_rdo(erd_mesh *m, uint32_t channel, const uint16_t *plane,
         }
     }
     erdp_pred_free(&p, a);
+    return st;
+}
+
+erd_status erdp_values_rdo(erd_mesh *m, uint32_t c0, uint32_t c1, const uint16_t *planes,
+                           uint32_t step, double lambda, const erd_allocator *a)
+{
+    uint32_t K = m->nwedges, nf = m->nfaces, i, f, k, c, *fill = NULL;
+    size_t npix = (size_t)m->width * m->height;
+    rdo_mesh r;
+    erd_status st = ERD_OK;
+
+    if (!(lambda > 0.0) || K == 0 || m->one_d)
+        return ERD_OK;
+    r.m = m;
+    /* faces by wedge: the faces whose corners see it */
+    r.first = erdp_calloc(a, (size_t)K + 1, sizeof *r.first);
+    fill = erdp_malloc_array(a, (size_t)K + 1, sizeof *fill);
+    r.wf = erdp_malloc_array(a, (size_t)nf * 3 + 1, sizeof *r.wf);
+    r.order = erdp_malloc_array(a, (size_t)m->nverts + 1, sizeof *r.order);
+    if (r.first == NULL || fill == NULL || r.wf == NULL || r.order == NULL) {
+        st = ERD_E_NOMEM;
+        goto done;
+    }
+    for (i = 0; i < 3 * nf; i++)
+        r.first[m->face_w[i] + 1]++;
+    for (k = 0; k < K; k++)
+        r.first[k + 1] += r.first[k];
+    memcpy(fill, r.first, (size_t)K * sizeof *fill);
+    for (f = 0; f < nf; f++)
+        for (i = 0; i < 3; i++) {
+            uint32_t w = m->face_w[3 * (size_t)f + i];
+            /* a face lists a wedge once even if two corners saw it */
+            if (fill[w] == r.first[w] || r.wf[fill[w] - 1] != f)
+                r.wf[fill[w]++] = f;
+        }
+    /* vertices by raster rank, as the encoder codes them */
+    for (i = 0; i < m->nverts; i++)
+        r.order[i] = ((uint64_t)((uint32_t)m->vxy[2 * (size_t)i + 1] * m->width +
+                                 (uint32_t)m->vxy[2 * (size_t)i])
+                      << 32) | i;
+    qsort(r.order, m->nverts, sizeof *r.order, cmp_rank);
+    for (c = c0; c < c1 && st == ERD_OK; c++)
+        st = round_channel(&r, erdp_mesh_plane(m, c), planes + c * npix, step, lambda, a);
 done:
-    erdp_free(a, wf_first);
+    erdp_free(a, r.first);
     erdp_free(a, fill);
-    erdp_free(a, wf);
-    erdp_free(a, order);
+    erdp_free(a, r.wf);
+    erdp_free(a, r.order);
     return st;
 }

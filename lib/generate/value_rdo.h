@@ -6,13 +6,14 @@
 
 #include "util/util.h"
 
-/* Channel `channel` of mesh (values on the grid of `step`) against `plane`
- * (that channel's samples, W*H): in the file's coding order (vertices by
- * raster rank, wedges by number), each value takes the candidate among its
- * own, the prediction and the grid point next to its own towards it, of
- * least SE + lambda * step^2 * R, R a bit count of the residual. The
- * values stay on the grid; lambda 0 changes nothing. ERD_OK, ERD_E_NOMEM. */
-erd_status erdp_values_rdo(erd_mesh *mesh, uint32_t channel, const uint16_t *plane,
+/* Channels c0 .. c1-1 of mesh (values on the grid of `step`), each against
+ * its plane of samples (W*H, channel c at planes + c * W*H): in the file's
+ * coding order (vertices by raster rank, wedges by number), each value
+ * takes the candidate among its own, the prediction and the grid point
+ * next to its own towards it, of least SE + lambda * step^2 * R, R a bit
+ * count of the residual. The values stay on the grid; lambda 0 changes
+ * nothing. ERD_OK, ERD_E_NOMEM. */
+erd_status erdp_values_rdo(erd_mesh *mesh, uint32_t c0, uint32_t c1, const uint16_t *planes,
                            uint32_t step, double lambda, const erd_allocator *a);
 
 #endif
