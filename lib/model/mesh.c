@@ -683,7 +683,7 @@ const uint16_t *erd_mesh_channel_values(const erd_mesh *mesh, uint32_t channel)
 erd_status erd_mesh_set_channels(erd_mesh *mesh, uint32_t channels)
 {
     uint16_t *nv;
-    uint32_t c, k, keep;
+    uint32_t c, k;
     if (mesh == NULL)
         return ERD_E_INVALID_ARG;
     if (channels < 1 || channels > ERD_IMAGE_MAX_CHANNELS)
@@ -693,8 +693,8 @@ erd_status erd_mesh_set_channels(erd_mesh *mesh, uint32_t channels)
     nv = erdp_malloc_array(&mesh->alloc, (size_t)mesh->nwedges * channels + 1, sizeof *nv);
     if (nv == NULL)
         return erdp_mesh_fail(mesh, ERD_E_NOMEM, "mesh: out of memory");
-    /* grey and luma are channel 0 in every model; alpha is the last channel */
-    keep = channels < mesh->channels ? channels : mesh->channels;
+    /* grey and luma are channel 0 in every model, Co and Cg 1 and 2 of the
+     * colour ones; alpha is the last channel */
     for (c = 0; c < channels; c++) {
         uint16_t *dst = nv + (size_t)c * mesh->nwedges;
         uint32_t from = ERD_NONE;
@@ -703,7 +703,7 @@ erd_status erd_mesh_set_channels(erd_mesh *mesh, uint32_t channels)
         else if (c == channels - 1 && (channels == 2 || channels == 4) &&
                  (mesh->channels == 2 || mesh->channels == 4))
             from = mesh->channels - 1;              /* alpha to alpha */
-        else if (c < keep && c <= 2 && channels >= 3 && mesh->channels >= 3)
+        else if (c <= 2 && channels >= 3 && mesh->channels >= 3)
             from = c;                               /* Co, Cg */
         if (from != ERD_NONE) {
             memcpy(dst, erdp_mesh_plane(mesh, from), (size_t)mesh->nwedges * sizeof *dst);
