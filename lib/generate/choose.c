@@ -15,6 +15,13 @@
  * wrongly for camera and barbara (BD-PSNR +0.05 / +0.01 dB against
  * +0.28 / +0.16 with a slope of 1) and a smaller one for man and boat
  * (-0.47 / -0.36).
+ *
+ * The first rerun is at a fixed multiple of N (CHOOSE_FIRST), not at a size
+ * derived from the greedy file: error diffusion needs 2.2-3.5 times the
+ * points to match the greedy file on the benchmark photographs, and a size
+ * that does not wait for greedy insertion lets a second thread make it while
+ * greedy insertion runs. With one thread it is made only when needed, so the
+ * result and the work are the same for every thread count.
  */
 #include <math.h>
 #include <string.h>
@@ -62,9 +69,35 @@ static erd_status one(const erd_image *image, const erd_generate_options *use, i
  * between the two runs nearest that size, decides. */
 #define CHOOSE_TRIES 3
 #define CHOOSE_MATCH 0.03
+#define CHOOSE_FIRST 2.5
+
+/* An error-diffusion rerun's size and results (st: how it ended). */
+typedef struct probe {
+    uint32_t n;
+    size_t bytes;
+    double psnr;
+    erd_status st;
+    erd_error err;
+} probe;
+
+/* The first rerun's size: CHOOSE_FIRST * n within 4 .. npix. */
+static uint32_t first_size(uint32_t n, uint32_t npix)
+{
+    double s = floor(CHOOSE_FIRST * (double)n + 0.5);
+    return s < 4.0 ? 4u : s > (double)npix ? npix : (uint32_t)s;
+}
+
+static void probe_run(const erd_image *image, const erd_generate_options *use, probe *p)
+{
+    erd_mesh *m = NULL;
+    erd_generate_report r;
+    p->st = one(image, use, ERDP_POINTS_ED, p->n, &m, &r, &p->bytes, &p->psnr, &p->err);
+    erd_mesh_destroy(m);
+}
+
 static erd_status greedy_wins(const erd_image *image, const erd_generate_options *use,
-                              uint32_t n, size_t be, double pe, size_t bg, double pg, int *wins,
-                              erd_error *err)
+                              uint32_t n, size_t be, double pe, size_t bg, double pg,
+                              const probe *first, int *wins, erd_error *err)
 {
     uint32_t npix = erd_image_width(image) * erd_image_height(image), n0 = n, n1, k;
     double lb0 = log((double)be), p0 = pe, target = log((double)bg), lb1 = 0.0, p1 = 0.0;
@@ -79,18 +112,32 @@ static erd_status greedy_wins(const erd_image *image, const erd_generate_options
         return ERD_OK;
     }
     for (k = 0; k < CHOOSE_TRIES; k++) {
-        erd_mesh *m2 = NULL;
-        erd_generate_report r2;
-        size_t b2 = 0;
-        double p2 = 0.0, scaled = floor((double)n0 * exp(slope * (target - lb0)) + 0.5);
+        /* upwards, the first rerun is at the fixed size; it brackets the
+         * greedy size from too far away to interpolate, so only a match
+         * ends the search there */
+        int fixed = k == 0 && bg > be;
+        probe pr;
+        size_t b2;
+        double p2, scaled = floor((double)n0 * exp(slope * (target - lb0)) + 0.5);
         /* a secant through tiny files can ask for every pixel: a probe
          * moves N by at most a factor of 4 */
         scaled = scaled > 4.0 * n0 ? 4.0 * n0 : scaled < 0.25 * n0 ? 0.25 * n0 : scaled;
-        n1 = scaled < 4.0 ? 4u : scaled > (double)npix ? npix : (uint32_t)scaled;
+        n1 = fixed ? first_size(n0, npix)
+                   : scaled < 4.0 ? 4u : scaled > (double)npix ? npix : (uint32_t)scaled;
         if (n1 == n0)
             break;
-        st = one(image, use, 1, n1, &m2, &r2, &b2, &p2, err);
-        erd_mesh_destroy(m2);
+        if (fixed && first->n == n1) {
+            pr = *first; /* made ahead, while greedy insertion ran */
+        } else {
+            memset(&pr, 0, sizeof pr);
+            pr.n = n1;
+            probe_run(image, use, &pr);
+        }
+        st = pr.st;
+        b2 = pr.bytes;
+        p2 = pr.psnr;
+        if (st != ERD_OK && err != NULL)
+            *err = pr.err;
         if (st == ERD_E_INVALID_ARG || st == ERD_E_LIMIT) {
             *wins = 0; /* that size cannot be made: no estimate, keep the cheap points */
             return ERD_OK;
@@ -103,7 +150,8 @@ static erd_status greedy_wins(const erd_image *image, const erd_generate_options
         }
         lb1 = log((double)b2);
         p1 = p2;
-        if (fabs(lb1 - target) <= CHOOSE_MATCH || (lb1 - target) * (lb0 - target) < 0.0)
+        if (fabs(lb1 - target) <= CHOOSE_MATCH ||
+            (!fixed && (lb1 - target) * (lb0 - target) < 0.0))
             break; /* close enough, or the two runs bracket the size */
         if (lb1 != lb0) {
             double s2 = log((double)n1 / (double)n0) / (lb1 - lb0);
@@ -122,11 +170,15 @@ static erd_status greedy_wins(const erd_image *image, const erd_generate_options
     return ERD_OK;
 }
 
-/* The two selections' meshes, made as tasks 0 (error diffusion) and 1
- * (greedy insertion), each with its own results and error report. */
+/* The two selections' meshes, made as tasks 0 (error diffusion, then the
+ * first rerun when another thread is there to make it) and 1 (greedy
+ * insertion), each with its own results and error report. */
 typedef struct both_task {
     const erd_image *image;
     const erd_generate_options *use;
+    uint32_t n;  /* the points of both */
+    int ahead;   /* make the first rerun in task 0 */
+    probe first; /* first.n 0: not made */
     erd_mesh *mesh[2];
     erd_generate_report rep[2];
     size_t bytes[2];
@@ -140,6 +192,11 @@ static void both_run(void *ctx, uint32_t i)
     both_task *b = ctx;
     b->st[i] = one(b->image, b->use, i == 0 ? ERDP_POINTS_ED : ERDP_POINTS_GREEDY, 0,
                    &b->mesh[i], &b->rep[i], &b->bytes[i], &b->psnr[i], &b->err[i]);
+    if (i == 0 && b->ahead && b->st[0] == ERD_OK) {
+        uint32_t npix = erd_image_width(b->image) * erd_image_height(b->image);
+        b->first.n = first_size(b->n, npix);
+        probe_run(b->image, b->use, &b->first);
+    }
 }
 
 erd_status erdp_generate_by_bytes(const erd_image *image, const erd_generate_options *use,
@@ -156,6 +213,8 @@ erd_status erdp_generate_by_bytes(const erd_image *image, const erd_generate_opt
     memset(&b, 0, sizeof b);
     b.image = image;
     b.use = use;
+    b.n = n;
+    b.ahead = erdp_thread_count(threads) > 1;
     erdp_parallel_for(threads, 2, both_run, &b);
     for (i = 0; i < 2 && st == ERD_OK; i++)
         if ((st = b.st[i]) != ERD_OK && err != NULL)
@@ -169,7 +228,7 @@ erd_status erdp_generate_by_bytes(const erd_image *image, const erd_generate_opt
     pe = b.psnr[0];
     pg = b.psnr[1];
     if (st == ERD_OK)
-        st = greedy_wins(image, use, n, be, pe, bg, pg, &wins, err);
+        st = greedy_wins(image, use, n, be, pe, bg, pg, &b.first, &wins, err);
     if (st != ERD_OK) {
         erd_mesh_destroy(me);
         erd_mesh_destroy(mg);

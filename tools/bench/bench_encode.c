@@ -19,11 +19,13 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: erd-bench encode [--images DIR] [--image NAME] [--sizes S1,S2,...]\n"
             "                        [-d PERCENT] [--mesh] [-j THREADS] [-r RUNS]\n"
+            "                        [--save DIR]\n"
             "Enlarge DIR/NAME.png (default %s/lena.png) to S x S for each size\n"
             "(default 512,1024,2048), generate at PERCENT %% of the pixels (default 1) with\n"
             "the codec defaults (--mesh: the per-vertex defaults) and encode. Peak library\n"
             "memory is measured with 1 thread; time is the best of RUNS (default 3) with 1\n"
-            "and with THREADS threads (default 2).\n"
+            "and with THREADS threads (default 2). --save DIR also writes each enlarged\n"
+            "image as DIR/NAME-S.png, to encode it again with erd-encode.\n"
             "columns: image size pixels points file_bytes psnr peak_bytes bytes_per_pixel\n"
             "         seconds_1 seconds_T threads speedup same\n"
             "  peak_bytes       largest live allocation total of generate + encode\n"
@@ -120,6 +122,7 @@ static erd_status timed(const erd_image *img, run_cfg rc, uint32_t threads, unsi
 int bench_encode(int argc, char **argv)
 {
     const char *dir = ERD_SHARED_IMAGES_DEFAULT, *name = "lena", *sizes = "512,1024,2048";
+    const char *save = NULL;
     unsigned long threads = 2, runs = 3;
     run_cfg rc;
     char path[4096];
@@ -147,6 +150,8 @@ int bench_encode(int argc, char **argv)
             name = v, i++;
         } else if (strcmp(a, "--sizes") == 0) {
             sizes = v, i++;
+        } else if (strcmp(a, "--save") == 0) {
+            save = v, i++;
         } else if (strcmp(a, "-d") == 0) {
             if (cli_parse_double(v, &rc.density) != 0 || !(rc.density > 0) ||
                 rc.density > 100) {
@@ -203,6 +208,15 @@ int bench_encode(int argc, char **argv)
         if (img == NULL) {
             cli_error(name, "out of memory");
             break;
+        }
+        if (save != NULL) {
+            char out[4096];
+            snprintf(out, sizeof out, "%s/%s-%lu.png", save, name, s);
+            if (erd_image_write_file(img, out, ERD_FORMAT_AUTO, &err) != ERD_OK) {
+                cli_error(out, err.message);
+                erd_image_destroy(img);
+                break;
+            }
         }
         memset(&f1, 0, sizeof f1);
         memset(&fm, 0, sizeof fm);
