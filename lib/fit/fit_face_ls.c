@@ -70,9 +70,11 @@ erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty)
     wsum = sum + m->nwedges;
     for (f = 0; f < m->nfaces; f++) {
         const uint32_t *fv = m->face_v + 3 * (size_t)f, *fw = m->face_w + 3 * (size_t)f;
-        const double *M = mo->m + 9 * (size_t)f, *r = mo->r + 3 * (size_t)f;
+        const double *r = mo->r + 3 * (size_t)f;
+        double M[9];
         int U[3], F[3], nu = 0, nfix = 0, i, j;
         double A[3][3], b[3], x[3], zf[3], tr = 0.0, det, wt;
+        erdp_moments_m(mo, f, M);
         for (i = 0; i < 3; i++) {
             /* a 1-D face repeats its second corner with weight 0: skip it */
             if (m->one_d && i == 2)

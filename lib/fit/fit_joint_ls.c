@@ -56,8 +56,10 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
 
     for (f = 0; f < m->nfaces; f++) {
         const uint32_t *slot = g->face_slot + 9 * (size_t)f, *w = m->face_w + 3 * (size_t)f;
-        const double *M = mo->m + 9 * (size_t)f, *r = mo->r + 3 * (size_t)f;
+        const double *r = mo->r + 3 * (size_t)f;
+        double M[9];
         int i;
+        erdp_moments_m(mo, f, M);
         for (i = 0; i < 9; i++)
             val[slot[i]] += M[i];
         for (i = 0; i < 3; i++)

@@ -51,7 +51,7 @@ erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
     uint32_t f, nf = mesh->nfaces;
     memset(&mo, 0, sizeof mo);
     mo.nfaces = nf;
-    mo.m = erdp_calloc(a, (size_t)nf * 9, sizeof(double));
+    mo.m = erdp_calloc(a, (size_t)nf * 6, sizeof(double));
     mo.r = erdp_calloc(a, (size_t)nf * 3, sizeof(double));
     mo.s = erdp_calloc(a, nf, sizeof(double));
     mo.n = erdp_calloc(a, nf, sizeof(uint32_t));
@@ -62,9 +62,9 @@ erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
     for (f = 0; f < nf; f++) {
         erdp_face_walk wk;
         erdp_span s;
-        double M[9] = {0}, R[3] = {0}, S = 0.0, inv, de[3];
+        double M[9] = {0}, R[3] = {0}, S = 0.0, inv, de[3], *u = mo.m + 6 * (size_t)f;
         uint64_t cnt = 0;
-        int i, j;
+        int i;
         erdp_face_walk_init(&wk, mesh, f);
         inv = 1.0 / (double)wk.it.d;
         for (i = 0; i < 3; i++)
@@ -73,10 +73,12 @@ erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
             erdp_span_moments_add(&wk.it, &s, img, inv, de, M, R, &S);
             cnt += s.count;
         }
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < i; j++)
-                M[3 * i + j] = M[3 * j + i];
-        memcpy(mo.m + 9 * (size_t)f, M, sizeof M);
+        u[0] = M[0];
+        u[1] = M[1];
+        u[2] = M[2];
+        u[3] = M[4];
+        u[4] = M[5];
+        u[5] = M[8];
         memcpy(mo.r + 3 * (size_t)f, R, sizeof R);
         mo.s[f] = S;
         mo.n[f] = cnt > UINT32_MAX ? UINT32_MAX : (uint32_t)cnt;
@@ -87,9 +89,10 @@ erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
 
 double erdp_moments_face_se(const erdp_moments *mo, uint32_t f, const double z[3])
 {
-    const double *M = mo->m + 9 * (size_t)f, *r = mo->r + 3 * (size_t)f;
-    double q = 0.0;
+    const double *r = mo->r + 3 * (size_t)f;
+    double M[9], q = 0.0;
     int i, j;
+    erdp_moments_m(mo, f, M);
     for (i = 0; i < 3; i++) {
         double row = 0.0;
         for (j = 0; j < 3; j++)

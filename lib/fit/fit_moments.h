@@ -11,7 +11,7 @@
 
 typedef struct erdp_moments {
     uint32_t nfaces;
-    double *m;   /* 9 per face, row-major symmetric 3x3 */
+    double *m;   /* 6 per face: the upper triangle of M row by row (erdp_moments_m) */
     double *r;   /* 3 per face */
     double *s;   /* 1 per face */
     uint32_t *n; /* 1 per face */
@@ -27,6 +27,18 @@ void erdp_span_moments_add(const erdp_face_iter *it, const erdp_span *s, const u
 erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
                                 const erd_allocator *a, erdp_moments *out);
 void erdp_moments_free(erdp_moments *mo, const erd_allocator *a);
+
+/* M_f of face f in full, row-major, into M. */
+static inline void erdp_moments_m(const erdp_moments *mo, uint32_t f, double M[9])
+{
+    const double *u = mo->m + 6 * (size_t)f;
+    M[0] = u[0];
+    M[1] = M[3] = u[1];
+    M[2] = M[6] = u[2];
+    M[4] = u[3];
+    M[5] = M[7] = u[4];
+    M[8] = u[5];
+}
 
 /* Quadratic-model squared error of face f with corner values z. */
 double erdp_moments_face_se(const erdp_moments *mo, uint32_t f, const double z[3]);

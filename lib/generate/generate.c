@@ -298,13 +298,17 @@ static erd_status decimate_set(const gen_ctx *g, const erd_fit_options *fo, uint
 /* One refinement pass: from the density of `cur`'s error, the next point set
  * (oversampled by `extra` points and decimated back to N), its mesh and
  * joint fit, in *next. */
-static erd_status refine_pass(const gen_ctx *g, const candidate *cur, const erd_fit_options *fo,
+static erd_status refine_pass(const gen_ctx *g, candidate *cur, const erd_fit_options *fo,
                               uint32_t extra, float *dens, candidate *next, uint32_t *passes)
 {
     const erdp_gen_config *c = g->cfg;
     erdp_point_set ps;
     erd_status st = erdp_refine_density(cur->mesh, g->image, g->mm, c->ed_refine_weight,
                                         c->ed_refine_radius, g->a, dens);
+    /* cur's runs and wedge graph would sit beside next's through its fit;
+     * cur is refitted only when next loses, once a refinement */
+    erdp_mesh_drop_spans(cur->mesh);
+    erdp_fit_cache_free(&cur->cache, g->a);
     if (st == ERD_OK)
         st = erdp_sample_points(dens, g->w, g->h, &g->sp, &g->fixed, g->n + extra, g->a, &ps);
     if (st != ERD_OK)

@@ -172,41 +172,41 @@ erd_status erdp_mesh_build_spans(erd_mesh *m)
 {
     const erd_allocator *a = &m->alloc;
     uint32_t *first, f;
-    erdp_vec v;
+    uint64_t *spans;
+    size_t n = 0;
     if (m->span_first != NULL || m->one_d)
         return ERD_OK;
     first = erdp_malloc_array(a, (size_t)m->nfaces + 1, sizeof *first);
     if (first == NULL)
         return ERD_E_NOMEM;
-    erdp_vec_init(&v, sizeof(uint64_t));
-    /* about one run per row of every face: reserve a first guess */
-    if (erdp_vec_reserve(&v, a, (size_t)m->nfaces * 8) != ERD_OK) {
-        erdp_free(a, first);
-        return ERD_E_NOMEM;
-    }
+    /* count, then fill an array of exactly that size: a first guess grown
+     * by doubling held up to four times the runs of a dense mesh */
     for (f = 0; f < m->nfaces; f++) {
         erdp_face_iter it;
         erdp_span s;
-        first[f] = (uint32_t)v.len;
+        first[f] = (uint32_t)n;
         erdp_face_iter_init(&it, m, f);
-        while (erdp_face_iter_next(&it, &s)) {
-            /* written in place, the vector grown ahead by doubling */
-            if (v.len == v.cap && erdp_vec_reserve(&v, a, v.len + 1) != ERD_OK) {
-                erdp_vec_free(&v, a);
-                erdp_free(a, first);
-                return ERD_E_NOMEM;
-            }
-            ((uint64_t *)v.data)[v.len++] = (uint64_t)s.x | ((uint64_t)s.y << 16) |
-                                            ((uint64_t)s.count << 32);
-        }
-        if (v.len >= UINT32_MAX) {
-            erdp_vec_free(&v, a);
+        while (erdp_face_iter_next(&it, &s))
+            n++;
+        if (n >= UINT32_MAX) {
             erdp_free(a, first);
             return ERD_E_LIMIT;
         }
     }
-    first[m->nfaces] = (uint32_t)v.len;
+    first[m->nfaces] = (uint32_t)n;
+    spans = erdp_malloc_array(a, n ? n : 1, sizeof *spans);
+    if (spans == NULL) {
+        erdp_free(a, first);
+        return ERD_E_NOMEM;
+    }
+    for (f = 0, n = 0; f < m->nfaces; f++) {
+        erdp_face_iter it;
+        erdp_span s;
+        erdp_face_iter_init(&it, m, f);
+        while (erdp_face_iter_next(&it, &s))
+            spans[n++] = (uint64_t)s.x | ((uint64_t)s.y << 16) | ((uint64_t)s.count << 32);
+    }
     m->span_first = first;
-    m->spans = v.data;
+    m->spans = spans;
     return ERD_OK;
 }

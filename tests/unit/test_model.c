@@ -317,9 +317,12 @@ START_TEST(joint_ls_gradient_vanishes)
         double *nkk = calloc(m->nwedges, sizeof(double));
         uint32_t f, i;
         ck_assert_status(erdp_moments_compute(m, erd_image_cdata(img), &m->alloc, &mo), ERD_OK);
-        for (f = 0; f < m->nfaces; f++)
+        for (f = 0; f < m->nfaces; f++) {
+            double M[9];
+            erdp_moments_m(&mo, f, M);
             for (i = 0; i < 3; i++)
-                nkk[m->face_w[3 * f + i]] += mo.m[9 * f + 4 * i];
+                nkk[m->face_w[3 * f + i]] += M[4 * i];
+        }
         for (k = 0; k < m->nwedges; k++)
             if (nkk[k] >= 0.25 && fabs(g[k]) > gmax)
                 gmax = fabs(g[k]);

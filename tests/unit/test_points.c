@@ -68,11 +68,13 @@ static void check_against_refit(erdp_gstate *g, const erd_image *img)
     for (f = 0; f < m->nfaces; f++) {
         static const int full[6] = {0, 1, 2, 4, 5, 8}; /* 3x3 row-major of the 6 kept */
         const double *rec = g->mo + 10 * (size_t)f;
+        double M[9];
+        erdp_moments_m(&mo, f, M);
         for (i = 0; i < 3; i++)
             ck_assert_uint_eq(m->face_v[3 * f + i], g->tv[3 * f + i]);
         for (i = 0; i < 6; i++)
-            ck_assert_msg(fabs(rec[i] - mo.m[9 * f + full[i]]) <= 1e-9 * (1.0 + fabs(rec[i])),
-                          "face %u moment %u: %g vs %g", f, i, rec[i], mo.m[9 * f + full[i]]);
+            ck_assert_msg(fabs(rec[i] - M[full[i]]) <= 1e-9 * (1.0 + fabs(rec[i])),
+                          "face %u moment %u: %g vs %g", f, i, rec[i], M[full[i]]);
         for (i = 0; i < 3; i++)
             ck_assert(fabs(rec[6 + i] - mo.r[3 * f + i]) <= 1e-9 * (1.0 + fabs(rec[6 + i])));
         ck_assert(fabs(rec[9] - mo.s[f]) <= 1e-9 * (1.0 + rec[9]));
