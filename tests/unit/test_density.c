@@ -7,6 +7,7 @@
 #include "analysis/errdiff.h"
 #include "generate/grid_search.h"
 #include "analysis/mmsodd.h"
+#include "generate/refine.h"
 #include "generate/sample.h"
 
 static erd_allocator std_alloc(void)
@@ -139,6 +140,114 @@ START_TEST(mmsodd_by_rows_equals_the_whole_image_path)
                 free_maps(&a, m, xx, yy, xy);
             }
         erd_image_destroy(img);
+    }
+}
+END_TEST
+
+/* The refinement density as first written, over whole-image maps: the
+ * reference for the library's row-by-row version. */
+static void ref_box_line(const double *src, double *dst, uint32_t n, uint32_t r)
+{
+    double sum = 0.0;
+    uint32_t lo = 0, hi = 0, i;
+    for (i = 0; i < n; i++) {
+        uint32_t want_hi = i + r + 1 < n ? i + r + 1 : n, want_lo = i > r ? i - r : 0;
+        while (hi < want_hi)
+            sum += src[hi++];
+        while (lo < want_lo)
+            sum -= src[lo++];
+        dst[i] = sum > 0.0 ? sum / (double)(hi - lo) : 0.0;
+    }
+}
+
+static void ref_refine_density(const uint16_t *orig, const uint16_t *rec, const float *mm,
+                               uint32_t w, uint32_t h, double weight, uint32_t r, float *out)
+{
+    size_t n = (size_t)w * h, i;
+    double *e = malloc(n * sizeof *e), *t = malloc(n * sizeof *t), me = 0.0, mmean = 0.0;
+    double *colsum = calloc(w, sizeof *colsum);
+    uint32_t lo = 0, hi = 0, y, x;
+    ck_assert(e != NULL && t != NULL && colsum != NULL);
+    for (i = 0; i < n; i++) {
+        double d = (double)orig[i] - (double)rec[i];
+        e[i] = d * d;
+    }
+    for (y = 0; y < h; y++)
+        ref_box_line(e + (size_t)y * w, t + (size_t)y * w, w, r);
+    for (y = 0; y < h; y++) {
+        uint32_t want_hi = y + r + 1 < h ? y + r + 1 : h, want_lo = y > r ? y - r : 0;
+        for (; hi < want_hi; hi++)
+            for (x = 0; x < w; x++)
+                colsum[x] += t[(size_t)hi * w + x];
+        for (; lo < want_lo; lo++)
+            for (x = 0; x < w; x++)
+                colsum[x] -= t[(size_t)lo * w + x];
+        for (x = 0; x < w; x++)
+            e[(size_t)y * w + x] = colsum[x] > 0.0 ? colsum[x] / (double)(hi - lo) : 0.0;
+    }
+    for (i = 0; i < n; i++) {
+        me += e[i];
+        mmean += (double)mm[i];
+    }
+    me /= (double)n;
+    mmean /= (double)n;
+    for (i = 0; i < n; i++) {
+        double v = mmean > 0.0 ? (double)mm[i] / mmean : 0.0;
+        if (me > 0.0)
+            v += weight * e[i] / me;
+        out[i] = (float)v;
+    }
+    free(e);
+    free(t);
+    free(colsum);
+}
+
+/* The library computes the density a few rows at a time; it must equal the
+ * whole-map computation bit for bit, for boxes narrower and wider than the
+ * image. */
+START_TEST(refine_density_by_rows_equals_the_whole_map)
+{
+    static const uint32_t sizes[][2] = {{2, 2}, {3, 9}, {9, 3}, {17, 23}, {40, 5}};
+    static const uint32_t radii[] = {0, 1, 3, 6, 64};
+    erd_allocator a = std_alloc();
+    size_t si, ri, i;
+    for (si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
+        uint32_t w = sizes[si][0], h = sizes[si][1];
+        int32_t xy[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        erd_image *img = make_image(w, h, 10), *ren = make_image(w, h, 10);
+        uint16_t *d = erd_image_data(img);
+        float *mm = malloc((size_t)w * h * sizeof *mm), *got = malloc((size_t)w * h * sizeof *got),
+              *want = malloc((size_t)w * h * sizeof *want);
+        uint64_t seed = 5 + si;
+        erd_mesh *m = NULL;
+        ck_assert(mm != NULL && got != NULL && want != NULL);
+        for (i = 0; i < (size_t)w * h; i++) {
+            d[i] = (uint16_t)tu_rand_below(&seed, 1024);
+            mm[i] = (float)tu_rand_below(&seed, 1000) / 7.0f;
+        }
+        xy[2] = (int32_t)w - 1;
+        xy[5] = (int32_t)h - 1;
+        xy[6] = (int32_t)w - 1;
+        xy[7] = (int32_t)h - 1;
+        ck_assert_status(tu_mesh_create(w, h, 10, 4, xy, 0, NULL, NULL, &m, NULL), ERD_OK);
+        ck_assert_status(erd_mesh_fit(m, img, NULL), ERD_OK);
+        ck_assert_status(erd_mesh_render_into(m, ren), ERD_OK);
+        for (ri = 0; ri < sizeof radii / sizeof radii[0]; ri++) {
+            ck_assert_status(erdp_refine_density(m, img, mm, 1.5, radii[ri], &a, got), ERD_OK);
+            ref_refine_density(erd_image_cdata(img), erd_image_cdata(ren), mm, w, h, 1.5,
+                               radii[ri], want);
+            for (i = 0; i < (size_t)w * h; i++)
+                ck_assert_msg(memcmp(&got[i], &want[i], sizeof got[i]) == 0,
+                              "%ux%u, radius %u, pixel %zu: %.9g by rows, %.9g whole",
+                              (unsigned)w, (unsigned)h, (unsigned)radii[ri], i,
+                              (double)got[i], (double)want[i]);
+        }
+        erd_mesh_destroy(m);
+        erd_image_destroy(img);
+        erd_image_destroy(ren);
+        free(mm);
+        free(got);
+        free(want);
     }
 }
 END_TEST
@@ -806,6 +915,7 @@ static Suite *density_suite(void)
     tcase_add_loop_test(tc, grid_dither_is_the_specified_dither, 0, 4);
     tcase_add_test(tc, grid_search_finds_the_target);
     tcase_add_test(tc, grid_levels_from_density);
+    tcase_add_test(tc, refine_density_by_rows_equals_the_whole_map);
     suite_add_tcase(s, tc);
     return s;
 }
