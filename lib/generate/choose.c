@@ -70,6 +70,7 @@ static erd_status one(const erd_image *image, const erd_generate_options *use, i
 #define CHOOSE_TRIES 3
 #define CHOOSE_MATCH 0.03
 #define CHOOSE_FIRST 2.5
+#define CHOOSE_MAX 4.0 /* no rerun above CHOOSE_MAX * N points */
 
 /* An error-diffusion rerun's size and results (st: how it ended). */
 typedef struct probe {
@@ -101,6 +102,7 @@ static erd_status greedy_wins(const erd_image *image, const erd_generate_options
 {
     uint32_t npix = erd_image_width(image) * erd_image_height(image), n0 = n, n1, k;
     double lb0 = log((double)be), p0 = pe, target = log((double)bg), lb1 = 0.0, p1 = 0.0;
+    double lbq = lb0, pq = p0; /* the run before (lb0, p0) */
     double slope = 1.0; /* d log N / d log bytes; bytes grow about as N */
     erd_status st;
     if (isinf(pg) || isinf(pe) || pg == pe || bg == be) {
@@ -120,12 +122,20 @@ static erd_status greedy_wins(const erd_image *image, const erd_generate_options
         size_t b2;
         double p2, scaled = floor((double)n0 * exp(slope * (target - lb0)) + 0.5);
         /* a secant through tiny files can ask for every pixel: a probe
-         * moves N by at most a factor of 4 */
+         * moves N by at most a factor of 4, and stays below CHOOSE_MAX * N
+         * (its mesh sets the encoder's peak memory); a capped search
+         * extrapolates from its last two runs */
         scaled = scaled > 4.0 * n0 ? 4.0 * n0 : scaled < 0.25 * n0 ? 0.25 * n0 : scaled;
+        scaled = scaled > CHOOSE_MAX * n ? floor(CHOOSE_MAX * n) : scaled;
         n1 = fixed ? first_size(n0, npix)
                    : scaled < 4.0 ? 4u : scaled > (double)npix ? npix : (uint32_t)scaled;
-        if (n1 == n0)
+        if (n1 == n0) {
+            if (k == 0) {
+                *wins = 0; /* no other size to try: keep the cheap points */
+                return ERD_OK;
+            }
             break;
+        }
         if (fixed && first->n == n1) {
             pr = *first; /* made ahead, while greedy insertion ran */
         } else {
@@ -158,14 +168,21 @@ static erd_status greedy_wins(const erd_image *image, const erd_generate_options
             slope = s2 > 0.2 && s2 < 5.0 ? s2 : slope;
         }
         n0 = n1;
+        lbq = lb0;
+        pq = p0;
         lb0 = lb1;
         p0 = p1;
     }
-    if (k == CHOOSE_TRIES || lb1 == lb0) {
+    if (lb0 == lb1) { /* at the cap or out of tries: the last two runs */
+        lb0 = lbq;
+        p0 = pq;
+    }
+    if (lb1 == lb0) {
         *wins = 0; /* no estimate: keep the cheap points */
         return ERD_OK;
     }
-    /* interpolate between the last two runs (extrapolate at most a match) */
+    /* interpolate between the last two runs (extrapolate at most a match,
+     * or from the cap or the last try) */
     *wins = pg > p0 + (p1 - p0) * (target - lb0) / (lb1 - lb0);
     return ERD_OK;
 }
