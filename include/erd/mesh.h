@@ -256,6 +256,10 @@ typedef struct erd_fit_options {
     /** The grid step of the chroma channels (Co, Cg) of a colour mesh; 0
      *  (default): value_step. Luma and alpha use value_step. */
     uint32_t chroma_value_step;
+    /** Threads for the pixel loops of FACE_LS and JOINT_LS (every face's
+     *  moments, the exact error of every face): 1 (default), 0 for every
+     *  core, at most 64 used. The values are the same for every count. */
+    uint32_t threads;
 } erd_fit_options;
 
 /** Fill `o` with the defaults above. */

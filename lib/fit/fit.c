@@ -9,6 +9,7 @@
 #include "model/colour.h"
 #include "model/raster.h"
 #include "model/span.h"
+#include "util/threads.h"
 
 void erd_fit_options_init(erd_fit_options *o)
 {
@@ -26,6 +27,7 @@ void erd_fit_options_init(erd_fit_options *o)
     o->paper_literal_wedge_rule = 0;
     o->mmsodd = NULL;
     o->value_step = 1;
+    o->threads = 1;
 }
 
 void erd_fit_report_init(erd_fit_report *r)
@@ -51,6 +53,79 @@ erd_status erdp_fit_mmsodd(erdp_fit_ctx *c, const float **map)
     }
     *map = c->mmsodd;
     return ERD_OK;
+}
+
+typedef struct se_job {
+    const erdp_fit_ctx *c;
+    const uint16_t *vals, *before;
+    const uint64_t *face_se_in;
+    uint64_t *face_se;
+    uint64_t sum[ERDP_MAX_THREADS]; /* per range; wrapping sums add in any order */
+} se_job;
+
+static void se_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
+{
+    se_job *j = ctx;
+    const erd_mesh *m = j->c->mesh;
+    uint64_t sum = 0;
+    uint32_t f;
+    for (f = begin; f < end; f++) {
+        uint64_t se = erdp_face_squared_error(m, j->vals, j->c->img, f);
+        if (j->face_se != NULL)
+            j->face_se[f] = se;
+        sum += se;
+    }
+    j->sum[t] = sum;
+}
+
+static void se_update_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
+{
+    se_job *j = ctx;
+    const erd_mesh *m = j->c->mesh;
+    uint64_t delta = 0;
+    uint32_t f;
+    for (f = begin; f < end; f++) {
+        const uint32_t *w = m->face_w + 3 * (size_t)f;
+        if (j->vals[w[0]] != j->before[w[0]] || j->vals[w[1]] != j->before[w[1]] ||
+            j->vals[w[2]] != j->before[w[2]])
+            delta += erdp_face_squared_error(m, j->vals, j->c->img, f) - j->face_se_in[f];
+    }
+    j->sum[t] = delta;
+}
+
+uint64_t erdp_fit_squared_error(const erdp_fit_ctx *c, const uint16_t *vals, uint64_t *face_se)
+{
+    se_job j;
+    uint64_t total = 0;
+    uint32_t n, t;
+    memset(&j, 0, sizeof j);
+    j.c = c;
+    j.vals = vals;
+    j.face_se = face_se;
+    n = erdp_parallel_ranges(c->o->threads, c->mesh->nfaces, ERDP_FIT_FACES_PER_TASK, se_range,
+                             &j);
+    for (t = 0; t < n; t++)
+        total += j.sum[t];
+    return total;
+}
+
+uint64_t erdp_fit_squared_error_update(const erdp_fit_ctx *c, const uint16_t *before,
+                                       const uint16_t *after, const uint64_t *face_se,
+                                       uint64_t se_before)
+{
+    se_job j;
+    uint64_t se = se_before;
+    uint32_t n, t;
+    memset(&j, 0, sizeof j);
+    j.c = c;
+    j.vals = after;
+    j.before = before;
+    j.face_se_in = face_se;
+    n = erdp_parallel_ranges(c->o->threads, c->mesh->nfaces, ERDP_FIT_FACES_PER_TASK,
+                             se_update_range, &j);
+    for (t = 0; t < n; t++)
+        se += j.sum[t];
+    return se;
 }
 
 static int on_hull(const erd_mesh *m, uint32_t v)
@@ -148,7 +223,7 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t c
                                                   on_hull(mesh, v)));
     }
     if (o.method != ERD_WEDGES_LINE_SEARCH) {
-        st = erdp_moments_compute(mesh, c.img, c.a, &c.mo);
+        st = erdp_moments_compute(mesh, c.img, c.a, o.threads, &c.mo);
         if (st != ERD_OK)
             goto done;
     }
@@ -170,7 +245,7 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t c
         for (k = 0; k < mesh->nwedges; k++)
             vals[k] = erdp_round_grid(u[k], mesh->maxval, o.value_step);
         if (!(flags & ERDP_FIT_VALUES_ONLY))
-            rep.se_rounded = rep.se_final = erdp_squared_error(mesh, vals, c.img, NULL);
+            rep.se_rounded = rep.se_final = erdp_fit_squared_error(&c, vals, NULL);
     }
     memcpy(erdp_mesh_plane(mesh, channel), vals, (size_t)mesh->nwedges * sizeof(uint16_t));
     if (u_out != NULL)

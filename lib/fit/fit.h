@@ -40,6 +40,18 @@ typedef struct erdp_fit_ctx {
  * refinement needs them), and no span cache is built for the fit. */
 #define ERDP_FIT_VALUES_ONLY 1u
 
+/* Exact squared error of wedge values vals over every face (face_se, when
+ * not NULL, receives each face's), the faces split over the fit's threads. */
+uint64_t erdp_fit_squared_error(const erdp_fit_ctx *c, const uint16_t *vals, uint64_t *face_se);
+
+/* The exact squared error after the wedge values change from `before` to
+ * `after`: se_before less the old error of every face with a changed
+ * corner plus its new error (face_se: every face's error under `before`),
+ * the faces split over the fit's threads. */
+uint64_t erdp_fit_squared_error_update(const erdp_fit_ctx *c, const uint16_t *before,
+                                       const uint16_t *after, const uint64_t *face_se,
+                                       uint64_t se_before);
+
 /* phi at vertex v. */
 static inline double erdp_fit_phi_v(const erdp_fit_ctx *c, uint32_t v)
 {

@@ -108,7 +108,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
         st = ERD_E_NOMEM;
         goto done;
     }
-    rep->se_rounded = erdp_squared_error(m, vals, c->img, face_se);
+    rep->se_rounded = erdp_fit_squared_error(c, vals, face_se);
     rep->se_final = rep->se_rounded;
     if (!o->refine)
         goto done;
@@ -160,13 +160,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
     {
         /* exact error of the refined values: only faces with a changed
          * corner need a new pixel pass */
-        uint64_t se = rep->se_rounded;
-        for (f = 0; f < m->nfaces; f++) {
-            const uint32_t *w = m->face_w + 3 * (size_t)f;
-            if (refined[w[0]] != vals[w[0]] || refined[w[1]] != vals[w[1]] ||
-                refined[w[2]] != vals[w[2]])
-                se = se - face_se[f] + erdp_face_squared_error(m, refined, c->img, f);
-        }
+        uint64_t se = erdp_fit_squared_error_update(c, vals, refined, face_se, rep->se_rounded);
         if (se <= rep->se_rounded) {
             for (k = 0; k < K; k++)
                 rep->refined += refined[k] != vals[k];

@@ -7,6 +7,7 @@
 
 #include "fit/fit_moments.h"
 #include "model/span.h"
+#include "util/threads.h"
 
 void erdp_moments_free(erdp_moments *mo, const erd_allocator *a)
 {
@@ -44,11 +45,51 @@ void erdp_span_moments_add(const erdp_face_iter *it, const erdp_span *s, const u
     *S += (double)s2;
 }
 
+typedef struct moments_job {
+    const erd_mesh *mesh;
+    const uint16_t *img;
+    erdp_moments *mo;
+} moments_job;
+
+static void moments_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
+{
+    const moments_job *j = ctx;
+    const erd_mesh *mesh = j->mesh;
+    erdp_moments *mo = j->mo;
+    uint32_t f;
+    (void)t;
+    for (f = begin; f < end; f++) {
+        erdp_face_walk wk;
+        erdp_span s;
+        double M[9] = {0}, R[3] = {0}, S = 0.0, inv, de[3], *u = mo->m + 6 * (size_t)f;
+        uint64_t cnt = 0;
+        int i;
+        erdp_face_walk_init(&wk, mesh, f);
+        inv = 1.0 / (double)wk.it.d;
+        for (i = 0; i < 3; i++)
+            de[i] = (double)wk.it.de[i] * inv;
+        while (erdp_face_walk_next(&wk, &s)) {
+            erdp_span_moments_add(&wk.it, &s, j->img, inv, de, M, R, &S);
+            cnt += s.count;
+        }
+        u[0] = M[0];
+        u[1] = M[1];
+        u[2] = M[2];
+        u[3] = M[4];
+        u[4] = M[5];
+        u[5] = M[8];
+        memcpy(mo->r + 3 * (size_t)f, R, sizeof R);
+        mo->s[f] = S;
+        mo->n[f] = cnt > UINT32_MAX ? UINT32_MAX : (uint32_t)cnt;
+    }
+}
+
 erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
-                                const erd_allocator *a, erdp_moments *out)
+                                const erd_allocator *a, uint32_t threads, erdp_moments *out)
 {
     erdp_moments mo;
-    uint32_t f, nf = mesh->nfaces;
+    moments_job j;
+    uint32_t nf = mesh->nfaces;
     memset(&mo, 0, sizeof mo);
     mo.nfaces = nf;
     mo.m = erdp_calloc(a, (size_t)nf * 6, sizeof(double));
@@ -59,30 +100,10 @@ erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
         erdp_moments_free(&mo, a);
         return ERD_E_NOMEM;
     }
-    for (f = 0; f < nf; f++) {
-        erdp_face_walk wk;
-        erdp_span s;
-        double M[9] = {0}, R[3] = {0}, S = 0.0, inv, de[3], *u = mo.m + 6 * (size_t)f;
-        uint64_t cnt = 0;
-        int i;
-        erdp_face_walk_init(&wk, mesh, f);
-        inv = 1.0 / (double)wk.it.d;
-        for (i = 0; i < 3; i++)
-            de[i] = (double)wk.it.de[i] * inv;
-        while (erdp_face_walk_next(&wk, &s)) {
-            erdp_span_moments_add(&wk.it, &s, img, inv, de, M, R, &S);
-            cnt += s.count;
-        }
-        u[0] = M[0];
-        u[1] = M[1];
-        u[2] = M[2];
-        u[3] = M[4];
-        u[4] = M[5];
-        u[5] = M[8];
-        memcpy(mo.r + 3 * (size_t)f, R, sizeof R);
-        mo.s[f] = S;
-        mo.n[f] = cnt > UINT32_MAX ? UINT32_MAX : (uint32_t)cnt;
-    }
+    j.mesh = mesh;
+    j.img = img;
+    j.mo = &mo;
+    (void)erdp_parallel_ranges(threads, nf, ERDP_FIT_FACES_PER_TASK, moments_range, &j);
     *out = mo;
     return ERD_OK;
 }

@@ -24,8 +24,14 @@ typedef struct erdp_moments {
 void erdp_span_moments_add(const erdp_face_iter *it, const erdp_span *s, const uint16_t *img,
                            double inv, const double de[3], double M[9], double R[3], double *S);
 
+/* The faces a thread of a fit's pixel loops takes at least: below that,
+ * starting it costs more than it saves. */
+#define ERDP_FIT_FACES_PER_TASK 2048u
+
+/* Every face's moments, the faces split over up to `threads` threads
+ * (erdp_thread_count's rules; the same values for every count). */
 erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
-                                const erd_allocator *a, erdp_moments *out);
+                                const erd_allocator *a, uint32_t threads, erdp_moments *out);
 void erdp_moments_free(erdp_moments *mo, const erd_allocator *a);
 
 /* M_f of face f in full, row-major, into M. */

@@ -192,7 +192,7 @@ static erd_status greedy_wins(const erd_image *image, const erd_generate_options
  * insertion), each with its own results and error report. */
 typedef struct both_task {
     const erd_image *image;
-    const erd_generate_options *use;
+    const erd_generate_options *use; /* with its share of the threads */
     uint32_t n;  /* the points of both */
     int ahead;   /* make the first rerun in task 0 */
     probe first; /* first.n 0: not made */
@@ -222,16 +222,23 @@ erd_status erdp_generate_by_bytes(const erd_image *image, const erd_generate_opt
 {
     erd_mesh *me, *mg;
     erd_generate_report re, rg;
+    erd_generate_options half = *use;
     size_t be, bg;
     double pe, pg;
     int wins = 0, i;
     both_task b;
+    uint32_t t = erdp_thread_count(threads);
     erd_status st = ERD_OK;
     memset(&b, 0, sizeof b);
+    /* the two tasks share the threads; the fits inside each get the rest */
+    st = erd_generate_options_set_number(&half, "threads", t / 2 > 1 ? (double)(t / 2) : 1.0,
+                                         err);
+    if (st != ERD_OK)
+        return st;
     b.image = image;
-    b.use = use;
+    b.use = &half;
     b.n = n;
-    b.ahead = erdp_thread_count(threads) > 1;
+    b.ahead = t > 1;
     erdp_parallel_for(threads, 2, both_run, &b);
     for (i = 0; i < 2 && st == ERD_OK; i++)
         if ((st = b.st[i]) != ERD_OK && err != NULL)

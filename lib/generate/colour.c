@@ -84,6 +84,7 @@ erd_status erdp_generate_colour(const erd_image *image, const erd_generate_optio
     fo.method = erdp_generate_wedge_method(cfg.method);
     fo.all_free = cfg.joint_all_free != 0;
     fo.value_step = rep.value_step;
+    fo.threads = cfg.threads;
     /* RGB: channel 0 is the geometry plane itself, fitted already */
     first = nch == 3 ? 1 : 0;
     plane = *geo;

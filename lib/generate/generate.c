@@ -344,6 +344,7 @@ static erd_status refine_points(const gen_ctx *g, candidate *best, uint32_t *kep
     fo.method = ERD_WEDGES_JOINT_LS;
     fo.all_free = c->joint_all_free != 0;
     fo.mmsodd = g->mm;
+    fo.threads = c->threads;
     st = fit(g, best->mesh, &fo, &best->cache, 0, &best->se);
     if (st != ERD_OK)
         return st;
@@ -384,6 +385,7 @@ static erd_status final_values(const gen_ctx *g, candidate *cand, uint32_t *step
     fo.method = erdp_generate_wedge_method(c->method);
     fo.all_free = c->joint_all_free != 0;
     fo.mmsodd = g->mm;
+    fo.threads = c->threads;
     fo.value_step = c->value_step == 0 ? 1 : c->value_step;
     /* the refinement's joint values are final unless a grid is wanted; the
      * squared error only serves the choice of a step (value_step 0) */

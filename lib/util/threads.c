@@ -80,3 +80,36 @@ void erdp_parallel_for(uint32_t threads, uint32_t n, erdp_task_fn fn, void *ctx)
         run_share(&sh[k]);
 #endif
 }
+
+typedef struct ranges {
+    erdp_range_fn fn;
+    void *ctx;
+    uint32_t n, count;
+} ranges;
+
+static void range_task(void *ctx, uint32_t t)
+{
+    const ranges *r = ctx;
+    uint32_t begin = (uint32_t)((uint64_t)r->n * t / r->count);
+    uint32_t end = (uint32_t)((uint64_t)r->n * (t + 1) / r->count);
+    r->fn(r->ctx, t, begin, end);
+}
+
+uint32_t erdp_parallel_ranges(uint32_t threads, uint32_t n, uint32_t min_items, erdp_range_fn fn,
+                              void *ctx)
+{
+    ranges r;
+    uint32_t t = erdp_thread_count(threads);
+    if (min_items == 0)
+        min_items = 1;
+    r.fn = fn;
+    r.ctx = ctx;
+    r.n = n;
+    r.count = n / min_items < t ? n / min_items : t;
+    if (r.count < 2) {
+        fn(ctx, 0, 0, n);
+        return 1;
+    }
+    erdp_parallel_for(r.count, r.count, range_task, &r);
+    return r.count;
+}

@@ -28,4 +28,14 @@ typedef void (*erdp_task_fn)(void *ctx, uint32_t index);
  */
 void erdp_parallel_for(uint32_t threads, uint32_t n, erdp_task_fn fn, void *ctx);
 
+/* Items 0 .. n-1 in contiguous ranges, one per task: fn(ctx, t, begin, end)
+ * for t = 0 .. count-1, where count (the return value, at most
+ * ERDP_MAX_THREADS) is 1 when n is below 2 * min_items, else at most the
+ * thread count with min_items or more items each. What each range
+ * produces must not depend on the split: per-item results, or integer
+ * sums the caller adds in range order. */
+typedef void (*erdp_range_fn)(void *ctx, uint32_t t, uint32_t begin, uint32_t end);
+uint32_t erdp_parallel_ranges(uint32_t threads, uint32_t n, uint32_t min_items, erdp_range_fn fn,
+                              void *ctx);
+
 #endif

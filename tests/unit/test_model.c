@@ -316,7 +316,7 @@ START_TEST(joint_ls_gradient_vanishes)
         erdp_moments mo;
         double *nkk = calloc(m->nwedges, sizeof(double));
         uint32_t f, i;
-        ck_assert_status(erdp_moments_compute(m, erd_image_cdata(img), &m->alloc, &mo), ERD_OK);
+        ck_assert_status(erdp_moments_compute(m, erd_image_cdata(img), &m->alloc, 1, &mo), ERD_OK);
         for (f = 0; f < m->nfaces; f++) {
             double M[9];
             erdp_moments_m(&mo, f, M);
@@ -399,7 +399,7 @@ START_TEST(joint_ls_recovers_rendered_values)
     tm_random_values(m, &rng);
     memcpy(truth, m->values, sizeof(uint16_t) * m->nwedges);
     ck_assert_status(erd_mesh_render(m, &img), ERD_OK);
-    ck_assert_status(erdp_moments_compute(m, erd_image_cdata(img), &m->alloc, &mo), ERD_OK);
+    ck_assert_status(erdp_moments_compute(m, erd_image_cdata(img), &m->alloc, 1, &mo), ERD_OK);
     for (f = 0; f < m->nfaces; f++)
         if (mo.n[f] < 20)
             break;

@@ -63,7 +63,7 @@ static void check_against_refit(erdp_gstate *g, const erd_image *img)
     erd_allocator a;
     ck_assert_uint_eq(erdp_gstate_stale(g), 0);
     ck_assert_status(erdp_allocator_resolve(NULL, &a), ERD_OK);
-    ck_assert_status(erdp_moments_compute(m, erd_image_cdata(img), &a, &mo), ERD_OK);
+    ck_assert_status(erdp_moments_compute(m, erd_image_cdata(img), &a, 1, &mo), ERD_OK);
     ck_assert_uint_eq(m->nfaces, erd_cdt_triangle_count(g->cdt));
     for (f = 0; f < m->nfaces; f++) {
         static const int full[6] = {0, 1, 2, 4, 5, 8}; /* 3x3 row-major of the 6 kept */

@@ -190,12 +190,70 @@ START_TEST(thread_count_never_changes_the_mesh)
 }
 END_TEST
 
+/* The fit's pixel loops split the faces over threads: the values and the
+ * report must not depend on the count. 6000 points give about 12000
+ * faces, enough for every count here to split them. */
+START_TEST(thread_count_never_changes_the_fit)
+{
+    static const uint32_t counts[] = {2, 3, 0};
+    static const erd_wedge_method methods[] = {ERD_WEDGES_FACE_LS, ERD_WEDGES_JOINT_LS};
+    char path[2048];
+    erd_image *img = NULL;
+    erd_read_options ro;
+    erd_generate_options go;
+    erd_mesh *m = NULL;
+    erd_error err;
+    size_t k, mi;
+    uint32_t nw;
+    uint16_t *want;
+    erd_read_options_init(&ro);
+    ro.flags = ERD_READ_TO_GREY;
+    ck_assert_ptr_nonnull(tu_source_file("tests/data/camera.png", path, sizeof path));
+    ck_assert_status(erd_image_read_file(path, &ro, &img, NULL), ERD_OK);
+    erd_generate_options_init(&go);
+    go.points = 6000;
+    ck_assert_msg(erd_generate(img, &go, &m, &err) == ERD_OK, "%s", err.message);
+    ck_assert_uint_ge(erd_mesh_triangle_count(m), 3 * 2048); /* 3 threads split them */
+    nw = erd_mesh_wedge_count(m);
+    want = malloc(nw * sizeof *want);
+    ck_assert_ptr_nonnull(want);
+    for (mi = 0; mi < sizeof methods / sizeof methods[0]; mi++) {
+        erd_fit_options fo;
+        erd_fit_report r1, rk;
+        erd_fit_options_init(&fo);
+        ck_assert_uint_eq(fo.threads, 1);
+        fo.method = methods[mi];
+        fo.value_step = 3;
+        erd_fit_report_init(&r1);
+        ck_assert_status(erd_mesh_fit_report(m, img, &fo, &r1), ERD_OK);
+        memcpy(want, erd_mesh_wedge_values(m), nw * sizeof *want);
+        for (k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+            fo.threads = counts[k];
+            erd_fit_report_init(&rk);
+            ck_assert_status(erd_mesh_fit_report(m, img, &fo, &rk), ERD_OK);
+            ck_assert_msg(memcmp(want, erd_mesh_wedge_values(m), nw * sizeof *want) == 0,
+                          "method %d: %u threads change the values", (int)methods[mi],
+                          (unsigned)counts[k]);
+            ck_assert_msg(rk.se_final == r1.se_final && rk.se_rounded == r1.se_rounded &&
+                              rk.se_unrounded == r1.se_unrounded && rk.refined == r1.refined,
+                          "method %d: %u threads: se %llu, 1 thread %llu", (int)methods[mi],
+                          (unsigned)counts[k], (unsigned long long)rk.se_final,
+                          (unsigned long long)r1.se_final);
+        }
+    }
+    free(want);
+    erd_mesh_destroy(m);
+    erd_image_destroy(img);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("threads");
     TCase *tc = tcase_create("threads");
     tcase_add_test(tc, two_threads_share_a_const_mesh);
     tcase_add_test(tc, thread_count_never_changes_the_mesh);
+    tcase_add_test(tc, thread_count_never_changes_the_fit);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }
