@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "analysis/mmsodd.h"
+#include "util/threads.h"
 
 #define MAXK (ERDP_MMSODD_MAX_TAPS + 2u)
 
@@ -28,6 +29,7 @@ void erdp_mmsodd_params_default(erdp_mmsodd_params *p)
     p->binomial_taps = 5;
     p->smooth_first = 1;
     p->symmetric_ext = 0;
+    p->threads = 1;
 }
 
 static void binomial(kernel *k, uint32_t taps)
@@ -328,8 +330,10 @@ static const double *gx_row(stream *s, int64_t q)
     return ring_slot(&s->gx, q);
 }
 
-static erd_status mmsodd_stream(const erd_image *img, const erdp_mmsodd_params *use,
-                                const erd_allocator *a, float *m)
+/* Rows y0 .. y1-1 of the map, with their own rings (each row is computed
+ * from the image alone, so a band gives the rows the whole pass gives). */
+static erd_status mmsodd_band(const erd_image *img, const erdp_mmsodd_params *use,
+                              const erd_allocator *a, float *m, uint32_t y0, uint32_t y1)
 {
     stream s;
     uint32_t w = erd_image_width(img), h = erd_image_height(img), x, k;
@@ -366,7 +370,7 @@ static erd_status mmsodd_stream(const erd_image *img, const erdp_mmsodd_params *
     s.gx.held = s.g.held + 3;
     for (k = 0; k < nt + 6; k++)
         s.t.held[k] = -1;
-    for (y = 0; y < (int64_t)h; y++) {
+    for (y = y0; y < (int64_t)y1; y++) {
         float *out = m + (size_t)y * w;
         rows(g_row(&s, y), xx, &s.d2, s.sym, w, 1);
         col_row(&s, g_row, &s.d2, y, yy);
@@ -376,6 +380,39 @@ static erd_status mmsodd_stream(const erd_image *img, const erdp_mmsodd_params *
     }
     erdp_free(a, s.t.rows);
     erdp_free(a, s.t.held);
+    return ERD_OK;
+}
+
+typedef struct band_job {
+    const erd_image *img;
+    const erdp_mmsodd_params *use;
+    const erd_allocator *a;
+    float *m;
+    erd_status st[ERDP_MAX_THREADS];
+} band_job;
+
+static void band_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
+{
+    band_job *j = ctx;
+    j->st[t] = mmsodd_band(j->img, j->use, j->a, j->m, begin, end);
+}
+
+/* The smooth-first map in bands of at least 64 rows: a band recomputes the
+ * 2r + 3 rows its rings start with, so thinner ones waste the work. */
+static erd_status mmsodd_stream(const erd_image *img, const erdp_mmsodd_params *use,
+                                const erd_allocator *a, float *m)
+{
+    band_job j;
+    uint32_t n, t;
+    memset(&j, 0, sizeof j);
+    j.img = img;
+    j.use = use;
+    j.a = a;
+    j.m = m;
+    n = erdp_parallel_ranges(use->threads, erd_image_height(img), 64, band_range, &j);
+    for (t = 0; t < n; t++)
+        if (j.st[t] != ERD_OK)
+            return j.st[t];
     return ERD_OK;
 }
 

@@ -16,6 +16,9 @@ typedef struct erdp_mmsodd_params {
     uint32_t binomial_taps; /* odd smoothing length, default 5 ([1 4 6 4 1]/16); 1 = none */
     int smooth_first;       /* 1: smooth, then differentiate (default); 0: folded kernel */
     int symmetric_ext;      /* 0: zero extension (default), 1: symmetric extension */
+    uint32_t threads;       /* smooth_first: bands of rows on up to this many threads
+                             * (erdp_thread_count's rules; default 1); the map is
+                             * the same for every count */
 } erdp_mmsodd_params;
 
 /* Largest accepted binomial_taps (the kernel stays exact in double). */

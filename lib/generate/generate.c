@@ -606,6 +606,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     erdp_mmsodd_params_default(&mp);
     mp.binomial_taps = cfg.mmsodd_taps;
     mp.symmetric_ext = cfg.mmsodd_symmetric != 0;
+    mp.threads = cfg.threads;
     st = erdp_mmsodd(image, &mp, g.a, &mm);
     if (st == ERD_OK && cfg.colour_density && image->colour_planes != NULL)
         st = add_colour_density(image, &mp, g.a, mm);

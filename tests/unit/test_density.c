@@ -101,17 +101,19 @@ START_TEST(mmsodd_equals_max_directional_second_derivative)
 }
 END_TEST
 
-/* The map is computed a few rows at a time; it must equal, bit for bit, the
- * same formula on the whole-image smoothed Hessian, at every size (tiny
- * lattices where the extension wraps included), smoothing and extension. */
+/* The map is computed a few rows at a time, in bands of rows on several
+ * threads when asked; it must equal, bit for bit, the same formula on the
+ * whole-image smoothed Hessian, at every size (tiny lattices where the
+ * extension wraps included), smoothing, extension and thread count (the
+ * last two sizes split into 2 and 3 bands). */
 START_TEST(mmsodd_by_rows_equals_the_whole_image_path)
 {
     static const uint32_t sizes[][2] = {{1, 1}, {1, 7}, {7, 1}, {2, 3}, {5, 4},
-                                        {23, 17}, {64, 9}, {3, 40}};
+                                        {23, 17}, {64, 9}, {3, 40}, {9, 130}, {31, 200}};
     static const uint32_t taps[] = {1, 3, 5, 9, 31};
     erd_allocator a = std_alloc();
     size_t si, ti, i;
-    int sym;
+    int sym, th, k;
     for (si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
         uint32_t w = sizes[si][0], h = sizes[si][1];
         erd_image *img = make_image(w, h, 12);
@@ -120,21 +122,25 @@ START_TEST(mmsodd_by_rows_equals_the_whole_image_path)
         for (i = 0; i < (size_t)w * h; i++)
             d[i] = (uint16_t)tu_rand_below(&seed, 4096);
         for (ti = 0; ti < sizeof taps / sizeof taps[0]; ti++)
-            for (sym = 0; sym <= 1; sym++) {
+            for (k = 0; k < 4; k++) { /* extension x thread count */
                 erdp_mmsodd_params p;
                 double *xx, *yy, *xy;
                 float *m;
+                sym = k / 2;
+                th = k % 2 ? 3 : 1;
                 erdp_mmsodd_params_default(&p);
                 p.binomial_taps = taps[ti];
                 p.symmetric_ext = sym;
+                p.threads = (uint32_t)th;
                 ck_assert_status(erdp_mmsodd(img, &p, &a, &m), ERD_OK);
                 ck_assert_status(erdp_smoothed_hessian(img, &p, &a, &xx, &yy, &xy), ERD_OK);
                 for (i = 0; i < (size_t)w * h; i++) {
                     double alpha = 0.5 * (xx[i] + yy[i]), half = 0.5 * (xx[i] - yy[i]);
                     float want = (float)(fabs(alpha) + sqrt(half * half + xy[i] * xy[i]));
                     ck_assert_msg(memcmp(&m[i], &want, sizeof want) == 0,
-                                  "%ux%u, %u taps, sym %d, pixel %zu: %.9g by rows, %.9g whole",
-                                  (unsigned)w, (unsigned)h, (unsigned)taps[ti], sym, i,
+                                  "%ux%u, %u taps, sym %d, %d threads, pixel %zu: %.9g by rows, "
+                                  "%.9g whole",
+                                  (unsigned)w, (unsigned)h, (unsigned)taps[ti], sym, th, i,
                                   (double)m[i], (double)want);
                 }
                 free_maps(&a, m, xx, yy, xy);
