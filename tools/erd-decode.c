@@ -20,6 +20,7 @@ enum {
     O_SCALE,
     O_WIDTH,
     O_HEIGHT,
+    O_THREADS,
     O_MAXPX,
     O_MAXB
 };
@@ -53,6 +54,9 @@ static const cli_opt options[] = {
      "as the paper's Fig. 7); ORIGINAL must have the mesh's size"},
     {"error-scale", 0, "S", O_ERROR_SCALE,
      "with --error-image: error magnification (default 1)"},
+    {"threads", 'j', "N", O_THREADS,
+     "threads that draw the image (0, the default: every core); the image is\n"
+     "the same for every count"},
     CLI_LIMIT_OPTIONS(O_MAXPX, O_MAXB),
     {NULL, 0, NULL, 0, NULL},
 };
@@ -88,6 +92,7 @@ typedef struct args {
     unsigned long width, height;
     const char *scale_text;
     int have_error_scale, embed, have_fmt;
+    unsigned long threads;
     erd_image_format fmt;
     cli_limits lim;
 } args;
@@ -151,6 +156,10 @@ static int on_option(void *ud, int id, const char *opt, const char *val, const c
     case O_HEIGHT:
         if (cli_parse_uint(val, 1, ERD_MAX_DIMENSION, id == O_WIDTH ? &a->width : &a->height) != 0)
             return cli_usage_error(opt, val, "needs an integer in 1..%u", ERD_MAX_DIMENSION);
+        return 0;
+    case O_THREADS:
+        if (cli_parse_uint(val, 0, 64, &a->threads) != 0)
+            return cli_usage_error(opt, val, "needs 0 (every core) or 1..64");
         return 0;
     case O_MAXPX:
         return cli_parse_limit(&a->lim, 0, opt, val);
@@ -378,7 +387,14 @@ static int decode_one(const args *a, const char *in, const char *out, erd_image_
     erd_buffer_init(&bimg, NULL);
     erd_buffer_init(&berr, NULL);
     memset(&svg, 0, sizeof svg);
-    st = erd_mesh_render(mesh, &img);
+    st = erd_image_create(erd_mesh_width(mesh), erd_mesh_height(mesh), erd_mesh_channels(mesh),
+                          erd_mesh_bits(mesh), NULL, &img);
+    if (st == ERD_OK) {
+        erd_render_options ro;
+        erd_render_options_init(&ro);
+        ro.threads = (uint32_t)a->threads;
+        st = erd_mesh_render_with(mesh, img, &ro);
+    }
     if (st != ERD_OK)
         rc = cli_status_error(in, st, NULL);
     if (rc == 0 && out != NULL && (a->scale > 0 || a->width != 0 || a->height != 0)) {

@@ -317,6 +317,24 @@ ERD_API erd_status erd_mesh_render(const erd_mesh *mesh, erd_image **out);
  *  written. */
 ERD_API erd_status erd_mesh_render_into(const erd_mesh *mesh, erd_image *dst);
 
+/** How erd_mesh_render_with() draws. */
+typedef struct erd_render_options {
+    size_t size;      /**< sizeof(erd_render_options), set by init */
+    /** Threads that draw the faces: 1 (default), 0 for every core, at most
+     *  64 used. Every pixel belongs to one face, so the image is the same
+     *  for every count. */
+    uint32_t threads;
+} erd_render_options;
+
+/** Fill `o` with the defaults above. */
+ERD_API void erd_render_options_init(erd_render_options *o);
+
+/** erd_mesh_render_into() with options (NULL: the defaults; otherwise set
+ *  up by erd_render_options_init(), else ERD_E_INVALID_ARG). ERD_OK,
+ *  ERD_E_INVALID_ARG, ERD_E_NOMEM. */
+ERD_API erd_status erd_mesh_render_with(const erd_mesh *mesh, erd_image *dst,
+                                        const erd_render_options *o);
+
 /**
  * Rasterise the model at another resolution, bit-exactly
  * (formats/resample.md): a new width x height image of the mesh's bit

@@ -6,6 +6,7 @@
 #include "image/image_impl.h"
 #include "model/colour.h"
 #include "model/raster.h"
+#include "util/threads.h"
 
 typedef char erdp_chunk_table_is_8_wide[ERDP_CHUNK == 8 ? 1 : -1];
 
@@ -93,38 +94,24 @@ typedef struct run_face {
 
 static inline void run_face_init(run_face *r, const erdp_value_face *v) { r->v = v; }
 
-/* keep[n][k]: 0xffff where lane k of a chunk with n pixels of the run left
- * keeps the image's sample (k >= n) */
-static const uint16_t keep[ERDP_CHUNK + 1][ERDP_CHUNK] = {
-    {0xffff, 0xffff, 0xffff, 0xffff, 0xffff, 0xffff, 0xffff, 0xffff},
-    {0, 0xffff, 0xffff, 0xffff, 0xffff, 0xffff, 0xffff, 0xffff},
-    {0, 0, 0xffff, 0xffff, 0xffff, 0xffff, 0xffff, 0xffff},
-    {0, 0, 0, 0xffff, 0xffff, 0xffff, 0xffff, 0xffff},
-    {0, 0, 0, 0, 0xffff, 0xffff, 0xffff, 0xffff},
-    {0, 0, 0, 0, 0, 0xffff, 0xffff, 0xffff},
-    {0, 0, 0, 0, 0, 0, 0xffff, 0xffff},
-    {0, 0, 0, 0, 0, 0, 0, 0xffff},
-    {0, 0, 0, 0, 0, 0, 0, 0}};
-
+/* Whole chunks, then the first count % 8 lanes of one more: exactly the
+ * run, never a neighbouring face's pixel (threads may draw those). */
 static inline void run_put(const run_face *r, uint16_t *restrict p, int64_t t, uint32_t count,
                            size_t room)
 {
     const erdp_value_face *v = r->v;
-    uint32_t n, k;
-    for (n = 0; n < count; n += ERDP_CHUNK, p += ERDP_CHUNK) {
-        uint32_t left = count - n;
-        uint16_t q[ERDP_CHUNK];
-        const uint16_t *mk;
-        if (room - n < ERDP_CHUNK) {
-            for (k = 0; k < left; k++)
-                p[k] = (uint16_t)erdp_value_at(v, t + (int64_t)k * v->tx);
-            break;
-        }
+    uint16_t q[ERDP_CHUNK];
+    (void)room;
+    while (count >= ERDP_CHUNK) {
         erdp_value_chunk(v, t, q);
-        mk = keep[left < ERDP_CHUNK ? left : ERDP_CHUNK];
-        for (k = 0; k < ERDP_CHUNK; k++)
-            p[k] = (uint16_t)((q[k] & ~mk[k]) | (p[k] & mk[k]));
+        memcpy(p, q, sizeof q);
+        p += ERDP_CHUNK;
         t += ERDP_CHUNK * v->tx;
+        count -= ERDP_CHUNK;
+    }
+    if (count > 0) {
+        erdp_value_chunk(v, t, q);
+        memcpy(p, q, count * sizeof q[0]);
     }
 }
 #endif
@@ -332,16 +319,16 @@ static RS_ALWAYS_INLINE void face_draw_2d(const face_setup *fs, uint16_t *out, s
 #define SETUP_BLOCK 32
 
 /* Planes of nch channels (values[c] each) into out + c * npix, every face
- * set up once for all of them. */
+ * set up once for all of them: faces f0 .. f1-1. */
 static RS_ALWAYS_INLINE void raster_blocks(const erd_mesh *m, const uint16_t *const *values,
                                            const uint16_t *vertex_values, uint16_t *out,
-                                           const int nch)
+                                           const int nch, uint32_t f0, uint32_t f1)
 {
     size_t npix = (size_t)m->width * m->height;
     face_setup fs[SETUP_BLOCK];
     uint32_t f;
-    for (f = 0; f < m->nfaces; f += SETUP_BLOCK) {
-        uint32_t n = m->nfaces - f < SETUP_BLOCK ? m->nfaces - f : SETUP_BLOCK, k;
+    for (f = f0; f < f1; f += SETUP_BLOCK) {
+        uint32_t n = f1 - f < SETUP_BLOCK ? f1 - f : SETUP_BLOCK, k;
         for (k = 0; k < n; k++) {
             int64_t z[3 * ERD_IMAGE_MAX_CHANNELS];
             int c;
@@ -357,11 +344,11 @@ static RS_ALWAYS_INLINE void raster_blocks(const erd_mesh *m, const uint16_t *co
 /* The general path (1-D meshes, or a mesh with a span cache): the faces'
  * runs from the span walker, one channel at a time. */
 static void raster_walk(const erd_mesh *m, const uint16_t *wedge_values,
-                        const uint16_t *vertex_values, uint16_t *out)
+                        const uint16_t *vertex_values, uint16_t *out, uint32_t f0, uint32_t f1)
 {
     size_t npix = (size_t)m->width * m->height;
     uint32_t f;
-    for (f = 0; f < m->nfaces; f++) {
+    for (f = f0; f < f1; f++) {
         erdp_face_walk wk;
         erdp_span s;
         erdp_value_face v;
@@ -376,59 +363,118 @@ static void raster_walk(const erd_mesh *m, const uint16_t *wedge_values,
     }
 }
 
+/* One drawing of planes: the faces f0 .. f1-1 of every channel. */
+typedef struct draw_job {
+    const erd_mesh *m;
+    const uint16_t *vals[ERD_IMAGE_MAX_CHANNELS]; /* nch planes of wedge values */
+    const uint16_t *vertex_values;                /* or one of vertex values */
+    uint16_t *out;
+    uint32_t nch;
+} draw_job;
+
+static void draw_range(void *ctx, uint32_t t, uint32_t f0, uint32_t f1)
+{
+    const draw_job *j = ctx;
+    const erd_mesh *m = j->m;
+    size_t npix = (size_t)m->width * m->height;
+    uint32_t c, nch = j->nch;
+    (void)t;
+    if (m->one_d || m->span_first != NULL) {
+        for (c = 0; c < nch; c++)
+            raster_walk(m, j->vals[c], j->vertex_values, j->out + c * npix, f0, f1);
+    } else if (nch == 1) {
+        raster_blocks(m, j->vals, j->vertex_values, j->out, 1, f0, f1);
+    } else if (nch == 2) {
+        raster_blocks(m, j->vals, NULL, j->out, 2, f0, f1);
+    } else if (nch == 3) {
+        raster_blocks(m, j->vals, NULL, j->out, 3, f0, f1);
+    } else {
+        raster_blocks(m, j->vals, NULL, j->out, 4, f0, f1);
+    }
+}
+
+/* The faces a drawing thread takes at least (a thread costs about as much
+ * as drawing this many small faces). */
+#define DRAW_FACES_PER_TASK 4096u
+
+/* Every channel's plane into out + c * npix, the faces split over
+ * `threads` threads: they write only the pixels they own, so the planes
+ * are the same for every count. */
+static void draw_planes(const erd_mesh *m, uint16_t *out, uint32_t threads)
+{
+    draw_job j;
+    uint32_t c;
+    memset(&j, 0, sizeof j);
+    j.m = m;
+    for (c = 0; c < m->channels; c++)
+        j.vals[c] = erdp_mesh_plane(m, c);
+    j.out = out;
+    j.nch = m->channels;
+    (void)erdp_parallel_ranges(threads, m->nfaces, DRAW_FACES_PER_TASK, draw_range, &j);
+}
+
 void erdp_raster_faces(const erd_mesh *m, const uint16_t *wedge_values,
                        const uint16_t *vertex_values, uint16_t *out)
 {
-    if (!m->one_d && m->span_first == NULL)
-        raster_blocks(m, &wedge_values, vertex_values, out, 1);
-    else
-        raster_walk(m, wedge_values, vertex_values, out);
-}
-
-/* Every channel's plane into planes + c * npix. */
-static void raster_planes(const erd_mesh *m, uint16_t *planes)
-{
-    const uint16_t *vals[ERD_IMAGE_MAX_CHANNELS];
-    uint32_t c;
-    for (c = 0; c < m->channels; c++)
-        vals[c] = erdp_mesh_plane(m, c);
-    if (m->one_d || m->span_first != NULL) {
-        for (c = 0; c < m->channels; c++)
-            raster_walk(m, vals[c], NULL, planes + c * (size_t)m->width * m->height);
-    } else if (m->channels == 2) {
-        raster_blocks(m, vals, NULL, planes, 2);
-    } else if (m->channels == 3) {
-        raster_blocks(m, vals, NULL, planes, 3);
-    } else {
-        raster_blocks(m, vals, NULL, planes, 4);
-    }
+    draw_job j;
+    memset(&j, 0, sizeof j);
+    j.m = m;
+    j.vals[0] = wedge_values;
+    j.vertex_values = vertex_values;
+    j.out = out;
+    j.nch = 1;
+    draw_range(&j, 0, 0, m->nfaces);
 }
 
 /* Every channel into dst (the mesh's lattice, channels and bits): a
  * 1-channel mesh straight into it, others plane by plane into scratch, then
  * the colour inverse (formats/raster.md, "Channels"). */
-erd_status erdp_render_channels(const erd_mesh *m, uint16_t *dst)
+static erd_status render_channels(const erd_mesh *m, uint16_t *dst, uint32_t threads)
 {
     size_t npix = (size_t)m->width * m->height;
     uint16_t *planes;
     if (m->channels == 1) {
-        erdp_raster_faces(m, m->values, NULL, dst);
+        draw_planes(m, dst, threads);
         return ERD_OK;
     }
     planes = erdp_malloc_array(&m->alloc, npix, (size_t)m->channels * sizeof *planes);
     if (planes == NULL)
         return ERD_E_NOMEM;
-    raster_planes(m, planes);
+    draw_planes(m, planes, threads);
     erdp_colour_inverse(planes, npix, m->channels, m->bits, dst);
     erdp_free(&m->alloc, planes);
     return ERD_OK;
 }
 
+erd_status erdp_render_channels(const erd_mesh *m, uint16_t *dst)
+{
+    return render_channels(m, dst, 1);
+}
+
 erd_status erd_mesh_render_into(const erd_mesh *mesh, erd_image *dst)
 {
+    return erd_mesh_render_with(mesh, dst, NULL);
+}
+
+void erd_render_options_init(erd_render_options *o)
+{
+    if (o == NULL)
+        return;
+    memset(o, 0, sizeof *o);
+    o->size = sizeof *o;
+    o->threads = 1;
+}
+
+erd_status erd_mesh_render_with(const erd_mesh *mesh, erd_image *dst,
+                                const erd_render_options *o)
+{
+    erd_render_options use;
+    erd_render_options_init(&use);
     if (mesh == NULL || dst == NULL || !erdp_mesh_image_ok(mesh, dst) || dst->bits != mesh->bits)
         return ERD_E_INVALID_ARG;
-    return erdp_render_channels(mesh, dst->data);
+    if (o != NULL && erdp_options_read(&use, sizeof use, o, sizeof use) != ERD_OK)
+        return ERD_E_INVALID_ARG;
+    return render_channels(mesh, dst->data, use.threads);
 }
 
 erd_status erd_mesh_render(const erd_mesh *mesh, erd_image **out)

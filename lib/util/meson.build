@@ -1,3 +1,3 @@
-decoder_sources += files('alloc.c', 'buffer.c', 'status.c', 'vec.c', 'versioned.c',
+decoder_sources += files('alloc.c', 'buffer.c', 'status.c', 'vec.c', 'versioned.c', 'threads.c',
   'file_write.c', 'replace_file.c')
-encoder_sources += files('threads.c')
+

@@ -791,11 +791,77 @@ START_TEST(fast_render_writes_each_pixel_exactly)
 }
 END_TEST
 
+/* Threads draw disjoint sets of faces, each writing only the pixels it
+ * owns: every thread count gives the single-threaded image, grey and
+ * colour, with and without the span cache, on the path this build runs.
+ * About 14000 faces: every count here splits them. */
+START_TEST(threaded_render_is_the_render)
+{
+    static const uint32_t counts[] = {2, 3, 0};
+    uint64_t rng = 77;
+    uint32_t ch, k, pass;
+    int cons;
+    erd_mesh *m = tm_cdt_mesh(300, 200, 8, 7000, 40, &rng, &cons);
+    ck_assert_uint_ge(m->nfaces, 3 * 4096);
+    for (ch = 1; ch <= 3; ch += 2) {
+        erd_image *one = NULL;
+        uint32_t c;
+        if (ch == 3)
+            ck_assert_status(erd_mesh_set_channels(m, 3), ERD_OK);
+        for (c = 0; c < ch; c++) {
+            uint16_t *v = malloc(sizeof *v * m->nwedges);
+            uint32_t i;
+            ck_assert(v != NULL);
+            for (i = 0; i < m->nwedges; i++)
+                v[i] = (uint16_t)tu_rand_below(&rng, 256);
+            ck_assert_status(erd_mesh_set_channel_values(m, c, v, m->nwedges), ERD_OK);
+            free(v);
+        }
+        for (pass = 0; pass < 2; pass++) { /* without, then with the span cache */
+            if (pass == 1)
+                ck_assert_status(erdp_mesh_build_spans(m), ERD_OK);
+            ck_assert_status(erd_mesh_render(m, &one), ERD_OK);
+            for (k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+                erd_render_options o;
+                erd_image *more = NULL;
+                size_t n = (size_t)300 * 200 * erd_image_channels(one);
+                ck_assert_status(erd_image_create(300, 200, erd_image_channels(one), 8, NULL,
+                                                  &more),
+                                 ERD_OK);
+                erd_render_options_init(&o);
+                ck_assert_uint_eq(o.threads, 1);
+                o.threads = counts[k];
+                ck_assert_status(erd_mesh_render_with(m, more, &o), ERD_OK);
+                ck_assert_msg(memcmp(erd_image_cdata(one), erd_image_cdata(more),
+                                     n * sizeof(uint16_t)) == 0,
+                              "%u channels, span cache %u: %u threads differ from 1", ch, pass,
+                              (unsigned)counts[k]);
+                erd_image_destroy(more);
+            }
+            erd_image_destroy(one);
+            one = NULL;
+            erdp_mesh_drop_spans(m);
+        }
+    }
+    {
+        erd_render_options o;
+        erd_image *img = NULL;
+        ck_assert_status(erd_image_create(300, 200, 3, 8, NULL, &img), ERD_OK);
+        memset(&o, 0, sizeof o); /* not initialised: refused */
+        ck_assert_status(erd_mesh_render_with(m, img, &o), ERD_E_INVALID_ARG);
+        ck_assert_status(erd_mesh_render_with(m, img, NULL), ERD_OK);
+        erd_image_destroy(img);
+    }
+    erd_mesh_destroy(m);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("raster");
     TCase *tc = tcase_create("core");
     tcase_add_loop_test(tc, every_pixel_has_one_owner, 0, 6);
+    tcase_add_test(tc, threaded_render_is_the_render);
     tcase_add_loop_test(tc, values_are_exact_rounded_half_up, 0, 8);
     tcase_add_loop_test(tc, every_pixel_of_random_cdts_has_one_owner, 0, 4);
     tcase_add_loop_test(tc, border_heavy_meshes_follow_the_literal_rule, 0, 6);

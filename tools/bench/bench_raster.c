@@ -22,6 +22,8 @@ static void usage(FILE *f)
         "machine's speed drifts alike for all. TSV columns:\n"
         "  case           render (erd_mesh_render_into, after a fit: the mesh keeps its owned\n"
         "                 runs), render_cold (the same on a fresh clone: a decoder's case),\n"
+        "                 render_cold_2t (render_cold with erd_mesh_render_with on 2 threads;\n"
+        "                 its seconds are wall-clock, the others thread CPU time),\n"
         "                 render_0.1.0 (liberd 0.1.0's rasteriser, kept in erd-bench as the\n"
         "                 baseline, on the same mesh; checked to give the same image),\n"
         "                 memset (clearing the image: the floor of any renderer),\n"
@@ -46,6 +48,13 @@ static double cpu_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
@@ -137,10 +146,10 @@ static erd_image *make_image(uint32_t n, uint64_t *rng)
 }
 
 typedef enum op {
-    OP_RENDER, OP_RENDER_COLD, OP_REF, OP_MEMSET, OP_SE, OP_SE_COLD, OP_CONT, OP_JOINT, OP_FACE,
-    OP_LINE
+    OP_RENDER, OP_RENDER_COLD, OP_RENDER_COLD_2T, OP_REF, OP_MEMSET, OP_SE, OP_SE_COLD, OP_CONT,
+    OP_JOINT, OP_FACE, OP_LINE
 } op;
-#define NOPS 10
+#define NOPS 11
 
 static int run_op(op o, erd_mesh *m, const bench_ref_mesh *ref, const erd_image *img,
                   erd_image *dst, double *secs)
@@ -164,6 +173,21 @@ static int run_op(op o, erd_mesh *m, const bench_ref_mesh *ref, const erd_image 
             t0 = cpu_now();
             st = o == OP_SE_COLD ? erd_mesh_squared_error(c, img, &se) : erd_mesh_render_into(c, dst);
             *secs = cpu_now() - t0;
+            erd_mesh_destroy(c);
+            if (st == ERD_OK)
+                return 0;
+        }
+    } else if (o == OP_RENDER_COLD_2T) {
+        erd_mesh *c = NULL;
+        st = erd_mesh_clone(m, &c);
+        if (st == ERD_OK) {
+            erd_render_options ro;
+            double w0;
+            erd_render_options_init(&ro);
+            ro.threads = 2;
+            w0 = wall_now();
+            st = erd_mesh_render_with(c, dst, &ro);
+            *secs = wall_now() - w0;
             erd_mesh_destroy(c);
             if (st == ERD_OK)
                 return 0;
@@ -192,7 +216,8 @@ static int run_op(op o, erd_mesh *m, const bench_ref_mesh *ref, const erd_image 
 
 int bench_raster(int argc, char **argv)
 {
-    static const char *names[NOPS] = {"render", "render_cold", "render_0.1.0", "memset",
+    static const char *names[NOPS] = {"render", "render_cold", "render_cold_2t", "render_0.1.0",
+                                       "memset",
                                        "squared_error", "squared_error_cold", "continuous",
                                        "joint_ls", "face_ls", "line_search"};
     unsigned long size = 512, nv = 5000, repeat = 25, seed = 1;
@@ -335,7 +360,8 @@ int bench_raster(int argc, char **argv)
         char vs[32];
         if (!ran[i])
             continue;
-        if (ran[OP_REF] && (i == OP_RENDER || i == OP_RENDER_COLD || i == OP_REF))
+        if (ran[OP_REF] &&
+            (i == OP_RENDER || i == OP_RENDER_COLD || i == OP_RENDER_COLD_2T || i == OP_REF))
             snprintf(vs, sizeof vs, "%.2f", med[OP_REF] / med[i]);
         else
             snprintf(vs, sizeof vs, "NA");
