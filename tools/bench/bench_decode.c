@@ -1,7 +1,9 @@
 /* erd-bench decode: CPU time of decoding .erd files and rasterising them,
- * the figure behind the "decode plus rasterise <= 10 ms" target. CPU time
+ * the figure behind the "decode plus rasterise <= 5 ms" target. CPU time
  * (CLOCK_PROCESS_CPUTIME_ID) is less disturbed than wall time by other
- * processes on a shared machine; the best of several runs is printed. */
+ * processes on a shared machine; the best of several runs is printed. With
+ * -j T (T > 1) the mesh is drawn on T threads and every figure is wall
+ * time, since process CPU time would add the threads up. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,18 +12,21 @@
 #include "bench/bench.h"
 #include "cli.h"
 
+static int wall_clock; /* set once by bench_decode before any timing */
+
 static double cpu_now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    clock_gettime(wall_clock ? CLOCK_MONOTONIC : CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: erd-bench decode [-r RUNS] FILE.erd...\n"
+    fprintf(f, "usage: erd-bench decode [-r RUNS] [-j THREADS] FILE.erd...\n"
                "Decode each file and rasterise the mesh RUNS times (default 30); print the\n"
-               "best CPU time of each step.\n"
+               "best CPU time of each step. -j T (default 1): the mesh is drawn on T threads\n"
+               "(erd_mesh_render_with; 0: every core), and then the times are wall time.\n"
                "columns: file width height vertices decode_ms render_ms total_ms runs\n"
                "  decode_ms  erd_decode (header, payload, mesh rebuild, wedge values)\n"
                "  render_ms  erd_mesh_render_into a preallocated image\n"
@@ -48,8 +53,9 @@ static unsigned char *slurp(const char *path, size_t *size)
 }
 
 /* One file: returns 0 on success. */
-static int run_file(const char *path, int runs)
+static int run_file(const char *path, int runs, uint32_t threads)
 {
+    erd_render_options ro;
     size_t size = 0;
     unsigned char *data = slurp(path, &size);
     double best_dec = 1e30, best_ren = 1e30, best_tot = 1e30;
@@ -61,6 +67,8 @@ static int run_file(const char *path, int runs)
         cli_error(path, "cannot read the file");
         return 1;
     }
+    erd_render_options_init(&ro);
+    ro.threads = threads;
     for (r = 0; r < runs && rc == 0; r++) {
         double t0 = cpu_now(), t1, t2, td;
         erd_status st = erd_decode(data, size, NULL, NULL, &mesh, &err);
@@ -71,13 +79,14 @@ static int run_file(const char *path, int runs)
             break;
         }
         if (img == NULL &&
-            erd_image_create(erd_mesh_width(mesh), erd_mesh_height(mesh), 1,
-                             erd_mesh_bits(mesh), NULL, &img) != ERD_OK) {
+            erd_image_create(erd_mesh_width(mesh), erd_mesh_height(mesh),
+                             erd_mesh_channels(mesh), erd_mesh_bits(mesh), NULL,
+                             &img) != ERD_OK) {
             cli_error(path, "out of memory");
             rc = 1;
         }
         t1 = cpu_now(); /* the one-time image allocation is not timed */
-        if (rc == 0 && erd_mesh_render_into(mesh, img) != ERD_OK) {
+        if (rc == 0 && erd_mesh_render_with(mesh, img, &ro) != ERD_OK) {
             cli_error(path, "rasterisation failed");
             rc = 1;
         }
@@ -109,6 +118,7 @@ static int run_file(const char *path, int runs)
 int bench_decode(int argc, char **argv)
 {
     int i, runs = 30, rc = 0, nfiles = 0;
+    unsigned long threads = 1;
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
@@ -121,15 +131,22 @@ int bench_decode(int argc, char **argv)
                 return 2;
             }
         }
+        if (strcmp(argv[i], "-j") == 0 && i + 1 < argc) {
+            if (cli_parse_uint(argv[++i], 0, 64, &threads) != 0) {
+                cli_error("-j", "THREADS must be 0 (every core) or 1..64");
+                return 2;
+            }
+        }
     }
+    wall_clock = threads != 1;
     printf("file\twidth\theight\tvertices\tdecode_ms\trender_ms\ttotal_ms\truns\n");
     for (i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "-r") == 0) {
+        if (strcmp(argv[i], "-r") == 0 || strcmp(argv[i], "-j") == 0) {
             i++;
             continue;
         }
         nfiles++;
-        rc |= run_file(argv[i], runs);
+        rc |= run_file(argv[i], runs, (uint32_t)threads);
     }
     if (nfiles == 0) {
         usage(stderr);
