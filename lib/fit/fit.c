@@ -55,6 +55,9 @@ erd_status erdp_fit_mmsodd(erdp_fit_ctx *c, const float **map)
     return ERD_OK;
 }
 
+/* The exact error of every face (before NULL: the total, face_se filled
+ * when not NULL), or the change of the total from the faces whose corners
+ * differ between before and vals (face_se_in: their errors under before). */
 typedef struct se_job {
     const erdp_fit_ctx *c;
     const uint16_t *vals, *before;
@@ -70,43 +73,38 @@ static void se_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
     uint64_t sum = 0;
     uint32_t f;
     for (f = begin; f < end; f++) {
-        uint64_t se = erdp_face_squared_error(m, j->vals, j->c->img, f);
+        const uint32_t *w = m->face_w + 3 * (size_t)f;
+        uint64_t se;
+        if (j->before != NULL && j->vals[w[0]] == j->before[w[0]] &&
+            j->vals[w[1]] == j->before[w[1]] && j->vals[w[2]] == j->before[w[2]])
+            continue;
+        se = erdp_face_squared_error(m, j->vals, j->c->img, f);
         if (j->face_se != NULL)
             j->face_se[f] = se;
-        sum += se;
+        sum += j->before != NULL ? se - j->face_se_in[f] : se;
     }
     j->sum[t] = sum;
 }
 
-static void se_update_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
+static uint64_t se_run(se_job *j)
 {
-    se_job *j = ctx;
-    const erd_mesh *m = j->c->mesh;
-    uint64_t delta = 0;
-    uint32_t f;
-    for (f = begin; f < end; f++) {
-        const uint32_t *w = m->face_w + 3 * (size_t)f;
-        if (j->vals[w[0]] != j->before[w[0]] || j->vals[w[1]] != j->before[w[1]] ||
-            j->vals[w[2]] != j->before[w[2]])
-            delta += erdp_face_squared_error(m, j->vals, j->c->img, f) - j->face_se_in[f];
-    }
-    j->sum[t] = delta;
+    uint64_t total = 0;
+    uint32_t n = erdp_parallel_ranges(j->c->o->threads, j->c->mesh->nfaces,
+                                      ERDP_FIT_FACES_PER_TASK, se_range, j),
+             t;
+    for (t = 0; t < n; t++)
+        total += j->sum[t];
+    return total;
 }
 
 uint64_t erdp_fit_squared_error(const erdp_fit_ctx *c, const uint16_t *vals, uint64_t *face_se)
 {
     se_job j;
-    uint64_t total = 0;
-    uint32_t n, t;
     memset(&j, 0, sizeof j);
     j.c = c;
     j.vals = vals;
     j.face_se = face_se;
-    n = erdp_parallel_ranges(c->o->threads, c->mesh->nfaces, ERDP_FIT_FACES_PER_TASK, se_range,
-                             &j);
-    for (t = 0; t < n; t++)
-        total += j.sum[t];
-    return total;
+    return se_run(&j);
 }
 
 uint64_t erdp_fit_squared_error_update(const erdp_fit_ctx *c, const uint16_t *before,
@@ -114,18 +112,12 @@ uint64_t erdp_fit_squared_error_update(const erdp_fit_ctx *c, const uint16_t *be
                                        uint64_t se_before)
 {
     se_job j;
-    uint64_t se = se_before;
-    uint32_t n, t;
     memset(&j, 0, sizeof j);
     j.c = c;
     j.vals = after;
     j.before = before;
     j.face_se_in = face_se;
-    n = erdp_parallel_ranges(c->o->threads, c->mesh->nfaces, ERDP_FIT_FACES_PER_TASK,
-                             se_update_range, &j);
-    for (t = 0; t < n; t++)
-        se += j.sum[t];
-    return se;
+    return se_before + se_run(&j);
 }
 
 static int on_hull(const erd_mesh *m, uint32_t v)
