@@ -567,7 +567,7 @@ class Mesh:
             raise ValueError(f"channels must be in 1..{_MAX_CHANNELS}, not {channels}")
         return Mesh._wrap(self._h.with_channels(int(channels)))
 
-    def render(self, scale=1) -> np.ndarray:
+    def render(self, scale=1, *, threads: int = 1) -> np.ndarray:
         """The image the model represents, bit-exact (formats/raster.md): a
         (height, width) array for a grey mesh, (height, width, channels) for
         the others (R, G, B after the inverse colour transform, then alpha);
@@ -576,13 +576,21 @@ class Mesh:
         With ``scale`` != 1, the mesh rendered at round(scale * width) x
         round(scale * height) samples (formats/resample.md, as
         ``erd-decode --scale``): constrained edges stay sharp where an
-        upscaled image would blur them."""
+        upscaled image would blur them.
+
+        ``threads`` (scale 1): the faces are drawn on that many threads (0:
+        every core, at most 64 used); the image is the same for every
+        count."""
         if isinstance(scale, (bool, np.bool_)) or not isinstance(scale, numbers.Real):
             raise TypeError(f"scale must be a number, not {type(scale).__name__}")
         if not (math.isfinite(scale) and scale > 0):
             raise ValueError(f"scale must be a positive finite number, not {scale}")
+        if isinstance(threads, (bool, np.bool_)) or not isinstance(threads, numbers.Integral):
+            raise TypeError(f"threads must be an integer, not {type(threads).__name__}")
+        if not 0 <= int(threads) <= 64:
+            raise ValueError(f"threads must be 0 (every core) or 1..64, not {threads}")
         if scale == 1:
-            return self._h.render(_new_image)
+            return self._h.render(_new_image, int(threads))
         return _render_scaled(self, scale)
 
     def psnr(self, image, bits: int | None = None) -> float:

@@ -711,18 +711,29 @@ fail:
     return NULL;
 }
 
-/* render(alloc): the bit-exact raster, copied into alloc(h, w, channels,
- * bits). */
-static PyObject *mh_render(MeshHandle *self, PyObject *alloc)
+/* render(alloc, threads): the bit-exact raster drawn on `threads` threads
+ * (0: every core), copied into alloc(h, w, channels, bits). */
+static PyObject *mh_render(MeshHandle *self, PyObject *args)
 {
     erd_image *img = NULL;
+    erd_render_options ro;
     erd_status st;
-    PyObject *arr;
+    unsigned int threads;
+    PyObject *alloc, *arr;
+    if (!PyArg_ParseTuple(args, "OI", &alloc, &threads))
+        return NULL;
+    erd_render_options_init(&ro);
+    ro.threads = threads;
     Py_BEGIN_ALLOW_THREADS
-    st = erd_mesh_render(self->mesh, &img);
+    st = erd_image_create(erd_mesh_width(self->mesh), erd_mesh_height(self->mesh),
+                          erd_mesh_channels(self->mesh), erd_mesh_bits(self->mesh), NULL, &img);
+    if (st == ERD_OK)
+        st = erd_mesh_render_with(self->mesh, img, &ro);
     Py_END_ALLOW_THREADS
-    if (st != ERD_OK)
+    if (st != ERD_OK) {
+        erd_image_destroy(img);
         return raise_status(st, "");
+    }
     arr = image_to_array(img, alloc);
     erd_image_destroy(img);
     return arr;
@@ -808,7 +819,7 @@ static PyMethodDef MeshHandle_methods[] = {
     {"channel_values", (PyCFunction)mh_channel_values, METH_VARARGS, NULL},
     {"with_channel_values", (PyCFunction)mh_with_channel_values, METH_VARARGS, NULL},
     {"with_channels", (PyCFunction)mh_with_channels, METH_VARARGS, NULL},
-    {"render", (PyCFunction)mh_render, METH_O, NULL},
+    {"render", (PyCFunction)mh_render, METH_VARARGS, NULL},
     {"render_scaled", (PyCFunction)mh_render_scaled, METH_VARARGS, NULL},
     {"encode", (PyCFunction)mh_encode, METH_VARARGS, NULL},
     {"psnr", (PyCFunction)mh_psnr, METH_VARARGS, NULL},

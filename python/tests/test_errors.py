@@ -143,11 +143,11 @@ def test_exceptions_from_c_are_the_registered_classes():
     with pytest.raises((ValueError, BufferError)):
         m._h.vertices(np.empty((16, 2), np.int32)[:, :1])
     with pytest.raises(TypeError):
-        m._h.render(lambda h, w, c, b: np.empty((h, w), np.float32))
+        m._h.render(lambda h, w, c, b: np.empty((h, w), np.float32), 1)
     with pytest.raises(ZeroDivisionError):
-        m._h.render(lambda h, w, c, b: 1 / 0)
+        m._h.render(lambda h, w, c, b: 1 / 0, 1)
     with pytest.raises(ValueError):  # the allocator's array must hold every channel
-        m.with_channels(3)._h.render(lambda h, w, c, b: np.empty((h, w), np.uint8))
+        m.with_channels(3)._h.render(lambda h, w, c, b: np.empty((h, w), np.uint8), 1)
     with pytest.raises(IndexError):
         m._h.channel_values(1, np.empty(m.wedge_count, np.uint16))
     with pytest.raises(erd.InvalidArgumentError):  # no such channel: the library says so

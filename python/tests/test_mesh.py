@@ -171,6 +171,24 @@ def test_render_scale(small):
         m.render(True)
 
 
+def test_render_threads_give_the_same_image():
+    m = erd.generate(synthetic(256, 256), density=0.2)  # over 3 x 4096 faces: every count splits
+    assert m.triangle_count > 3 * 4096
+    one = m.render()
+    for t in (2, 3, 0):
+        assert np.array_equal(m.render(threads=t), one)
+    c = m.with_channels(3)
+    assert np.array_equal(c.render(threads=2), c.render())
+    with pytest.raises(ValueError):
+        m.render(threads=65)
+    with pytest.raises(ValueError):
+        m.render(threads=-1)
+    with pytest.raises(TypeError):
+        m.render(threads=1.5)
+    with pytest.raises(TypeError):
+        m.render(threads=True)
+
+
 def test_arrays_are_fresh_copies(small):
     m = erd.generate(small, density=0.05)
     v = m.vertices
