@@ -63,10 +63,13 @@ static erd_status one(const erd_image *image, const erd_generate_options *use, i
 }
 
 /* 1 when greedy (bg, pg) beats error diffusion (be, pe) per byte: error
- * diffusion is run again at sizes chosen by the secant in log N against
- * log bytes until its file is within CHOOSE_MATCH of the greedy file's size
- * (at most CHOOSE_TRIES runs), and its PSNR there, interpolated in log bytes
- * between the two runs nearest that size, decides. */
+ * diffusion is run again, first at CHOOSE_FIRST * N (when the greedy file is
+ * the larger), then at sizes chosen by the secant in log N against log
+ * bytes, until its file is within CHOOSE_MATCH of the greedy file's size
+ * (at most CHOOSE_TRIES runs, none above CHOOSE_MAX * N), and its PSNR
+ * there, interpolated in log bytes between the last two runs, decides.
+ * `first`: the first rerun when it was made ahead (first->n its size), else
+ * first->n is 0. */
 #define CHOOSE_TRIES 3
 #define CHOOSE_MATCH 0.03
 #define CHOOSE_FIRST 2.5
