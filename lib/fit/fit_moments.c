@@ -72,12 +72,7 @@ static void moments_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
             erdp_span_moments_add(&wk.it, &s, j->img, inv, de, M, R, &S);
             cnt += s.count;
         }
-        u[0] = M[0];
-        u[1] = M[1];
-        u[2] = M[2];
-        u[3] = M[4];
-        u[4] = M[5];
-        u[5] = M[8];
+        erdp_moments_pack(M, u);
         memcpy(mo->r + 3 * (size_t)f, R, sizeof R);
         mo->s[f] = S;
         mo->n[f] = cnt > UINT32_MAX ? UINT32_MAX : (uint32_t)cnt;

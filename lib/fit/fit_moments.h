@@ -34,6 +34,18 @@ erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
                                 const erd_allocator *a, uint32_t threads, erdp_moments *out);
 void erdp_moments_free(erdp_moments *mo, const erd_allocator *a);
 
+/* The upper triangle of a symmetric 3x3 M (row-major), row by row, into u:
+ * how the moments store M_f (and greedy insertion its face records). */
+static inline void erdp_moments_pack(const double M[9], double u[6])
+{
+    u[0] = M[0];
+    u[1] = M[1];
+    u[2] = M[2];
+    u[3] = M[4];
+    u[4] = M[5];
+    u[5] = M[8];
+}
+
 /* M_f of face f in full, row-major, into M. */
 static inline void erdp_moments_m(const erdp_moments *mo, uint32_t f, double M[9])
 {

@@ -166,12 +166,7 @@ static void tri_moments(erdp_gstate *g, uint32_t t)
         for (c = 0; c < g->nch; c++) /* the matrix once: it is the geometry's */
             erdp_span_moments_add(&it, &s, g->imgs[c], inv, de, c == 0 ? M : Mc, R + 3 * c,
                                   &S[c]);
-    out[0] = M[0];
-    out[1] = M[1];
-    out[2] = M[2];
-    out[3] = M[4];
-    out[4] = M[5];
-    out[5] = M[8];
+    erdp_moments_pack(M, out);
     for (c = 0; c < g->nch; c++) {
         out[6 + 4 * c] = R[3 * c];
         out[7 + 4 * c] = R[3 * c + 1];
