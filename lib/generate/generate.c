@@ -297,20 +297,28 @@ static erd_status decimate_set(const gen_ctx *g, const erd_fit_options *fo, uint
 
 /* One refinement pass: from the density of `cur`'s error, the next point set
  * (oversampled by `extra` points and decimated back to N), its mesh and
- * joint fit, in *next. */
+ * joint fit, in *next. The density (a float a pixel) lives only until the
+ * points are drawn, so that the fit after it, the encoder's peak, does not
+ * hold it. */
 static erd_status refine_pass(const gen_ctx *g, candidate *cur, const erd_fit_options *fo,
-                              uint32_t extra, float *dens, candidate *next, uint32_t *passes)
+                              uint32_t extra, candidate *next, uint32_t *passes)
 {
     const erdp_gen_config *c = g->cfg;
     erdp_point_set ps;
-    erd_status st = erdp_refine_density(cur->mesh, g->image, g->mm, c->ed_refine_weight,
-                                        c->ed_refine_radius, g->a, dens);
+    float *dens = erdp_malloc_array(g->a, (size_t)g->w * g->h, sizeof *dens);
+    erd_status st = dens == NULL ? ERD_E_NOMEM
+                                 : erdp_refine_density(cur->mesh, g->image, g->mm,
+                                                       c->ed_refine_weight, c->ed_refine_radius,
+                                                       g->a, dens);
     /* cur's runs and wedge graph would sit beside next's through its fit;
      * cur is refitted only when next loses, once a refinement */
     erdp_mesh_drop_spans(cur->mesh);
     erdp_fit_cache_free(&cur->cache, g->a);
     if (st == ERD_OK)
         st = erdp_sample_points(dens, g->w, g->h, &g->sp, &g->fixed, g->n + extra, g->a, &ps);
+    erdp_free(g->a, dens);
+    if (st == ERD_E_NOMEM)
+        return erdp_fail(g->err, st, "out of memory");
     if (st != ERD_OK)
         return erdp_fail(g->err, st, "refinement: error diffusion failed");
     *passes += ps.passes;
@@ -337,7 +345,6 @@ static erd_status refine_points(const gen_ctx *g, candidate *best, uint32_t *kep
     const erdp_gen_config *c = g->cfg;
     uint32_t pass, extra;
     erd_fit_options fo;
-    float *dens;
     erd_status st;
     *kept = 0;
     erd_fit_options_init(&fo);
@@ -349,9 +356,6 @@ static erd_status refine_points(const gen_ctx *g, candidate *best, uint32_t *kep
     if (st != ERD_OK)
         return st;
     best->joint_fitted = 1;
-    dens = erdp_malloc_array(g->a, (size_t)g->w * g->h, sizeof *dens);
-    if (dens == NULL)
-        return erdp_fail(g->err, ERD_E_NOMEM, "out of memory");
     {
         /* extra = round(oversample * error-diffusion points), within the image */
         double e = floor(c->ed_refine_oversample * (double)(g->n - g->fixed.n) + 0.5);
@@ -361,7 +365,7 @@ static erd_status refine_points(const gen_ctx *g, candidate *best, uint32_t *kep
     for (pass = 0; pass < c->ed_refine_passes; pass++) {
         candidate next;
         memset(&next, 0, sizeof next);
-        st = refine_pass(g, best, &fo, extra, dens, &next, passes);
+        st = refine_pass(g, best, &fo, extra, &next, passes);
         if (st != ERD_OK || next.se >= best->se) { /* failed or no better: stop */
             candidate_free(&next, g->a);
             break;
@@ -370,7 +374,6 @@ static erd_status refine_points(const gen_ctx *g, candidate *best, uint32_t *kep
         *best = next;
         (*kept)++;
     }
-    erdp_free(g->a, dens);
     return st;
 }
 
