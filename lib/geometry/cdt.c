@@ -49,6 +49,34 @@ erd_status erdp_cdt_reserve_vertices(erd_cdt *c, uint32_t n)
     return ERD_OK;
 }
 
+void erdp_cdt_shrink(erd_cdt *c)
+{
+    void *p;
+    uint32_t nv = c->nv > 4 ? c->nv : 4, nt = c->nt > 2 ? c->nt : 2;
+    if (nv < c->vcap) {
+        p = erdp_realloc_array(&c->alloc, c->vxy, nv, sizeof *c->vxy);
+        if (p != NULL) {
+            void *q = erdp_realloc_array(&c->alloc, c->vedge, nv, sizeof *c->vedge);
+            c->vxy = p;
+            if (q != NULL) {
+                c->vedge = q;
+                c->vcap = nv;
+            }
+        }
+    }
+    if (nt < c->tcap && (p = erdp_realloc_array(&c->alloc, c->tri, nt, 6 * sizeof *c->tri)) != NULL) {
+        c->tri = p;
+        c->tcap = nt;
+    }
+    erdp_cdt_u32_free(c, &c->s_tris);
+    erdp_cdt_u32_free(c, &c->s_left);
+    erdp_cdt_u32_free(c, &c->s_right);
+    erdp_cdt_u32_free(c, &c->s_lbnd);
+    erdp_cdt_u32_free(c, &c->s_rbnd);
+    erdp_cdt_u32_free(c, &c->s_stack);
+    erdp_cdt_u32_free(c, &c->s_flip);
+}
+
 erd_status erdp_cdt_reserve_triangles(erd_cdt *c, uint32_t n)
 {
     size_t ncap;

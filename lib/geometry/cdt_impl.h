@@ -137,6 +137,12 @@ erd_status erdp_cdt_reserve_triangles(erd_cdt *c, uint32_t n);
 erd_status erdp_cdt_u32_reserve(erd_cdt *c, erdp_cdt_u32vec *v, size_t n);
 void erdp_cdt_u32_free(erd_cdt *c, erdp_cdt_u32vec *v);
 
+/* Give back the capacity beyond the current vertices and triangles and the
+ * constraint-insertion scratch (a triangulation a mesh keeps: greedy
+ * insertion reserves for 2.5 N points and thins to N). A failed shrink
+ * keeps the larger array; nothing else changes. */
+void erdp_cdt_shrink(erd_cdt *c);
+
 /* Bucket grid: resize for the current vertex count if needed (rebuilding
  * from all vertices), register a new vertex, start vertex near (x, y). */
 erd_status erdp_cdt_grid_fit(erd_cdt *c, uint32_t nv_target);

@@ -284,6 +284,7 @@ erd_status erd_mesh_adopt_cdt(erd_cdt *cdt, uint32_t bits, const erd_allocator *
     nv = cdt->nv;
     nt = cdt->degenerate ? 0 : cdt->nt;
     n3 = (size_t)nt * 3;
+    erdp_cdt_shrink(cdt); /* the mesh keeps it for as long as it lives */
     if (nv == 0)
         return erdp_fail(err, ERD_E_INVALID_ARG, "mesh: bad size, bit depth or arrays");
     m = erdp_calloc(&a, 1, sizeof *m);
