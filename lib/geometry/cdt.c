@@ -49,6 +49,18 @@ erd_status erdp_cdt_reserve_vertices(erd_cdt *c, uint32_t n)
     return ERD_OK;
 }
 
+/* The constraint-insertion scratch (made again on demand). */
+static void free_scratch(erd_cdt *c)
+{
+    erdp_cdt_u32_free(c, &c->s_tris);
+    erdp_cdt_u32_free(c, &c->s_left);
+    erdp_cdt_u32_free(c, &c->s_right);
+    erdp_cdt_u32_free(c, &c->s_lbnd);
+    erdp_cdt_u32_free(c, &c->s_rbnd);
+    erdp_cdt_u32_free(c, &c->s_stack);
+    erdp_cdt_u32_free(c, &c->s_flip);
+}
+
 void erdp_cdt_shrink(erd_cdt *c)
 {
     void *p;
@@ -68,13 +80,7 @@ void erdp_cdt_shrink(erd_cdt *c)
         c->tri = p;
         c->tcap = nt;
     }
-    erdp_cdt_u32_free(c, &c->s_tris);
-    erdp_cdt_u32_free(c, &c->s_left);
-    erdp_cdt_u32_free(c, &c->s_right);
-    erdp_cdt_u32_free(c, &c->s_lbnd);
-    erdp_cdt_u32_free(c, &c->s_rbnd);
-    erdp_cdt_u32_free(c, &c->s_stack);
-    erdp_cdt_u32_free(c, &c->s_flip);
+    free_scratch(c);
 }
 
 erd_status erdp_cdt_reserve_triangles(erd_cdt *c, uint32_t n)
@@ -128,13 +134,7 @@ static void free_all(erd_cdt *c)
     erdp_free(&c->alloc, c->grid);
     erdp_free(&c->alloc, c->line);
     erdp_cdt_u32_free(c, &c->segs);
-    erdp_cdt_u32_free(c, &c->s_tris);
-    erdp_cdt_u32_free(c, &c->s_left);
-    erdp_cdt_u32_free(c, &c->s_right);
-    erdp_cdt_u32_free(c, &c->s_lbnd);
-    erdp_cdt_u32_free(c, &c->s_rbnd);
-    erdp_cdt_u32_free(c, &c->s_stack);
-    erdp_cdt_u32_free(c, &c->s_flip);
+    free_scratch(c);
 }
 
 static void add_vertex_raw(erd_cdt *c, uint32_t x, uint32_t y)

@@ -64,15 +64,12 @@ static inline __m128i run_chunk(const run_face *r, int64_t t)
  * Writing exactly the run never reads the image, so a run never waits for
  * the store of a neighbouring face's run to the same row (a chunk blended
  * with the image would load what that store just wrote, and a partial
- * overlap cannot be forwarded). `room` (samples of the image from p) is
- * not needed. */
-static inline void run_put(const run_face *r, uint16_t *p, int64_t t, uint32_t count,
-                           size_t room)
+ * overlap cannot be forwarded). */
+static inline void run_put(const run_face *r, uint16_t *p, int64_t t, uint32_t count)
 {
     uint16_t tmp[ERDP_CHUNK], junk[4];
     uint32_t o;
     __m128i q;
-    (void)room;
     while (count >= ERDP_CHUNK) {
         _mm_storeu_si128((__m128i *)(void *)p, run_chunk(r, t));
         p += ERDP_CHUNK;
@@ -96,12 +93,10 @@ static inline void run_face_init(run_face *r, const erdp_value_face *v) { r->v =
 
 /* Whole chunks, then the first count % 8 lanes of one more: exactly the
  * run, never a neighbouring face's pixel (threads may draw those). */
-static inline void run_put(const run_face *r, uint16_t *restrict p, int64_t t, uint32_t count,
-                           size_t room)
+static inline void run_put(const run_face *r, uint16_t *restrict p, int64_t t, uint32_t count)
 {
     const erdp_value_face *v = r->v;
     uint16_t q[ERDP_CHUNK];
-    (void)room;
     while (count >= ERDP_CHUNK) {
         erdp_value_chunk(v, t, q);
         memcpy(p, q, sizeof q);
@@ -177,7 +172,7 @@ static RS_ALWAYS_INLINE void face_rows(const run_face *r, uint16_t *out, size_t 
         if (lo <= hi)
             for (c = 0; c < nch; c++)
                 run_put(&r[c], out + (size_t)c * npix + row + (size_t)lo, trow[c] + tx[c] * lo,
-                        (uint32_t)(hi - lo + 1), npix - (row + (size_t)lo));
+                        (uint32_t)(hi - lo + 1));
         for (c = 0; c < nch; c++)
             trow[c] += ty[c];
     }
@@ -346,7 +341,6 @@ static RS_ALWAYS_INLINE void raster_blocks(const erd_mesh *m, const uint16_t *co
 static void raster_walk(const erd_mesh *m, const uint16_t *wedge_values,
                         const uint16_t *vertex_values, uint16_t *out, uint32_t f0, uint32_t f1)
 {
-    size_t npix = (size_t)m->width * m->height;
     uint32_t f;
     for (f = f0; f < f1; f++) {
         erdp_face_walk wk;
@@ -359,7 +353,7 @@ static void raster_walk(const erd_mesh *m, const uint16_t *wedge_values,
         erdp_value_face_init(&v, &wk.it, z, m->maxval);
         run_face_init(&r, &v);
         while (erdp_face_walk_next(&wk, &s))
-            run_put(&r, out + s.start, erdp_value_run_start(&v, &s), s.count, npix - s.start);
+            run_put(&r, out + s.start, erdp_value_run_start(&v, &s), s.count);
     }
 }
 

@@ -12,12 +12,11 @@
 #include "bench/bench.h"
 #include "cli.h"
 
-static int wall_clock; /* set once by bench_decode before any timing */
-
-static double cpu_now(void)
+/* Process CPU time, or the wall clock (wall != 0). */
+static double now(int wall)
 {
     struct timespec ts;
-    clock_gettime(wall_clock ? CLOCK_MONOTONIC : CLOCK_PROCESS_CPUTIME_ID, &ts);
+    clock_gettime(wall ? CLOCK_MONOTONIC : CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -56,6 +55,7 @@ static unsigned char *slurp(const char *path, size_t *size)
 static int run_file(const char *path, int runs, uint32_t threads)
 {
     erd_render_options ro;
+    const int wall = threads != 1;
     size_t size = 0;
     unsigned char *data = slurp(path, &size);
     double best_dec = 1e30, best_ren = 1e30, best_tot = 1e30;
@@ -70,9 +70,9 @@ static int run_file(const char *path, int runs, uint32_t threads)
     erd_render_options_init(&ro);
     ro.threads = threads;
     for (r = 0; r < runs && rc == 0; r++) {
-        double t0 = cpu_now(), t1, t2, td;
+        double t0 = now(wall), t1, t2, td;
         erd_status st = erd_decode(data, size, NULL, NULL, &mesh, &err);
-        td = cpu_now() - t0;
+        td = now(wall) - t0;
         if (st != ERD_OK) {
             cli_error(path, err.message);
             rc = 1;
@@ -85,12 +85,12 @@ static int run_file(const char *path, int runs, uint32_t threads)
             cli_error(path, "out of memory");
             rc = 1;
         }
-        t1 = cpu_now(); /* the one-time image allocation is not timed */
+        t1 = now(wall); /* the one-time image allocation is not timed */
         if (rc == 0 && erd_mesh_render_with(mesh, img, &ro) != ERD_OK) {
             cli_error(path, "rasterisation failed");
             rc = 1;
         }
-        t2 = cpu_now();
+        t2 = now(wall);
         if (rc == 0) {
             double d = td, g = t2 - t1;
             if (d < best_dec)
@@ -138,7 +138,6 @@ int bench_decode(int argc, char **argv)
             }
         }
     }
-    wall_clock = threads != 1;
     printf("file\twidth\theight\tvertices\tdecode_ms\trender_ms\ttotal_ms\truns\n");
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "-r") == 0 || strcmp(argv[i], "-j") == 0) {
