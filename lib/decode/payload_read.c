@@ -199,6 +199,25 @@ static erd_status get_polylines(dec_ctx *c, uint32_t *placed)
     return ERD_OK;
 }
 
+/* The first position at or after i, below n, where map has a bit of `bits`
+ * (n if none): eight sites a word, since the vertices are a few per cent of
+ * the sites. */
+static size_t skip_clear(const uint8_t *map, size_t i, size_t n, uint8_t bits)
+{
+    uint64_t mask = 0x0101010101010101ull * bits, v;
+    while (i < n && (i & 7u) != 0 && !(map[i] & bits))
+        i++;
+    while (i + 8 <= n) {
+        memcpy(&v, map + i, 8);
+        if (v & mask)
+            break;
+        i += 8;
+    }
+    while (i < n && !(map[i] & bits))
+        i++;
+    return i;
+}
+
 /* Points mode 1 (formats/erd.md 5.3). */
 static erd_status get_grid(dec_ctx *c, uint32_t remaining)
 {
@@ -249,9 +268,13 @@ static erd_status get_grid(dec_ctx *c, uint32_t remaining)
         if (erdp_get_eg(&c->rc, &c->m.fix_gap, npred - 1 - next, &v) != 0)
             return bad(c, "removal beyond the dithered points");
         next += v; /* index of the site to remove among the dithered */
-        for (; i < npix; i++)
-            if ((c->map[i] & ERDP_SITE_PRED) && k++ == next)
+        for (;; i++) {
+            i = skip_clear(c->map, i, npix, ERDP_SITE_PRED);
+            if (i >= npix)
+                return erdp_fail(c->err, ERD_E_INTERNAL, "dithered site count mismatch");
+            if (k++ == next)
                 break;
+        }
         c->map[i++] &= (uint8_t)~ERDP_SITE_PRED;
         next++;
         if (j + 1 < nrem && next >= npred)
@@ -272,9 +295,7 @@ static erd_status get_grid(dec_ctx *c, uint32_t remaining)
             return bad(c, "added vertex on an existing vertex");
         c->map[prev++] |= ERDP_SITE_OCC;
     }
-    for (i = 0; i < npix; i++)
-        if (c->map[i] & ERDP_SITE_PRED)
-            c->map[i] |= ERDP_SITE_OCC;
+    /* the dithered sites stay marked ERDP_SITE_PRED: collect() takes both */
     if (c->info != NULL) {
         c->info->points_mode = 1;
         c->info->grid_block = 1u << g->log2b;
@@ -290,6 +311,9 @@ static erd_status get_occupancy(dec_ctx *c, uint32_t remaining)
     uint32_t x, y;
     if (erdp_get_bits(&c->rc, 1) != 0)
         return get_grid(c, remaining);
+    /* the occupancy contexts see the sites near the polylines (the grid
+     * dither does not) */
+    erdp_mark_near_all(c->map, c->w, c->h, c->segs, c->nsegs);
     erdp_occ_begin(&s, c->map, c->w, c->h, c->colsum);
     for (y = 0; y < c->h && remaining > 0; y++) {
         uint8_t *row = c->map + (size_t)y * c->w;
@@ -328,22 +352,25 @@ static uint32_t rank_position(const uint32_t *rank, uint32_t n, uint32_t key)
 /* Positions in raster order from the map; segments to index pairs. */
 static erd_status collect(dec_ctx *c)
 {
-    uint64_t p;
+    size_t p, npix = (size_t)c->npix;
     uint32_t n = 0, i;
     c->rank = erdp_malloc_array(&c->a, c->nv, sizeof *c->rank);
     c->xy = erdp_malloc_array(&c->a, c->nv, 2 * sizeof *c->xy);
     c->idx = erdp_malloc_array(&c->a, (size_t)c->nsegs + 1, 2 * sizeof *c->idx);
     if (!c->rank || !c->xy || !c->idx)
         return erdp_fail(c->err, ERD_E_NOMEM, "out of memory");
-    for (p = 0; p < c->npix; p++)
-        if (c->map[p] & ERDP_SITE_OCC) {
-            if (n == c->nv)
-                return erdp_fail(c->err, ERD_E_INTERNAL, "vertex count mismatch");
-            c->rank[n] = (uint32_t)p;
-            c->xy[2 * n] = (int32_t)(p % c->w);
-            c->xy[2 * n + 1] = (int32_t)(p / c->w);
-            n++;
-        }
+    /* the vertices: the occupied sites and those the grid dither chose */
+    for (p = 0;; p++) {
+        p = skip_clear(c->map, p, npix, ERDP_SITE_OCC | ERDP_SITE_PRED);
+        if (p >= npix)
+            break;
+        if (n == c->nv)
+            return erdp_fail(c->err, ERD_E_INTERNAL, "vertex count mismatch");
+        c->rank[n] = (uint32_t)p;
+        c->xy[2 * n] = (int32_t)(p % c->w);
+        c->xy[2 * n + 1] = (int32_t)(p / c->w);
+        n++;
+    }
     if (n != c->nv)
         return erdp_fail(c->err, ERD_E_INTERNAL, "vertex count mismatch");
     for (i = 0; i < 2 * c->nsegs; i++) /* present: every polyline vertex was placed */
@@ -356,7 +383,7 @@ static erd_status collect(dec_ctx *c)
  * position must receive exactly one vertex. */
 static erd_status vertex_order(dec_ctx *c, const erd_mesh *mesh, uint32_t *order)
 {
-    uint32_t v, i;
+    uint32_t v, i, prev = 0;
     for (i = 0; i < c->nv; i++)
         order[i] = ERD_NONE;
     for (v = 0; v < c->nv; v++) {
@@ -365,7 +392,15 @@ static erd_status vertex_order(dec_ctx *c, const erd_mesh *mesh, uint32_t *order
         if (erd_mesh_vertex(mesh, v, &x, &y) != ERD_OK)
             return erdp_fail(c->err, ERD_E_INTERNAL, "rebuilt mesh lacks a vertex");
         key = (uint32_t)y * c->w + (uint32_t)x;
-        lo = rank_position(c->rank, c->nv, key);
+        /* Past the corners the ids follow raster order: the next position,
+         * or the one after it when a corner sits between. */
+        if (prev + 1 < c->nv && c->rank[prev + 1] == key)
+            lo = prev + 1;
+        else if (prev + 2 < c->nv && c->rank[prev + 2] == key)
+            lo = prev + 2;
+        else
+            lo = rank_position(c->rank, c->nv, key);
+        prev = lo;
         if (c->rank[lo] != key || order[lo] != ERD_NONE)
             return erdp_fail(c->err, ERD_E_INTERNAL, "rebuilt mesh has other vertices");
         order[lo] = v;
@@ -535,10 +570,8 @@ erd_status erdp_payload_read(const uint8_t *data, size_t size, uint32_t width,
     if (st == ERD_OK)
         st = get_polylines(&c, &placed);
     t1 = erdp_rc_dec_tell(&c.rc);
-    if (st == ERD_OK) {
-        erdp_mark_near_all(c.map, c.w, c.h, c.segs, c.nsegs);
+    if (st == ERD_OK)
         st = get_occupancy(&c, c.nv - placed);
-    }
     t2 = erdp_rc_dec_tell(&c.rc);
     if (st == ERD_OK)
         st = collect(&c);

@@ -392,6 +392,7 @@ erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_a
     uint32_t nverts = c->nv, v, total = 0, cap = 64, nt = c->degenerate ? 0 : c->nt;
     size_t maxw = (size_t)nverts + 2u * (size_t)c->ncons + 1u, n3 = (size_t)nt * 3;
     fan f;
+    uint8_t *nbound = NULL;
     erd_status st = ERD_OK;
 
     memset(w, 0, sizeof *w);
@@ -411,11 +412,37 @@ erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_a
         st = ERD_E_NOMEM;
         goto done;
     }
+    if (nt > 0) {
+        /* Most vertices are interior with fewer than two constrained edges:
+         * one wedge and no fan to walk (fan_starts gives 0). Count each
+         * vertex's constrained edges up to 2 (an interior edge has a
+         * half-edge out of each end) and give hull vertices 2. */
+        size_t h;
+        if ((nbound = erdp_calloc(a, nverts, 1)) == NULL) {
+            st = ERD_E_NOMEM;
+            goto done;
+        }
+        for (h = 0; h < n3; h++) {
+            uint32_t word = CDTP_TW(c, h), o = CDTP_HV(c, h);
+            if (o >= nverts) {
+                st = ERD_E_INTERNAL;
+                goto done;
+            }
+            if ((word & CDTP_HMASK) == CDTP_HNONE) {
+                uint32_t d = CDTP_HV(c, erdp_cdt_next((uint32_t)h));
+                nbound[o] = 2;
+                if (d < nverts)
+                    nbound[d] = 2;
+            } else if ((word & CDTP_CFLAG) && nbound[o] < 2) {
+                nbound[o]++;
+            }
+        }
+    }
     for (v = 0; v < nverts; v++) {
         uint32_t deg = 0, ns, j, first, h, h0, guard;
         int hull = 0;
         w->vert_wfirst[v] = total;
-        if (nt == 0) { /* 1-D: one wedge without a boundary */
+        if (nt == 0 || nbound[v] < 2) { /* one wedge without a boundary (1-D: every vertex) */
             w->wedge_vert[total] = v;
             w->wedge_from[total] = w->wedge_to[total] = ERD_NONE;
             total++;
@@ -470,7 +497,16 @@ erd_status erdp_wedges_from_cdt(const erd_cdt *c, const int32_t *xy, const erd_a
     }
     w->vert_wfirst[nverts] = total;
     w->nwedges = total;
+    if (nbound != NULL) {
+        size_t h;
+        for (h = 0; h < n3; h++) {
+            uint32_t o = CDTP_HV(c, h);
+            if (nbound[o] < 2)
+                w->corner_w[h] = w->vert_wfirst[o];
+        }
+    }
 done:
+    erdp_free(a, nbound);
     erdp_free(a, f.corner);
     erdp_free(a, f.edge_end);
     erdp_free(a, f.bound);
