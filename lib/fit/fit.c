@@ -183,6 +183,8 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t c
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG, "fit: bad CG tolerance");
     if (o.method == ERD_WEDGES_JOINT_LS && o.refine)
         flags &= ~ERDP_FIT_VALUES_ONLY; /* the integer refinement needs the errors */
+    if (report == NULL)
+        flags |= ERDP_FIT_NO_UNROUNDED;
     erd_fit_report_init(&rep);
     /* fits evaluate the mesh several times: keep the owned runs (a failure
      * here only costs speed); a values-only fit reads them once */

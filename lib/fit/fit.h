@@ -39,6 +39,10 @@ typedef struct erdp_fit_ctx {
  * which saves a pass over every pixel (JOINT_LS: only with refine = 0, whose
  * refinement needs them), and no span cache is built for the fit. */
 #define ERDP_FIT_VALUES_ONLY 1u
+/* NO_UNROUNDED: the report's se_unrounded is not wanted (it stays -1), so
+ * JOINT_LS frees the per-face moments once the normal equations hold them:
+ * they are the largest part of a fit's memory. */
+#define ERDP_FIT_NO_UNROUNDED 2u
 
 /* Exact squared error of wedge values vals over every face (face_se, when
  * not NULL, receives each face's), the faces split over the fit's threads. */

@@ -26,7 +26,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
     uint32_t K = m->nwedges, nnz, f, k, nfree = 0, nempty = 0, sweep;
     const uint32_t step = o->value_step > 0 ? o->value_step : 1,
                    qmax = erdp_grid_qmax(m->maxval, step);
-    double *val = NULL, *valr = NULL, *b = NULL, *rhs = NULL, *grad = NULL, *ui = NULL,
+    double *val = NULL, *b = NULL, *rhs = NULL, *grad = NULL, *ui = NULL, *dsave = NULL,
            mean_diag = 0.0;
     uint8_t *mask = NULL;
     uint16_t *refined = NULL;
@@ -41,30 +41,34 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
     }
     g = c->cache->graph;
     nnz = g->row[K];
-    val = erdp_calloc(c->a, (size_t)nnz * 2 + 1, sizeof(double));
-    b = erdp_calloc(c->a, (size_t)K * 4 + 1, sizeof(double));
+    val = erdp_calloc(c->a, (size_t)nnz + 1, sizeof(double));
+    b = erdp_calloc(c->a, (size_t)K * 5 + 1, sizeof(double));
     mask = erdp_calloc(c->a, (size_t)K + 1, 1);
     refined = erdp_malloc_array(c->a, (size_t)K + 1, sizeof(uint16_t));
     if (val == NULL || b == NULL || mask == NULL || refined == NULL) {
         st = ERD_E_NOMEM;
         goto done;
     }
-    valr = val + nnz;
     rhs = b + K;
     grad = rhs + K;
     ui = grad + K;
+    dsave = ui + K;
 
     for (f = 0; f < m->nfaces; f++) {
-        const uint32_t *slot = g->face_slot + 9 * (size_t)f, *w = m->face_w + 3 * (size_t)f;
+        const uint32_t *w = m->face_w + 3 * (size_t)f;
         const double *r = mo->r + 3 * (size_t)f;
+        uint32_t slot[9];
         double M[9];
         int i;
+        erdp_wedge_graph_face_slots(g, w, slot);
         erdp_moments_m(mo, f, M);
         for (i = 0; i < 9; i++)
             val[slot[i]] += M[i];
         for (i = 0; i < 3; i++)
             b[w[i]] += r[i];
     }
+    if (c->flags & ERDP_FIT_NO_UNROUNDED)
+        erdp_moments_free(&c->mo, c->a); /* from here on N and b say it all */
     for (k = 0; k < K; k++) {
         double d = g->diag[k] == UINT32_MAX ? 0.0 : val[g->diag[k]];
         int fr = o->all_free || c->vert_multi[m->wedge_vert[k]];
@@ -79,24 +83,31 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
         }
     }
     mean_diag = nfree ? mean_diag / nfree : 0.0;
-    memcpy(valr, val, (size_t)nnz * sizeof(double));
+    /* the ridge on the diagonal for the solve, N itself kept for the
+     * refinement: the free rows' diagonal entries are saved and put back
+     * (an exact copy, where subtracting the ridge again would round) */
     for (k = 0; k < K; k++) {
         rhs[k] = b[k];
         u[k] = prior[k];
         if (mask[k]) {
             double d = val[g->diag[k]], mu = 1e-6 * mean_diag + (d < 0.25 ? 1.0 : 0.0);
-            valr[g->diag[k]] += mu;
+            dsave[k] = d;
+            val[g->diag[k]] += mu;
             rhs[k] += mu * prior[k];
         }
     }
-    iters = erdp_cg_solve(g, valr, rhs, mask, o->cg_tolerance, o->cg_max_iterations, u, c->a);
+    iters = erdp_cg_solve(g, val, rhs, mask, o->cg_tolerance, o->cg_max_iterations, u, c->a);
+    for (k = 0; k < K; k++)
+        if (mask[k])
+            val[g->diag[k]] = dsave[k];
     if (iters < 0) {
         st = ERD_E_NOMEM;
         goto done;
     }
     rep->iterations = (uint32_t)iters;
     rep->empty_wedges = nempty;
-    rep->se_unrounded = erdp_moments_total_se(m, mo, u);
+    if (!(c->flags & ERDP_FIT_NO_UNROUNDED))
+        rep->se_unrounded = erdp_moments_total_se(m, mo, u);
 
     for (k = 0; k < K; k++)
         vals[k] = erdp_round_grid(u[k], m->maxval, o->value_step);

@@ -12,7 +12,6 @@ void erdp_wedge_graph_free(erdp_wedge_graph *g, const erd_allocator *a)
     erdp_free(a, g->row);
     erdp_free(a, g->col);
     erdp_free(a, g->diag);
-    erdp_free(a, g->face_slot);
     erdp_free(a, g);
 }
 
@@ -37,12 +36,31 @@ static void sort_small(uint32_t *v, uint32_t n)
     }
 }
 
+/* The distinct wedges of the faces fl[0..nfl) (a face's three, k's own
+ * included), stamped k, into out (when not NULL); returns their count. */
+static uint32_t row_columns(const erd_mesh *mesh, const uint32_t *fl, uint32_t nfl, uint32_t k,
+                            uint32_t *stamp, uint32_t *out)
+{
+    uint32_t i, j, m = 0;
+    for (i = 0; i < nfl; i++) {
+        const uint32_t *w = mesh->face_w + 3 * (size_t)fl[i];
+        for (j = 0; j < 3; j++)
+            if (stamp[w[j]] != k) {
+                stamp[w[j]] = k;
+                if (out != NULL)
+                    out[m] = w[j];
+                m++;
+            }
+    }
+    return m;
+}
+
 erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
                                   erdp_wedge_graph **out)
 {
     erdp_wedge_graph *g;
-    uint32_t n = mesh->nwedges, nf = mesh->nfaces, f, k, *cnt = NULL, *tmp = NULL, *stamp = NULL,
-             *pos = NULL, *col;
+    uint32_t n = mesh->nwedges, nf = mesh->nfaces, f, k, pass, *fstart = NULL, *flist = NULL,
+             *stamp = NULL;
     size_t entries = (size_t)nf * 9;
     if (entries / 9 != nf || entries > UINT32_MAX)
         return ERD_E_LIMIT;
@@ -52,76 +70,83 @@ erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
     g->n = n;
     g->row = erdp_calloc(a, (size_t)n + 1, sizeof(uint32_t));
     g->diag = erdp_malloc_array(a, n ? n : 1, sizeof(uint32_t));
-    g->face_slot = erdp_malloc_array(a, entries ? entries : 1, sizeof(uint32_t));
-    g->col = erdp_malloc_array(a, entries ? entries : 1, sizeof(uint32_t));
-    cnt = erdp_calloc(a, (size_t)n + 1, sizeof(uint32_t));
-    tmp = erdp_malloc_array(a, entries ? entries : 1, sizeof(uint32_t));
+    fstart = erdp_calloc(a, (size_t)n + 1, sizeof(uint32_t));
+    flist = erdp_malloc_array(a, (size_t)nf * 3 + 1, sizeof(uint32_t));
     stamp = erdp_malloc_array(a, n ? n : 1, sizeof(uint32_t));
-    pos = erdp_malloc_array(a, n ? n : 1, sizeof(uint32_t));
-    if (g->row == NULL || g->diag == NULL || g->face_slot == NULL || g->col == NULL ||
-        cnt == NULL || tmp == NULL || stamp == NULL || pos == NULL)
+    if (g->row == NULL || g->diag == NULL || fstart == NULL || flist == NULL || stamp == NULL)
         goto nomem;
-    /* bucket the 9 entries e = 9f + 3i + j of each face by their row w[i]
-     * (counting sort); then per row: its distinct columns (a stamp per
-     * column says which row saw it last), sorted, give the slots, and a
-     * column -> slot table gives every entry its slot without a search */
+    /* the faces of every wedge (a face's three corners have three distinct
+     * wedges); then row k's columns are the distinct wedges of k's faces,
+     * counted in a first pass (which sizes col exactly) and written and
+     * sorted in a second */
     for (f = 0; f < nf; f++)
         for (k = 0; k < 3; k++)
-            cnt[mesh->face_w[3 * (size_t)f + k] + 1] += 3;
+            fstart[mesh->face_w[3 * (size_t)f + k] + 1]++;
     for (k = 0; k < n; k++)
-        cnt[k + 1] += cnt[k];
-    for (f = 0; f < nf; f++) {
-        const uint32_t *w = mesh->face_w + 3 * (size_t)f;
-        uint32_t i, j;
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++)
-                tmp[cnt[w[i]]++] = 9 * f + 3 * i + j;
-    }
-    /* cnt[k] now ends row k */
-    for (k = 0; k < n; k++)
-        stamp[k] = UINT32_MAX;
-    {
-        uint32_t start = 0, total = 0;
+        fstart[k + 1] += fstart[k];
+    for (f = 0; f < nf; f++)
+        for (k = 0; k < 3; k++)
+            flist[fstart[mesh->face_w[3 * (size_t)f + k]]++] = f;
+    for (k = n; k > 0; k--) /* fstart[k] ended row k: shift back to starts */
+        fstart[k] = fstart[k - 1];
+    fstart[0] = 0;
+    for (pass = 0; pass < 2; pass++) {
+        for (k = 0; k < n; k++)
+            stamp[k] = UINT32_MAX;
+        if (pass == 1) {
+            g->col = erdp_malloc_array(a, g->row[n] ? g->row[n] : 1, sizeof(uint32_t));
+            if (g->col == NULL)
+                goto nomem;
+        }
         for (k = 0; k < n; k++) {
-            uint32_t end = cnt[k], i, m = 0, *row = g->col + total;
-            for (i = start; i < end; i++) {
-                uint32_t e = tmp[i], c = mesh->face_w[3 * (size_t)(e / 9) + e % 3];
-                if (stamp[c] != k) {
-                    stamp[c] = k;
-                    row[m++] = c;
-                }
+            const uint32_t *fl = flist + fstart[k];
+            uint32_t nfl = fstart[k + 1] - fstart[k], *row, m, i;
+            if (pass == 0) {
+                g->row[k + 1] = g->row[k] + row_columns(mesh, fl, nfl, k, stamp, NULL);
+                continue;
             }
+            row = g->col + g->row[k];
+            m = row_columns(mesh, fl, nfl, k, stamp, row);
             sort_small(row, m);
-            for (i = 0; i < m; i++)
-                pos[row[i]] = total + i;
-            for (i = start; i < end; i++) {
-                uint32_t e = tmp[i];
-                g->face_slot[e] = pos[mesh->face_w[3 * (size_t)(e / 9) + e % 3]];
-            }
             /* a wedge without faces (1-D lone vertices never: each has a
              * face) gets no diagonal; mark it so the solver keeps it fixed */
-            g->diag[k] = stamp[k] == k ? pos[k] : UINT32_MAX;
-            total += m;
-            g->row[k + 1] = total;
-            start = end;
+            g->diag[k] = UINT32_MAX;
+            for (i = 0; i < m; i++)
+                if (row[i] == k)
+                    g->diag[k] = g->row[k] + i;
         }
-        col = erdp_realloc_array(a, g->col, total ? total : 1, sizeof(uint32_t));
-        if (col != NULL)
-            g->col = col; /* else keep the larger block */
     }
-    erdp_free(a, cnt);
-    erdp_free(a, tmp);
+    erdp_free(a, fstart);
+    erdp_free(a, flist);
     erdp_free(a, stamp);
-    erdp_free(a, pos);
     *out = g;
     return ERD_OK;
 nomem:
-    erdp_free(a, cnt);
-    erdp_free(a, tmp);
+    erdp_free(a, fstart);
+    erdp_free(a, flist);
     erdp_free(a, stamp);
-    erdp_free(a, pos);
     erdp_wedge_graph_free(g, a);
     return ERD_E_NOMEM;
+}
+
+void erdp_wedge_graph_face_slots(const erdp_wedge_graph *g, const uint32_t w[3],
+                                 uint32_t slot[9])
+{
+    uint32_t i, j;
+    for (i = 0; i < 3; i++) {
+        const uint32_t *col = g->col, lo = g->row[w[i]], hi = g->row[w[i] + 1];
+        for (j = 0; j < 3; j++) {
+            uint32_t p = lo, q = hi; /* the sorted row holds w[j]: bisect */
+            while (q - p > 1) {
+                uint32_t mid = p + (q - p) / 2;
+                if (col[mid] <= w[j])
+                    p = mid;
+                else
+                    q = mid;
+            }
+            slot[3 * i + j] = p;
+        }
+    }
 }
 
 void erdp_csr_mul(const erdp_wedge_graph *g, const double *val, const double *x, double *y)

@@ -1,7 +1,7 @@
 /* Sparse normal equations of the joint least squares (docs/algorithms.md
  * 8.5, 8.7): the CSR pattern of the wedge adjacency graph (wedges sharing a
- * face), the slot of every face's 3x3 block in it, and a Jacobi-
- * preconditioned conjugate-gradient solver restricted to the free unknowns. */
+ * face) and a Jacobi-preconditioned conjugate-gradient solver restricted to
+ * the free unknowns. */
 #ifndef ERDP_FIT_SPARSE_H
 #define ERDP_FIT_SPARSE_H
 
@@ -11,13 +11,16 @@ typedef struct erdp_wedge_graph {
     uint32_t n;          /* rows = wedges */
     uint32_t *row;       /* n + 1 */
     uint32_t *col;       /* row[n] column ids, sorted within a row */
-    uint32_t *diag;      /* n: slot of (k, k) */
-    uint32_t *face_slot; /* 9 per face: slot of (w_i, w_j), row-major */
+    uint32_t *diag;      /* n: slot of (k, k), UINT32_MAX for a wedge without faces */
 } erdp_wedge_graph;
 
 /* Build the pattern for the mesh's faces. */
 erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
                                   erdp_wedge_graph **out);
+/* The slots of a face's 3x3 block (wedges w, row-major): looked up in the
+ * sorted rows rather than stored, 36 bytes a face less. */
+void erdp_wedge_graph_face_slots(const erdp_wedge_graph *g, const uint32_t w[3],
+                                 uint32_t slot[9]);
 void erdp_wedge_graph_free(erdp_wedge_graph *g, const erd_allocator *a);
 
 /* y = A x for the values val (pattern g). */

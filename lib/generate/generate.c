@@ -199,7 +199,8 @@ static erd_status fit(const gen_ctx *g, erd_mesh *mesh, const erd_fit_options *f
     erd_fit_report rep;
     erd_status st;
     erd_fit_report_init(&rep);
-    st = erdp_mesh_fit_core(mesh, g->image, 0, fo, se != NULL ? &rep : NULL, NULL, flags, cache);
+    st = erdp_mesh_fit_core(mesh, g->image, 0, fo, se != NULL ? &rep : NULL, NULL,
+                            flags | ERDP_FIT_NO_UNROUNDED, cache);
     if (st != ERD_OK)
         return erdp_fail(g->err, st, "wedge values: %s", erd_mesh_last_error(mesh));
     if (se != NULL)
