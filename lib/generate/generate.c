@@ -62,11 +62,14 @@ typedef struct gen_ctx {
 
 /* A mesh of a candidate point set, with what its fits share. */
 typedef struct candidate {
-    erd_mesh *mesh;
+    erd_mesh *mesh;            /* NULL while parked */
     erdp_fit_cache cache;
     erdp_grid grid;            /* the grid its free points were dithered from, or none */
     uint64_t se;               /* squared error of its joint fit, when fitted */
     int joint_fitted;
+    int32_t *xy;               /* the points its mesh was made of (mesh_of), n of them */
+    uint32_t n;
+    uint16_t *parked;          /* the values of a parked mesh */
 } candidate;
 
 static void candidate_free(candidate *c, const erd_allocator *a)
@@ -74,6 +77,8 @@ static void candidate_free(candidate *c, const erd_allocator *a)
     erdp_fit_cache_free(&c->cache, a);
     erd_mesh_destroy(c->mesh);
     erdp_grid_free(&c->grid, a);
+    erdp_free(a, c->xy);
+    erdp_free(a, c->parked);
     memset(c, 0, sizeof *c);
 }
 
@@ -189,6 +194,34 @@ static erd_status mesh_of(const gen_ctx *g, const int32_t *xy, uint32_t n, erd_m
     d.nsegments = g->fixed.nsegs;
     d.segments = g->fixed.segs;
     return erd_mesh_create(&d, g->a, out, g->err);
+}
+
+/* Park c while another candidate is made and fitted, which is the
+ * encoder's peak: keep its values and free the mesh, which mesh_of rebuilds
+ * exactly from c->xy (the same call: vertex, face and wedge numbering). */
+static erd_status candidate_park(const gen_ctx *g, candidate *c)
+{
+    uint32_t nw = erd_mesh_wedge_count(c->mesh);
+    const uint16_t *v = erd_mesh_channel_values(c->mesh, 0);
+    c->parked = erdp_malloc_array(g->a, (size_t)nw + 1, sizeof *c->parked);
+    if (c->parked == NULL || v == NULL)
+        return erdp_fail(g->err, ERD_E_NOMEM, "out of memory");
+    memcpy(c->parked, v, (size_t)nw * sizeof *v);
+    erdp_fit_cache_free(&c->cache, g->a);
+    erd_mesh_destroy(c->mesh);
+    c->mesh = NULL;
+    return ERD_OK;
+}
+
+static erd_status candidate_unpark(const gen_ctx *g, candidate *c)
+{
+    erd_status st = mesh_of(g, c->xy, c->n, &c->mesh);
+    if (st == ERD_OK && erd_mesh_set_channel_values(c->mesh, 0, c->parked,
+                                                    erd_mesh_wedge_count(c->mesh)) != ERD_OK)
+        st = erdp_fail(g->err, ERD_E_INTERNAL, "a parked mesh came back different");
+    erdp_free(g->a, c->parked);
+    c->parked = NULL;
+    return st;
 }
 
 /* A fit of `mesh` with `fo`, sharing `cache`; *se (optional) receives the
@@ -311,10 +344,10 @@ static erd_status refine_pass(const gen_ctx *g, candidate *cur, const erd_fit_op
                                  : erdp_refine_density(cur->mesh, g->image, g->mm,
                                                        c->ed_refine_weight, c->ed_refine_radius,
                                                        g->a, dens);
-    /* cur's runs and wedge graph would sit beside next's through its fit;
-     * cur is refitted only when next loses, once a refinement */
-    erdp_mesh_drop_spans(cur->mesh);
-    erdp_fit_cache_free(&cur->cache, g->a);
+    /* cur's mesh would sit beside next's through its fit: parked, it is
+     * rebuilt only when next loses, once a refinement */
+    if (st == ERD_OK)
+        st = candidate_park(g, cur);
     if (st == ERD_OK)
         st = erdp_sample_points(dens, g->w, g->h, &g->sp, &g->fixed, g->n + extra, g->a, &ps);
     erdp_free(g->a, dens);
@@ -332,6 +365,9 @@ static erd_status refine_pass(const gen_ctx *g, candidate *cur, const erd_fit_op
     next->joint_fitted = st == ERD_OK;
     next->grid = ps.grid;
     ps.grid.level = NULL; /* now next's */
+    next->xy = ps.xy;
+    next->n = ps.n;
+    ps.xy = NULL;
     erdp_point_set_free(&ps, g->a);
     return st;
 }
@@ -369,6 +405,8 @@ static erd_status refine_points(const gen_ctx *g, candidate *best, uint32_t *kep
         st = refine_pass(g, best, &fo, extra, &next, passes);
         if (st != ERD_OK || next.se >= best->se) { /* failed or no better: stop */
             candidate_free(&next, g->a);
+            if (st == ERD_OK)
+                st = candidate_unpark(g, best);
             break;
         }
         candidate_free(best, g->a);
@@ -468,6 +506,9 @@ static erd_status first_set(const gen_ctx *g, candidate *cand, uint32_t *passes)
                        erd_mesh_vertex_count(cand->mesh), g->n);
     cand->grid = ps.grid;
     ps.grid.level = NULL;
+    cand->xy = ps.xy;
+    cand->n = ps.n;
+    ps.xy = NULL;
     erdp_point_set_free(&ps, g->a);
     return st;
 }
