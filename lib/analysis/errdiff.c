@@ -251,36 +251,122 @@ static int has_vertex_neighbour(const ed_ctx *c, const uint8_t *out, uint32_t id
     return 0;
 }
 
+/* The next batch of a top-up phase's candidates in heap order (free pixels,
+ * larger density first, then smaller index): the first `cap` of those after
+ * pixel `after` in that order (every candidate when after is SIZE_MAX) into
+ * v, by a bounded heap whose root is the batch's last; returns how many.
+ * A batch at a time, not a heap of every pixel: 4 bytes a pixel at the
+ * encoder's peak for the few points a top-up adds. */
+static size_t top_up_batch(const ed_ctx *c, const uint8_t *out, size_t after, uint32_t *v,
+                           size_t cap)
+{
+    size_t npix = (size_t)c->w * c->h, i, n = 0;
+    heap hp;
+    hp.d = c->d;
+    hp.v = v;
+    for (i = 0; i < npix; i++) {
+        size_t k;
+        if (out[i] || (c->taken != NULL && c->taken[i]))
+            continue;
+        if (after != SIZE_MAX && !heap_before(&hp, (uint32_t)after, (uint32_t)i))
+            continue;
+        if (n < cap) { /* sift up: the later of two goes up */
+            k = n++;
+            while (k > 0 && heap_before(&hp, v[(k - 1) / 2], (uint32_t)i)) {
+                v[k] = v[(k - 1) / 2];
+                k = (k - 1) / 2;
+            }
+            v[k] = (uint32_t)i;
+        } else if (heap_before(&hp, (uint32_t)i, v[0])) { /* replace the last, sift down */
+            k = 0;
+            for (;;) {
+                size_t l = 2 * k + 1, r = l + 1, m = k;
+                uint32_t vm = (uint32_t)i;
+                if (l < n && heap_before(&hp, vm, v[l])) {
+                    m = l;
+                    vm = v[l];
+                }
+                if (r < n && heap_before(&hp, vm, v[r]))
+                    m = r;
+                if (m == k)
+                    break;
+                v[k] = v[m];
+                k = m;
+            }
+            v[k] = (uint32_t)i;
+        }
+    }
+    /* pop the last first into the back: v ends in heap order */
+    {
+        size_t m = n;
+        while (m > 1) {
+            uint32_t last = v[0], x = v[--m];
+            size_t k = 0;
+            for (;;) {
+                size_t l = 2 * k + 1, r = l + 1, j = k;
+                uint32_t vj = x;
+                if (l < m && heap_before(&hp, vj, v[l])) {
+                    j = l;
+                    vj = v[l];
+                }
+                if (r < m && heap_before(&hp, vj, v[r]))
+                    j = r;
+                if (j == k)
+                    break;
+                v[k] = v[j];
+                k = j;
+            }
+            v[k] = x;
+            v[m] = last;
+        }
+    }
+    return n;
+}
+
 /* Add `deficit` points (two phases, see the file comment). */
 static erd_status top_up(ed_ctx *c, uint8_t *out, uint32_t deficit,
                          const erd_allocator *a)
 {
-    size_t npix = (size_t)c->w * c->h, i;
-    heap hp;
+    size_t npix = (size_t)c->w * c->h, cap0 = 4 * (size_t)deficit + 4096;
+    uint32_t *v;
     int phase;
-    hp.d = c->d;
-    hp.v = erdp_malloc_array(a, npix, sizeof(uint32_t));
-    if (hp.v == NULL)
+    if (cap0 > npix)
+        cap0 = npix;
+    v = erdp_malloc_array(a, cap0 > 0 ? cap0 : 1, sizeof *v);
+    if (v == NULL)
         return ERD_E_NOMEM;
     /* with the border caps, a last phase without them (tiny lattices) */
     for (phase = 0; phase < (c->capped ? 3 : 2) && deficit > 0; phase++) {
-        hp.n = 0;
-        for (i = 0; i < npix; i++)
-            if (!out[i] && !(c->taken != NULL && c->taken[i]))
-                hp.v[hp.n++] = (uint32_t)i;
-        heap_build(&hp);
-        while (deficit > 0 && hp.n > 0) {
-            uint32_t idx = heap_pop(&hp);
-            if ((phase == 0 && has_vertex_neighbour(c, out, idx)) ||
-                (phase < 2 && on_full_line(c, idx)))
-                continue;
-            out[idx] = 1;
-            if (c->capped)
-                count_lines(c, idx);
-            deficit--;
-        }
+        size_t after = SIZE_MAX, cap = cap0, n, k;
+        int full;
+        do {
+            n = top_up_batch(c, out, after, v, cap);
+            full = n == cap;
+            for (k = 0; k < n && deficit > 0; k++) {
+                uint32_t idx = v[k];
+                if ((phase == 0 && has_vertex_neighbour(c, out, idx)) ||
+                    (phase < 2 && on_full_line(c, idx)))
+                    continue;
+                out[idx] = 1;
+                if (c->capped)
+                    count_lines(c, idx);
+                deficit--;
+            }
+            if (n > 0)
+                after = v[n - 1];
+            if (deficit > 0 && full && cap < npix) { /* a larger batch next */
+                size_t ncap = 2 * cap > npix ? npix : 2 * cap;
+                uint32_t *nv = erdp_realloc_array(a, v, ncap, sizeof *v);
+                if (nv == NULL) {
+                    erdp_free(a, v);
+                    return ERD_E_NOMEM;
+                }
+                v = nv;
+                cap = ncap;
+            }
+        } while (deficit > 0 && full);
     }
-    erdp_free(a, hp.v);
+    erdp_free(a, v);
     return deficit == 0 ? ERD_OK : ERD_E_INTERNAL;
 }
 

@@ -348,9 +348,11 @@ static erd_status refine_pass(const gen_ctx *g, candidate *cur, const erd_fit_op
      * rebuilt only when next loses, once a refinement */
     if (st == ERD_OK)
         st = candidate_park(g, cur);
-    if (st == ERD_OK)
-        st = erdp_sample_points(dens, g->w, g->h, &g->sp, &g->fixed, g->n + extra, g->a, &ps);
-    erdp_free(g->a, dens);
+    if (st == ERD_OK) /* the density goes as soon as it is read */
+        st = erdp_sample_points_consume(dens, g->w, g->h, &g->sp, &g->fixed, g->n + extra,
+                                        g->a, &ps);
+    else
+        erdp_free(g->a, dens);
     if (st == ERD_E_NOMEM)
         return erdp_fail(g->err, st, "out of memory");
     if (st != ERD_OK)

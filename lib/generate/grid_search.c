@@ -5,22 +5,27 @@
 
 #include "generate/grid_search.h"
 
-/* Mean of density^gamma over cell (cx, cy). */
-static double cell_mean(const erdp_grid *g, const float *density, uint32_t w, uint32_t h,
-                        double gamma, uint32_t cx, uint32_t cy)
+/* Mean of density^gamma over cell (cx, cy), the sites with near[i] set
+ * scaled (a float, as a scaled copy of the map would hold). */
+static double cell_mean(const erdp_grid *g, const float *density, const uint8_t *near,
+                        double near_scale, uint32_t w, uint32_t h, double gamma, uint32_t cx,
+                        uint32_t cy)
 {
     uint32_t b = 1u << g->log2b, x, y, cnt = 0;
     double s = 0.0;
     for (y = cy * b; y < cy * b + b && y < h; y++)
         for (x = cx * b; x < cx * b + b && x < w; x++, cnt++) {
-            double v = (double)density[(size_t)y * w + x];
+            size_t i = (size_t)y * w + x;
+            double v = near != NULL && near[i] ? (double)(float)(density[i] * near_scale)
+                                               : (double)density[i];
             s += gamma == 1.0 ? v : pow(v, gamma);
         }
     return s / (double)cnt;
 }
 
-erd_status erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32_t h,
-                                double gamma, const erd_allocator *a)
+erd_status erdp_grid_set_levels(erdp_grid *g, const float *density, const uint8_t *near,
+                                double near_scale, uint32_t w, uint32_t h, double gamma,
+                                const erd_allocator *a)
 {
     size_t n = (size_t)g->gw * g->gh, i;
     double *mean = erdp_malloc_array(a, n, sizeof *mean), mx = 0.0;
@@ -29,7 +34,7 @@ erd_status erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, 
         return ERD_E_NOMEM;
     for (cy = 0; cy < g->gh; cy++)
         for (cx = 0; cx < g->gw; cx++) {
-            double m = cell_mean(g, density, w, h, gamma, cx, cy);
+            double m = cell_mean(g, density, near, near_scale, w, h, gamma, cx, cy);
             mean[(size_t)cy * g->gw + cx] = m;
             if (m > mx)
                 mx = m;

@@ -11,9 +11,12 @@
 
 /* Levels from a w x h density map (any scale, non-negative): block means
  * of density^gamma, normalised to the largest, to the nearest level in the
- * log domain. An all-zero map becomes uniform. ERD_OK or ERD_E_NOMEM. */
-erd_status erdp_grid_set_levels(erdp_grid *g, const float *density, uint32_t w, uint32_t h,
-                                double gamma, const erd_allocator *a);
+ * log domain; where near (optional) is set, the density is taken as the
+ * float density * near_scale. An all-zero map becomes uniform. ERD_OK or
+ * ERD_E_NOMEM. */
+erd_status erdp_grid_set_levels(erdp_grid *g, const float *density, const uint8_t *near,
+                                double near_scale, uint32_t w, uint32_t h, double gamma,
+                                const erd_allocator *a);
 
 /* The interpolated density of every site (what the dither diffuses), as
  * floats for the exact-count rules of errdiff.h. ERD_E_INVALID_ARG,

@@ -51,11 +51,14 @@ static void mark_lattice(uint8_t *mask, uint32_t w, const int32_t *a, const int3
         mask[(size_t)(a[1] + k * (dy / g)) * w + (size_t)(a[0] + k * (dx / g))] = 1;
 }
 
-/* The grid dither of `density` for `target` new points into chosen[]
- * (1 = chosen), exact count and the border caps of a mesh of border_n
- * vertices included; `taken` marks the fixed sites, the segments are the
- * fixed set's. */
-static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint8_t *taken,
+/* The grid dither of `density` (scaled by near_scale where near is set,
+ * when near is not NULL; chosen[] may be near) for `target` new points into
+ * chosen[] (1 = chosen), exact count and the border caps of a mesh of
+ * border_n vertices included; `taken` marks the fixed sites, the segments
+ * are the fixed set's. The density is read only for the levels: *owned, if
+ * not NULL, is freed then. */
+static erd_status grid_choose(const float *density, const uint8_t *near, double near_scale,
+                              float **owned, uint32_t w, uint32_t h, uint8_t *taken,
                               const int32_t *fixed, const uint32_t *segs, uint32_t nsegs,
                               uint32_t target, uint32_t border_n, uint32_t log2b, double gamma,
                               const erd_allocator *a, uint8_t *chosen, uint32_t *passes,
@@ -69,7 +72,11 @@ static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint
     if (st != ERD_OK)
         return st;
     grid->leak = 1; /* the last row does not collect the leftover (format 1.1) */
-    st = erdp_grid_set_levels(grid, density, w, h, gamma, a);
+    st = erdp_grid_set_levels(grid, density, near, near_scale, w, h, gamma, a);
+    if (owned != NULL) {
+        erdp_free(a, *owned);
+        *owned = NULL;
+    }
     if (st != ERD_OK)
         return st;
     /* taken sites are bit 1 of chosen[], the dither marks bit 2 */
@@ -104,9 +111,11 @@ static erd_status grid_choose(const float *density, uint32_t w, uint32_t h, uint
     return st;
 }
 
-erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
-                              const erdp_sample_params *p, const erdp_fixed_set *fs,
-                              uint32_t total, const erd_allocator *a, erdp_point_set *res)
+/* erdp_sample_points; `owned` (NULL or the density itself) is freed once
+ * read. */
+static erd_status sample_points(const float *density, float *owned, uint32_t w, uint32_t h,
+                                const erdp_sample_params *p, const erdp_fixed_set *fs,
+                                uint32_t total, const erd_allocator *a, erdp_point_set *res)
 {
     size_t npix, i;
     uint8_t *taken = NULL, *chosen = NULL;
@@ -117,6 +126,7 @@ erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
     const uint32_t *segs;
     uint32_t nfixed, nsegs;
     erdp_grid grid;
+    int scaled = 0;
     erd_status st = ERD_OK;
     grid.level = NULL;
     if (res != NULL) {
@@ -128,22 +138,28 @@ erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
         !(p->edge_density_scale >= 0.0 && p->edge_density_scale <= 1.0) ||
         (p->grid_log2 != 0 &&
          (p->grid_log2 < ERDP_GRID_MIN_LOG2 || p->grid_log2 > ERDP_GRID_MAX_LOG2)))
-        return ERD_E_INVALID_ARG;
+        st = ERD_E_INVALID_ARG;
+    if (st != ERD_OK)
+        goto fail;
     fixed = fs->xy;
     segs = fs->segs;
     nfixed = fs->n;
     nsegs = fs->nsegs;
     if (erdp_mul_overflow(w, h, &npix) || npix > UINT32_MAX)
-        return ERD_E_LIMIT;
-    if (total > npix)
-        return ERD_E_INVALID_ARG;
+        st = ERD_E_LIMIT;
+    else if (total > npix)
+        st = ERD_E_INVALID_ARG;
+    if (st != ERD_OK)
+        goto fail;
     for (k = 0; k < nfixed; k++)
         if (fixed[2 * k] < 0 || fixed[2 * k + 1] < 0 || (uint32_t)fixed[2 * k] >= w ||
             (uint32_t)fixed[2 * k + 1] >= h)
-            return ERD_E_INVALID_ARG;
+            st = ERD_E_INVALID_ARG;
     for (k = 0; k < 2 * nsegs; k++)
         if (segs[k] >= nfixed)
-            return ERD_E_INVALID_ARG;
+            st = ERD_E_INVALID_ARG;
+    if (st != ERD_OK)
+        goto fail;
 
     taken = erdp_calloc(a, npix, 1);
     chosen = erdp_malloc(a, npix);
@@ -167,20 +183,27 @@ erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
     }
     out = ndist;
     if (p->edge_density_scale < 1.0 && nsegs > 0) {
+        /* the density near the segments scaled: a scaled copy for error
+         * diffusion, which reads it pass after pass; the grid's levels
+         * scale as they read (chosen[] holds the marks until then) */
         uint8_t *near = chosen; /* reused as scratch before the dither */
-        dens = erdp_malloc_array(a, npix, sizeof(float));
-        if (dens == NULL) {
-            st = ERD_E_NOMEM;
-            goto fail;
-        }
         memset(near, 0, npix);
         for (k = 0; k < nsegs; k++)
             mark_segment(near, w, h, fixed + 2 * segs[2 * k], fixed + 2 * segs[2 * k + 1]);
-        for (i = 0; i < npix; i++)
-            dens[i] = near[i] ? (float)(density[i] * p->edge_density_scale) : density[i];
+        if (p->grid_log2 == 0) {
+            dens = erdp_malloc_array(a, npix, sizeof(float));
+            if (dens == NULL) {
+                st = ERD_E_NOMEM;
+                goto fail;
+            }
+            for (i = 0; i < npix; i++)
+                dens[i] = near[i] ? (float)(density[i] * p->edge_density_scale) : density[i];
+        }
+        scaled = 1;
     }
     if (p->grid_log2 != 0)
-        st = grid_choose(dens != NULL ? dens : density, w, h, taken, fixed, segs, nsegs,
+        st = grid_choose(density, scaled ? chosen : NULL, p->edge_density_scale,
+                         owned != NULL ? &owned : NULL, w, h, taken, fixed, segs, nsegs,
                          total - ndist, p->ed.border_n != 0 ? p->ed.border_n : total,
                          p->grid_log2, p->ed.gamma, a, chosen, &passes, &grid);
     else
@@ -201,6 +224,7 @@ erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
     erdp_free(a, taken);
     erdp_free(a, chosen);
     erdp_free(a, dens);
+    erdp_free(a, owned);
     res->xy = pts;
     res->n = total;
     res->nfixed = ndist;
@@ -208,12 +232,30 @@ erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
     res->grid = grid;
     return ERD_OK;
 fail:
+    if (a == NULL)
+        return st; /* nothing was allocated (and `owned` cannot be freed) */
     erdp_free(a, taken);
     erdp_free(a, chosen);
     erdp_free(a, dens);
+    erdp_free(a, owned);
     erdp_free(a, pts);
     erdp_grid_free(&grid, a);
     return st;
+}
+
+erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
+                              const erdp_sample_params *p, const erdp_fixed_set *fs,
+                              uint32_t total, const erd_allocator *a, erdp_point_set *res)
+{
+    return sample_points(density, NULL, w, h, p, fs, total, a, res);
+}
+
+erd_status erdp_sample_points_consume(float *density, uint32_t w, uint32_t h,
+                                      const erdp_sample_params *p, const erdp_fixed_set *fs,
+                                      uint32_t total, const erd_allocator *a,
+                                      erdp_point_set *res)
+{
+    return sample_points(density, density, w, h, p, fs, total, a, res);
 }
 
 void erdp_point_set_free(erdp_point_set *s, const erd_allocator *a)

@@ -54,6 +54,14 @@ erd_status erdp_sample_points(const float *density, uint32_t w, uint32_t h,
                               const erdp_sample_params *p, const erdp_fixed_set *fixed,
                               uint32_t total, const erd_allocator *a, erdp_point_set *out);
 
+/* erdp_sample_points on a density the call takes over: freed with `a` as
+ * soon as it is read (grid_log2 > 0: once the levels are set, before the
+ * dither's own per-site maps), and on every return. */
+erd_status erdp_sample_points_consume(float *density, uint32_t w, uint32_t h,
+                                      const erdp_sample_params *p, const erdp_fixed_set *fixed,
+                                      uint32_t total, const erd_allocator *a,
+                                      erdp_point_set *out);
+
 void erdp_point_set_free(erdp_point_set *s, const erd_allocator *a);
 
 #endif

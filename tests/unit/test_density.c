@@ -884,17 +884,135 @@ START_TEST(grid_levels_from_density)
     uint32_t i;
     ck_assert_status(erdp_grid_alloc(&g, w, h, 3, &a), ERD_OK); /* 3 x 2 cells */
     memset(d, 0, sizeof d);
-    ck_assert_status(erdp_grid_set_levels(&g, d, w, h, 1.0, &a), ERD_OK);
+    ck_assert_status(erdp_grid_set_levels(&g, d, NULL, 1.0, w, h, 1.0, &a), ERD_OK);
     for (i = 0; i < 6; i++)
         ck_assert_uint_eq(g.level[i], 48);
     for (i = 0; i < w * h; i++)
         d[i] = (i % w) < 8 ? 8.0f : (i % w) < 16 ? 1.0f : 0.0f;
-    ck_assert_status(erdp_grid_set_levels(&g, d, w, h, 1.0, &a), ERD_OK);
+    ck_assert_status(erdp_grid_set_levels(&g, d, NULL, 1.0, w, h, 1.0, &a), ERD_OK);
     ck_assert_uint_eq(g.level[0], 48);
     ck_assert_uint_eq(g.level[1], 36); /* 1/8 of the top: three octaves down */
     ck_assert_uint_eq(g.level[2], 0);
     ck_assert_uint_eq(g.level[3], 48);
     erdp_grid_free(&g, &a);
+}
+END_TEST
+
+/* The exact-count top-up in its specified order (docs/algorithms.md 4):
+ * every free pixel by larger density, then smaller index; first those with
+ * no vertex among their 8 neighbours, then any. A whole sort of the
+ * lattice here, against the library's batches. */
+static const float *ref_d;
+static int ref_cmp(const void *pa, const void *pb)
+{
+    uint32_t a = *(const uint32_t *)pa, b = *(const uint32_t *)pb;
+    if (ref_d[a] != ref_d[b])
+        return ref_d[a] > ref_d[b] ? -1 : 1;
+    return (a > b) - (a < b);
+}
+
+static void ref_top_up(const float *d, uint32_t w, uint32_t h, uint8_t *out, uint32_t deficit)
+{
+    size_t npix = (size_t)w * h, i, n = 0;
+    uint32_t *v = malloc(npix * sizeof *v);
+    int phase;
+    ck_assert_ptr_nonnull(v);
+    for (phase = 0; phase < 2 && deficit > 0; phase++) {
+        n = 0;
+        for (i = 0; i < npix; i++)
+            if (!out[i])
+                v[n++] = (uint32_t)i;
+        ref_d = d;
+        qsort(v, n, sizeof *v, ref_cmp);
+        for (i = 0; i < n && deficit > 0; i++) {
+            uint32_t x = v[i] % w, y = v[i] / w;
+            int dx, dy, near = 0;
+            for (dy = -1; dy <= 1; dy++)
+                for (dx = -1; dx <= 1; dx++) {
+                    int64_t nx = (int64_t)x + dx, ny = (int64_t)y + dy;
+                    if ((dx || dy) && nx >= 0 && ny >= 0 && nx < w && ny < h)
+                        near |= out[(size_t)ny * w + (size_t)nx];
+                }
+            if (phase == 0 && near)
+                continue;
+            out[v[i]] = 1;
+            deficit--;
+        }
+    }
+    free(v);
+}
+
+START_TEST(exact_count_top_up_is_the_specified_order)
+{
+    /* lattices where the first phase skips far more candidates than one
+     * batch holds (every pixel next to a vertex, or half of them), densities
+     * with many ties; border caps out of the way (border_n huge) */
+    erd_allocator a = std_alloc();
+    const uint32_t w = 300, h = 200;
+    size_t npix = (size_t)w * h, i;
+    float *d = malloc(npix * sizeof *d);
+    uint8_t *got = malloc(npix), *want = malloc(npix);
+    uint32_t seed = 12345, have, c, deficits[] = {1, 7, 300, 5000};
+    int pattern;
+    ck_assert_ptr_nonnull(d);
+    ck_assert_ptr_nonnull(got);
+    ck_assert_ptr_nonnull(want);
+    for (i = 0; i < npix; i++) {
+        seed = seed * 1103515245u + 12345u;
+        /* nine values, ties everywhere; the half that pattern 1 covers
+         * first in the order, so its skipped candidates fill batches */
+        d[i] = (float)((seed >> 16) % 9) + ((i % w) < w / 2 ? 10.0f : 0.0f);
+    }
+    for (pattern = 0; pattern < 2; pattern++)
+        for (c = 0; c < sizeof deficits / sizeof deficits[0]; c++) {
+            have = 0;
+            for (i = 0; i < npix; i++) {
+                uint32_t x = (uint32_t)(i % w), y = (uint32_t)(i / w);
+                int on = x % 2 == 0 && y % 2 == 0 && (pattern == 0 || x < w / 2);
+                want[i] = got[i] = (uint8_t)on;
+                have += (uint32_t)on;
+            }
+            ck_assert_status(erdp_ed_exact_count(d, w, h, NULL, got, have, have + deficits[c],
+                                                 UINT32_MAX / 8u, &a),
+                             ERD_OK);
+            ref_top_up(d, w, h, want, deficits[c]);
+            ck_assert_msg(memcmp(got, want, npix) == 0,
+                          "pattern %d, deficit %u: the top-up chose other pixels", pattern,
+                          deficits[c]);
+        }
+    free(d);
+    free(got);
+    free(want);
+}
+END_TEST
+
+/* The levels of a density scaled near the segments, read on the fly, are
+ * those of the scaled copy. */
+START_TEST(grid_levels_scale_near_sites_as_a_copy_would)
+{
+    erd_allocator a = std_alloc();
+    const uint32_t w = 70, h = 45;
+    erdp_grid g1, g2;
+    float d[70 * 45], sc[70 * 45];
+    uint8_t near[70 * 45];
+    uint32_t i, seed = 7;
+    const double scale = 0.37;
+    for (i = 0; i < w * h; i++) {
+        seed = seed * 1103515245u + 12345u;
+        d[i] = (float)((seed >> 12) % 1000) * 0.013f;
+        near[i] = (uint8_t)((i % w) % 5 == 0 || (i / w) == 20);
+        sc[i] = near[i] ? (float)(d[i] * scale) : d[i];
+    }
+    ck_assert_status(erdp_grid_alloc(&g1, w, h, 3, &a), ERD_OK);
+    ck_assert_status(erdp_grid_alloc(&g2, w, h, 3, &a), ERD_OK);
+    ck_assert_status(erdp_grid_set_levels(&g1, d, near, scale, w, h, 0.8, &a), ERD_OK);
+    ck_assert_status(erdp_grid_set_levels(&g2, sc, NULL, 1.0, w, h, 0.8, &a), ERD_OK);
+    ck_assert_mem_eq(g1.level, g2.level, (size_t)g1.gw * g1.gh);
+    ck_assert_status(erdp_grid_set_levels(&g1, d, NULL, scale, w, h, 0.8, &a), ERD_OK);
+    ck_assert_msg(memcmp(g1.level, g2.level, (size_t)g1.gw * g1.gh) != 0,
+                  "the scaling changes nothing here: the test would not see it missing");
+    erdp_grid_free(&g1, &a);
+    erdp_grid_free(&g2, &a);
 }
 END_TEST
 
@@ -921,6 +1039,8 @@ static Suite *density_suite(void)
     tcase_add_loop_test(tc, grid_dither_is_the_specified_dither, 0, 4);
     tcase_add_test(tc, grid_search_finds_the_target);
     tcase_add_test(tc, grid_levels_from_density);
+    tcase_add_test(tc, grid_levels_scale_near_sites_as_a_copy_would);
+    tcase_add_test(tc, exact_count_top_up_is_the_specified_order);
     tcase_add_test(tc, refine_density_by_rows_equals_the_whole_map);
     suite_add_tcase(s, tc);
     return s;
