@@ -148,6 +148,45 @@ static erd_status read_options(erd_mesh *mesh, const erd_fit_options *opts, erd_
     return ERD_OK;
 }
 
+/* The moments a block of faces at a time when the fit needs no more than
+ * the normal equations (ERDP_FIT_NO_UNROUNDED): a fit's largest array
+ * otherwise, 84 bytes a face. */
+#define FIT_BLOCK_FACES 65536u
+
+/* JOINT_LS: the moments of every face into the paper's prior and the normal
+ * equations in one pass over the faces, then the joint solve. */
+static erd_status joint_from_moments(erdp_fit_ctx *c, double *prior, double *u, uint16_t *vals,
+                                     erd_fit_report *rep)
+{
+    const erd_mesh *mesh = c->mesh;
+    uint32_t nf = mesh->nfaces, f0, empty = 0;
+    uint32_t block = (c->flags & ERDP_FIT_NO_UNROUNDED) && nf > FIT_BLOCK_FACES ? FIT_BLOCK_FACES
+                                                                                 : nf;
+    erdp_face_ls fl;
+    erdp_joint js;
+    erd_status st = erdp_moments_alloc(&c->mo, block, c->a);
+    if (st != ERD_OK)
+        return st;
+    if ((st = erdp_face_ls_begin(c, &fl)) != ERD_OK)
+        return st;
+    if ((st = erdp_joint_begin(c, &js)) != ERD_OK) {
+        erdp_free(c->a, fl.sum);
+        return st;
+    }
+    f0 = 0;
+    do {
+        uint32_t f1 = nf - f0 < block ? nf : f0 + block;
+        erdp_moments_fill(mesh, c->img, c->o->threads, f0, f1, &c->mo);
+        erdp_face_ls_add(c, &fl, &c->mo);
+        erdp_joint_add(c, &js, &c->mo);
+        f0 = f1;
+    } while (f0 < nf);
+    if (c->flags & ERDP_FIT_NO_UNROUNDED)
+        erdp_moments_free(&c->mo, c->a); /* N and b say it all now */
+    erdp_face_ls_end(c, &fl, prior, &empty);
+    return erdp_fit_joint_ls(c, &js, prior, u, vals, rep);
+}
+
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t channel,
                               const erd_fit_options *opts, erd_fit_report *report,
                               double *u_out, unsigned flags, erdp_fit_cache *cache)
@@ -216,22 +255,17 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t c
         c.vert_multi[v] = (uint8_t)(cnt >= 2 && !(o.paper_literal_wedge_rule && cnt == 2 &&
                                                   on_hull(mesh, v)));
     }
-    if (o.method != ERD_WEDGES_LINE_SEARCH) {
-        st = erdp_moments_compute(mesh, c.img, c.a, o.threads, &c.mo);
-        if (st != ERD_OK)
-            goto done;
-    }
     if (o.method == ERD_WEDGES_LINE_SEARCH) {
         st = erdp_fit_line_search(&c, u);
     } else if (o.method == ERD_WEDGES_FACE_LS) {
-        st = erdp_fit_face_ls(&c, u, &empty);
+        st = erdp_moments_compute(mesh, c.img, c.a, o.threads, &c.mo);
+        if (st == ERD_OK)
+            st = erdp_fit_face_ls(&c, u, &empty);
         rep.empty_wedges = empty;
         if (st == ERD_OK)
             rep.se_unrounded = erdp_moments_total_se(mesh, &c.mo, u);
     } else {
-        st = erdp_fit_face_ls(&c, prior, &empty);
-        if (st == ERD_OK)
-            st = erdp_fit_joint_ls(&c, prior, u, vals, &rep);
+        st = joint_from_moments(&c, prior, u, vals, &rep);
     }
     if (st != ERD_OK)
         goto done;

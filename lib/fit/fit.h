@@ -128,15 +128,38 @@ double erdp_line_search_wedge(const erdp_fit_ctx *c, const float *map, uint32_t 
 /* LINE_SEARCH: every wedge value. ERD_E_UNSUPPORTED without an MMSODD map. */
 erd_status erdp_fit_line_search(erdp_fit_ctx *c, double *u);
 
-/* FACE_LS (docs/algorithms.md 8.3): every wedge value, unrounded. *empty receives
- * the number of multi-wedge wedges no face gave a value to. */
+/* FACE_LS (docs/algorithms.md 8.3): every wedge value, unrounded, from
+ * c->mo. *empty receives the number of multi-wedge wedges no face gave a
+ * value to. */
 erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty);
 
-/* JOINT_LS (docs/algorithms.md 8.5-8.8): solve from `prior` (also the warm start),
- * round, refine; writes the integer values to vals and fills the report
- * fields it knows (se_unrounded, se_rounded, se_final, iterations,
- * empty_wedges, refined). u receives the real-valued solution. */
-erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
+/* FACE_LS from moments given a block of faces at a time, in face order (the
+ * same sums as erdp_fit_face_ls): begin (ERD_E_NOMEM), add each block, end
+ * (which frees). */
+typedef struct erdp_face_ls {
+    double *sum, *wsum; /* per wedge */
+} erdp_face_ls;
+erd_status erdp_face_ls_begin(const erdp_fit_ctx *c, erdp_face_ls *fl);
+void erdp_face_ls_add(const erdp_fit_ctx *c, erdp_face_ls *fl, const erdp_moments *mo);
+void erdp_face_ls_end(const erdp_fit_ctx *c, erdp_face_ls *fl, double *u, uint32_t *empty);
+
+/* JOINT_LS (docs/algorithms.md 8.5-8.8) in two steps. erdp_joint_begin
+ * builds (or takes from the cache) the wedge graph and the zero normal
+ * equations, erdp_joint_add adds a block of faces' moments into them (in
+ * face order, every face once). erdp_fit_joint_ls then solves from `prior`
+ * (also the warm start), rounds, refines; writes the integer values to vals
+ * and fills the report fields it knows (se_unrounded unless
+ * ERDP_FIT_NO_UNROUNDED, from c->mo; se_rounded, se_final, iterations,
+ * empty_wedges, refined); u receives the real-valued solution. It frees js,
+ * as erdp_joint_free does on the way out of a failed fit. */
+typedef struct erdp_joint {
+    double *val; /* the matrix on the graph's pattern */
+    double *b;   /* 5 K: the right-hand side, then scratch */
+} erdp_joint;
+erd_status erdp_joint_begin(erdp_fit_ctx *c, erdp_joint *js);
+void erdp_joint_add(const erdp_fit_ctx *c, erdp_joint *js, const erdp_moments *mo);
+void erdp_joint_free(const erdp_fit_ctx *c, erdp_joint *js);
+erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, erdp_joint *js, const double *prior, double *u,
                              uint16_t *vals, erd_fit_report *rep);
 
 /* The fit of one channel: `image` is that channel's plane (1 channel, the

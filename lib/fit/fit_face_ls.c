@@ -57,20 +57,24 @@ static double det_small(int n, double A[3][3])
            A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
 }
 
-erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty)
+erd_status erdp_face_ls_begin(const erdp_fit_ctx *c, erdp_face_ls *fl)
 {
     const erd_mesh *m = c->mesh;
-    const erdp_moments *mo = &c->mo;
-    double *sum, *wsum;
-    uint32_t f, k, nempty = 0;
-
-    sum = erdp_calloc(c->a, (size_t)m->nwedges * 2 + 1, sizeof(double));
-    if (sum == NULL)
+    fl->sum = erdp_calloc(c->a, (size_t)m->nwedges * 2 + 1, sizeof(double));
+    if (fl->sum == NULL)
         return ERD_E_NOMEM;
-    wsum = sum + m->nwedges;
-    for (f = 0; f < m->nfaces; f++) {
+    fl->wsum = fl->sum + m->nwedges;
+    return ERD_OK;
+}
+
+void erdp_face_ls_add(const erdp_fit_ctx *c, erdp_face_ls *fl, const erdp_moments *mo)
+{
+    const erd_mesh *m = c->mesh;
+    double *sum = fl->sum, *wsum = fl->wsum;
+    uint32_t f, k;
+    for (f = mo->base; f < mo->base + mo->nfaces; f++) {
         const uint32_t *fv = m->face_v + 3 * (size_t)f, *fw = m->face_w + 3 * (size_t)f;
-        const double *r = mo->r + 3 * (size_t)f;
+        const double *r = erdp_moments_r(mo, f);
         double M[9];
         int U[3], F[3], nu = 0, nfix = 0, i, j;
         double A[3][3], b[3], x[3], zf[3], tr = 0.0, det, wt;
@@ -86,7 +90,7 @@ erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty)
                 F[nfix++] = i;
             }
         }
-        if (nu == 0 || mo->n[f] < (uint32_t)nu)
+        if (nu == 0 || erdp_moments_n(mo, f) < (uint32_t)nu)
             continue;
         for (i = 0; i < nu; i++) {
             b[i] = r[U[i]];
@@ -99,13 +103,20 @@ erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty)
         det = det_small(nu, A);
         if (!(tr > 0.0) || det < 1e-9 * pow(tr, nu) || !solve_small(nu, A, b, x))
             continue;
-        wt = c->o->weighted_mean ? (double)mo->n[f] : 1.0;
+        wt = c->o->weighted_mean ? (double)erdp_moments_n(mo, f) : 1.0;
         for (i = 0; i < nu; i++) {
             k = fw[U[i]];
             sum[k] += wt * x[i];
             wsum[k] += wt;
         }
     }
+}
+
+void erdp_face_ls_end(const erdp_fit_ctx *c, erdp_face_ls *fl, double *u, uint32_t *empty)
+{
+    const erd_mesh *m = c->mesh;
+    const double *sum = fl->sum, *wsum = fl->wsum;
+    uint32_t k, nempty = 0;
     for (k = 0; k < m->nwedges; k++) {
         uint32_t v = m->wedge_vert[k];
         if (!c->vert_multi[v]) {
@@ -120,7 +131,18 @@ erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty)
             u[k] = erdp_line_search_wedge(c, c->o->mmsodd, k);
         }
     }
-    erdp_free(c->a, sum);
+    erdp_free(c->a, fl->sum);
+    fl->sum = fl->wsum = NULL;
     *empty = nempty;
+}
+
+erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty)
+{
+    erdp_face_ls fl;
+    erd_status st = erdp_face_ls_begin(c, &fl);
+    if (st != ERD_OK)
+        return st;
+    erdp_face_ls_add(c, &fl, &c->mo);
+    erdp_face_ls_end(c, &fl, u, empty);
     return ERD_OK;
 }

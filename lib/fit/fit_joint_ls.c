@@ -16,47 +16,34 @@
 #include "fit/fit_sparse.h"
 #include "model/raster.h"
 
-erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
-                             uint16_t *vals, erd_fit_report *rep)
+erd_status erdp_joint_begin(erdp_fit_ctx *c, erdp_joint *js)
 {
-    erd_mesh *m = c->mesh;
-    const erdp_moments *mo = &c->mo;
-    const erd_fit_options *o = c->o;
-    erdp_wedge_graph *g;
-    uint32_t K = m->nwedges, nnz, f, k, nfree = 0, nempty = 0, sweep;
-    const uint32_t step = o->value_step > 0 ? o->value_step : 1,
-                   qmax = erdp_grid_qmax(m->maxval, step);
-    double *val = NULL, *b = NULL, *rhs = NULL, *grad = NULL, *ui = NULL, *dsave = NULL,
-           mean_diag = 0.0;
-    uint8_t *mask = NULL;
-    uint16_t *refined = NULL;
-    uint64_t *face_se = NULL;
-    int iters;
-    erd_status st = ERD_OK;
-
+    const erd_mesh *m = c->mesh;
+    erd_status st;
+    memset(js, 0, sizeof *js);
     if (c->cache->graph == NULL) {
         st = erdp_wedge_graph_build(m, c->a, &c->cache->graph);
         if (st != ERD_OK)
             return st;
     }
-    g = c->cache->graph;
-    nnz = g->row[K];
-    val = erdp_calloc(c->a, (size_t)nnz + 1, sizeof(double));
-    b = erdp_calloc(c->a, (size_t)K * 5 + 1, sizeof(double));
-    mask = erdp_calloc(c->a, (size_t)K + 1, 1);
-    refined = erdp_malloc_array(c->a, (size_t)K + 1, sizeof(uint16_t));
-    if (val == NULL || b == NULL || mask == NULL || refined == NULL) {
-        st = ERD_E_NOMEM;
-        goto done;
+    js->val = erdp_calloc(c->a, (size_t)c->cache->graph->row[m->nwedges] + 1, sizeof(double));
+    js->b = erdp_calloc(c->a, (size_t)m->nwedges * 5 + 1, sizeof(double));
+    if (js->val == NULL || js->b == NULL) {
+        erdp_joint_free(c, js);
+        return ERD_E_NOMEM;
     }
-    rhs = b + K;
-    grad = rhs + K;
-    ui = grad + K;
-    dsave = ui + K;
+    return ERD_OK;
+}
 
-    for (f = 0; f < m->nfaces; f++) {
+void erdp_joint_add(const erdp_fit_ctx *c, erdp_joint *js, const erdp_moments *mo)
+{
+    const erd_mesh *m = c->mesh;
+    const erdp_wedge_graph *g = c->cache->graph;
+    double *val = js->val, *b = js->b;
+    uint32_t f;
+    for (f = mo->base; f < mo->base + mo->nfaces; f++) {
         const uint32_t *w = m->face_w + 3 * (size_t)f;
-        const double *r = mo->r + 3 * (size_t)f;
+        const double *r = erdp_moments_r(mo, f);
         uint32_t slot[9];
         double M[9];
         int i;
@@ -67,8 +54,42 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
         for (i = 0; i < 3; i++)
             b[w[i]] += r[i];
     }
-    if (c->flags & ERDP_FIT_NO_UNROUNDED)
-        erdp_moments_free(&c->mo, c->a); /* from here on N and b say it all */
+}
+
+void erdp_joint_free(const erdp_fit_ctx *c, erdp_joint *js)
+{
+    erdp_free(c->a, js->val);
+    erdp_free(c->a, js->b);
+    js->val = js->b = NULL;
+}
+
+erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, erdp_joint *js, const double *prior, double *u,
+                             uint16_t *vals, erd_fit_report *rep)
+{
+    erd_mesh *m = c->mesh;
+    const erd_fit_options *o = c->o;
+    const erdp_wedge_graph *g = c->cache->graph;
+    uint32_t K = m->nwedges, k, nfree = 0, nempty = 0, sweep;
+    const uint32_t step = o->value_step > 0 ? o->value_step : 1,
+                   qmax = erdp_grid_qmax(m->maxval, step);
+    double *val = js->val, *b = js->b, *rhs, *grad, *ui, *dsave, mean_diag = 0.0;
+    uint8_t *mask = NULL;
+    uint16_t *refined = NULL;
+    uint64_t *face_se = NULL;
+    int iters;
+    erd_status st = ERD_OK;
+
+    mask = erdp_calloc(c->a, (size_t)K + 1, 1);
+    refined = erdp_malloc_array(c->a, (size_t)K + 1, sizeof(uint16_t));
+    if (mask == NULL || refined == NULL) {
+        st = ERD_E_NOMEM;
+        goto done;
+    }
+    rhs = b + K;
+    grad = rhs + K;
+    ui = grad + K;
+    dsave = ui + K;
+
     for (k = 0; k < K; k++) {
         double d = g->diag[k] == UINT32_MAX ? 0.0 : val[g->diag[k]];
         int fr = o->all_free || c->vert_multi[m->wedge_vert[k]];
@@ -107,7 +128,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
     rep->iterations = (uint32_t)iters;
     rep->empty_wedges = nempty;
     if (!(c->flags & ERDP_FIT_NO_UNROUNDED))
-        rep->se_unrounded = erdp_moments_total_se(m, mo, u);
+        rep->se_unrounded = erdp_moments_total_se(m, &c->mo, u);
 
     for (k = 0; k < K; k++)
         vals[k] = erdp_round_grid(u[k], m->maxval, o->value_step);
@@ -180,8 +201,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, const double *prior, double *u,
         }
     }
 done:
-    erdp_free(c->a, val);
-    erdp_free(c->a, b);
+    erdp_joint_free(c, js);
     erdp_free(c->a, mask);
     erdp_free(c->a, refined);
     erdp_free(c->a, face_se);

@@ -49,6 +49,7 @@ typedef struct moments_job {
     const erd_mesh *mesh;
     const uint16_t *img;
     erdp_moments *mo;
+    uint32_t f0;
 } moments_job;
 
 static void moments_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
@@ -56,12 +57,13 @@ static void moments_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
     const moments_job *j = ctx;
     const erd_mesh *mesh = j->mesh;
     erdp_moments *mo = j->mo;
-    uint32_t f;
+    uint32_t i0;
     (void)t;
-    for (f = begin; f < end; f++) {
+    for (i0 = begin; i0 < end; i0++) {
+        uint32_t f = j->f0 + i0;
         erdp_face_walk wk;
         erdp_span s;
-        double M[9] = {0}, R[3] = {0}, S = 0.0, inv, de[3], *u = mo->m + 6 * (size_t)f;
+        double M[9] = {0}, R[3] = {0}, S = 0.0, inv, de[3], *u = mo->m + 6 * (size_t)i0;
         uint64_t cnt = 0;
         int i;
         erdp_face_walk_init(&wk, mesh, f);
@@ -73,39 +75,53 @@ static void moments_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
             cnt += s.count;
         }
         erdp_moments_pack(M, u);
-        memcpy(mo->r + 3 * (size_t)f, R, sizeof R);
-        mo->s[f] = S;
-        mo->n[f] = cnt > UINT32_MAX ? UINT32_MAX : (uint32_t)cnt;
+        memcpy(mo->r + 3 * (size_t)i0, R, sizeof R);
+        mo->s[i0] = S;
+        mo->n[i0] = cnt > UINT32_MAX ? UINT32_MAX : (uint32_t)cnt;
     }
+}
+
+erd_status erdp_moments_alloc(erdp_moments *mo, uint32_t cap, const erd_allocator *a)
+{
+    memset(mo, 0, sizeof *mo);
+    mo->cap = cap;
+    mo->m = erdp_malloc_array(a, (size_t)cap * 6 + 1, sizeof(double));
+    mo->r = erdp_malloc_array(a, (size_t)cap * 3 + 1, sizeof(double));
+    mo->s = erdp_malloc_array(a, (size_t)cap + 1, sizeof(double));
+    mo->n = erdp_malloc_array(a, (size_t)cap + 1, sizeof(uint32_t));
+    if (mo->m == NULL || mo->r == NULL || mo->s == NULL || mo->n == NULL) {
+        erdp_moments_free(mo, a);
+        return ERD_E_NOMEM;
+    }
+    return ERD_OK;
+}
+
+void erdp_moments_fill(const erd_mesh *mesh, const uint16_t *img, uint32_t threads, uint32_t f0,
+                       uint32_t f1, erdp_moments *mo)
+{
+    moments_job j;
+    j.mesh = mesh;
+    j.img = img;
+    j.mo = mo;
+    j.f0 = f0;
+    mo->base = f0;
+    mo->nfaces = f1 - f0;
+    (void)erdp_parallel_ranges(threads, f1 - f0, ERDP_FIT_FACES_PER_TASK, moments_range, &j);
 }
 
 erd_status erdp_moments_compute(const erd_mesh *mesh, const uint16_t *img,
                                 const erd_allocator *a, uint32_t threads, erdp_moments *out)
 {
-    erdp_moments mo;
-    moments_job j;
-    uint32_t nf = mesh->nfaces;
-    memset(&mo, 0, sizeof mo);
-    mo.nfaces = nf;
-    mo.m = erdp_calloc(a, (size_t)nf * 6, sizeof(double));
-    mo.r = erdp_calloc(a, (size_t)nf * 3, sizeof(double));
-    mo.s = erdp_calloc(a, nf, sizeof(double));
-    mo.n = erdp_calloc(a, nf, sizeof(uint32_t));
-    if (mo.m == NULL || mo.r == NULL || mo.s == NULL || mo.n == NULL) {
-        erdp_moments_free(&mo, a);
-        return ERD_E_NOMEM;
-    }
-    j.mesh = mesh;
-    j.img = img;
-    j.mo = &mo;
-    (void)erdp_parallel_ranges(threads, nf, ERDP_FIT_FACES_PER_TASK, moments_range, &j);
-    *out = mo;
+    erd_status st = erdp_moments_alloc(out, mesh->nfaces, a);
+    if (st != ERD_OK)
+        return st;
+    erdp_moments_fill(mesh, img, threads, 0, mesh->nfaces, out);
     return ERD_OK;
 }
 
 double erdp_moments_face_se(const erdp_moments *mo, uint32_t f, const double z[3])
 {
-    const double *r = mo->r + 3 * (size_t)f;
+    const double *r = erdp_moments_r(mo, f);
     double M[9], q = 0.0;
     int i, j;
     erdp_moments_m(mo, f, M);
@@ -115,14 +131,14 @@ double erdp_moments_face_se(const erdp_moments *mo, uint32_t f, const double z[3
             row += M[3 * i + j] * z[j];
         q += z[i] * (row - 2.0 * r[i]);
     }
-    return q + mo->s[f];
+    return q + mo->s[f - mo->base];
 }
 
 double erdp_moments_total_se(const erd_mesh *mesh, const erdp_moments *mo, const double *u)
 {
     double total = 0.0;
     uint32_t f;
-    for (f = 0; f < mo->nfaces; f++) {
+    for (f = mo->base; f < mo->base + mo->nfaces; f++) {
         const uint32_t *w = mesh->face_w + 3 * (size_t)f;
         double z[3];
         z[0] = u[w[0]];

@@ -296,6 +296,68 @@ static void brute_gradient(const erd_mesh *m, const erd_image *img, const double
         }
 }
 
+/* A fit that needs no se_unrounded streams the moments a block of faces
+ * at a time into the normal equations (and the paper's prior): the values
+ * and the exact errors are those of the fit that holds every face's
+ * moments. A mesh of several blocks (more than 65536 faces), constrained
+ * edges (multi-wedge vertices) included, 1 and 2 threads. */
+START_TEST(streamed_moments_give_the_same_joint_fit)
+{
+    uint64_t rng = 77;
+    int constrained = 0;
+    erd_mesh *m = tm_cdt_mesh(500, 400, 8, 90000, 40, &rng, &constrained);
+    erd_image *img = tm_synthetic_image(500, 400, 8, &rng);
+    uint32_t nw, t;
+    uint16_t *want;
+    double *uw, *us;
+    ck_assert_ptr_nonnull(m);
+    ck_assert(constrained);
+    ck_assert_uint_gt(erd_mesh_triangle_count(m), 2 * 65536);
+    nw = erd_mesh_wedge_count(m);
+    want = malloc((size_t)nw * sizeof *want);
+    uw = malloc((size_t)nw * sizeof *uw);
+    us = malloc((size_t)nw * sizeof *us);
+    ck_assert_ptr_nonnull(want);
+    ck_assert_ptr_nonnull(uw);
+    ck_assert_ptr_nonnull(us);
+    for (t = 1; t <= 2; t++) {
+        erd_fit_options o;
+        erd_fit_report whole, streamed;
+        erd_fit_options_init(&o);
+        o.threads = t;
+        o.value_step = 2;
+        erd_fit_report_init(&whole);
+        erd_fit_report_init(&streamed);
+        ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &whole, uw, 0, NULL), ERD_OK);
+        memcpy(want, erd_mesh_wedge_values(m), (size_t)nw * sizeof *want);
+        ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &streamed, us,
+                                            ERDP_FIT_NO_UNROUNDED, NULL),
+                         ERD_OK);
+        /* the real solution too, bit for bit: the ridge pulls it towards
+         * the prior, so a prior summed from fewer faces would show */
+        ck_assert_msg(memcmp(uw, us, (size_t)nw * sizeof *uw) == 0,
+                      "%u threads: the streamed moments give another solution", (unsigned)t);
+        ck_assert_msg(memcmp(want, erd_mesh_wedge_values(m), (size_t)nw * sizeof *want) == 0,
+                      "%u threads: the streamed moments give other values", (unsigned)t);
+        ck_assert_msg(streamed.se_final == whole.se_final &&
+                          streamed.se_rounded == whole.se_rounded &&
+                          streamed.iterations == whole.iterations &&
+                          streamed.refined == whole.refined &&
+                          streamed.empty_wedges == whole.empty_wedges,
+                      "%u threads: se %llu streamed, %llu whole", (unsigned)t,
+                      (unsigned long long)streamed.se_final,
+                      (unsigned long long)whole.se_final);
+        ck_assert(whole.se_unrounded >= 0.0);
+        ck_assert(streamed.se_unrounded == -1.0); /* not wanted, not computed */
+    }
+    free(want);
+    free(uw);
+    free(us);
+    erd_image_destroy(img);
+    erd_mesh_destroy(m);
+}
+END_TEST
+
 START_TEST(joint_ls_gradient_vanishes)
 {
     uint64_t rng = 1234 + (uint64_t)_i;
@@ -893,6 +955,7 @@ int main(void)
     tcase_add_loop_test(tc, wedge_counts_follow_the_constraints_on_cdts, 0, 4);
     tcase_add_test(tc, create_with_values_and_clone);
     tcase_add_loop_test(tf, joint_ls_gradient_vanishes, 0, 3);
+    tcase_add_test(tf, streamed_moments_give_the_same_joint_fit);
     tcase_add_loop_test(tf, joint_ls_beats_face_ls_and_refinement_never_hurts, 0, 6);
     tcase_add_loop_test(tf, joint_ls_recovers_rendered_values, 0, 6);
     tcase_add_loop_test(tf, face_ls_recovers_rendered_values, 0, 4);
