@@ -650,6 +650,11 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
             return greedy(&g, out, report);
     }
 
+    /* the edges first: their gradient maps and the MMSODD map are each a
+     * few bytes a pixel, and need not be held at once */
+    st = fixed_points(&g, &fixed, &segs);
+    if (st != ERD_OK)
+        goto done;
     erdp_mmsodd_params_default(&mp);
     mp.binomial_taps = cfg.mmsodd_taps;
     mp.symmetric_ext = cfg.mmsodd_symmetric != 0;
@@ -662,9 +667,6 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         goto done;
     }
     g.mm = mm;
-    st = fixed_points(&g, &fixed, &segs);
-    if (st != ERD_OK)
-        goto done;
     erdp_ed_params_default(&g.sp.ed);
     g.sp.ed.gamma = cfg.ed_gamma;
     g.sp.ed.taken_feedback = cfg.ed_taken_feedback != 0;
