@@ -36,14 +36,14 @@ uint32_t erdp_get_bits(erdp_rc_dec *d, unsigned n)
 
 int erdp_get_eg(erdp_rc_dec *d, erdp_eg *m, uint32_t max, uint32_t *v)
 {
-    /* v + 1 <= max + 1 has at most nmax + 1 bits, so n <= nmax. */
-    unsigned nmax = 0, n = 0, i;
+    /* v + 1 <= max + 1 has at most nmax + 1 bits (nmax = floor(log2(max +
+     * 1))), so n <= nmax: n > nmax exactly when (max + 1) >> n is 0,
+     * checked as the prefix grows (it is short; nmax would take a loop). */
+    unsigned n = 0, i;
     uint64_t w;
-    while ((((uint64_t)max + 1) >> (nmax + 1)) != 0)
-        nmax++;
     while (erdp_rc_get(d, erdp_eg_prefix_ctx(m, n))) {
         n++;
-        if (n > nmax)
+        if ((((uint64_t)max + 1) >> n) == 0)
             return -1;
     }
     w = 1;

@@ -352,8 +352,8 @@ static uint32_t rank_position(const uint32_t *rank, uint32_t n, uint32_t key)
 /* Positions in raster order from the map; segments to index pairs. */
 static erd_status collect(dec_ctx *c)
 {
-    size_t p, npix = (size_t)c->npix;
-    uint32_t n = 0, i;
+    size_t p, npix = (size_t)c->npix, row = 0; /* row: the start of row y */
+    uint32_t n = 0, i, y = 0;
     c->rank = erdp_malloc_array(&c->a, c->nv, sizeof *c->rank);
     c->xy = erdp_malloc_array(&c->a, c->nv, 2 * sizeof *c->xy);
     c->idx = erdp_malloc_array(&c->a, (size_t)c->nsegs + 1, 2 * sizeof *c->idx);
@@ -366,9 +366,13 @@ static erd_status collect(dec_ctx *c)
             break;
         if (n == c->nv)
             return erdp_fail(c->err, ERD_E_INTERNAL, "vertex count mismatch");
+        while (p - row >= c->w) { /* the row of p, stepped: no division a vertex */
+            row += c->w;
+            y++;
+        }
         c->rank[n] = (uint32_t)p;
-        c->xy[2 * n] = (int32_t)(p % c->w);
-        c->xy[2 * n + 1] = (int32_t)(p / c->w);
+        c->xy[2 * n] = (int32_t)(p - row);
+        c->xy[2 * n + 1] = (int32_t)y;
         n++;
     }
     if (n != c->nv)
