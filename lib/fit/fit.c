@@ -228,7 +228,7 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t c
     /* fits evaluate the mesh several times: keep the owned runs (a failure
      * here only costs speed); a values-only fit reads them once */
     if (!(flags & ERDP_FIT_VALUES_ONLY))
-        (void)erdp_mesh_build_spans(mesh);
+        (void)erdp_mesh_build_spans(mesh, ERDP_FIT_SPAN_BYTES_PER_PIXEL);
 
     memset(&c, 0, sizeof c);
     c.mesh = mesh;

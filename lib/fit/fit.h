@@ -154,7 +154,7 @@ void erdp_face_ls_end(const erdp_fit_ctx *c, erdp_face_ls *fl, double *u, uint32
  * as erdp_joint_free does on the way out of a failed fit. */
 typedef struct erdp_joint {
     double *val; /* the matrix on the graph's pattern */
-    double *b;   /* 5 K: the right-hand side, then scratch */
+    double *b;   /* 3 K: the right-hand side, then scratch */
 } erdp_joint;
 erd_status erdp_joint_begin(erdp_fit_ctx *c, erdp_joint *js);
 void erdp_joint_add(const erdp_fit_ctx *c, erdp_joint *js, const erdp_moments *mo);

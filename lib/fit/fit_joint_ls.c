@@ -27,7 +27,7 @@ erd_status erdp_joint_begin(erdp_fit_ctx *c, erdp_joint *js)
             return st;
     }
     js->val = erdp_calloc(c->a, (size_t)c->cache->graph->row[m->nwedges] + 1, sizeof(double));
-    js->b = erdp_calloc(c->a, (size_t)m->nwedges * 5 + 1, sizeof(double));
+    js->b = erdp_calloc(c->a, (size_t)m->nwedges * 3 + 1, sizeof(double));
     if (js->val == NULL || js->b == NULL) {
         erdp_joint_free(c, js);
         return ERD_E_NOMEM;
@@ -72,7 +72,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, erdp_joint *js, const double *prio
     uint32_t K = m->nwedges, k, nfree = 0, nempty = 0, sweep;
     const uint32_t step = o->value_step > 0 ? o->value_step : 1,
                    qmax = erdp_grid_qmax(m->maxval, step);
-    double *val = js->val, *b = js->b, *rhs, *grad, *ui, *dsave, mean_diag = 0.0;
+    double *val = js->val, *b = js->b, *rhs, *grad = NULL, *ui, *dsave, mean_diag = 0.0;
     uint8_t *mask = NULL;
     uint16_t *refined = NULL;
     uint64_t *face_se = NULL;
@@ -85,10 +85,10 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, erdp_joint *js, const double *prio
         st = ERD_E_NOMEM;
         goto done;
     }
+    /* b, rhs and the saved diagonal; the refinement's gradient and integer
+     * values are allocated after the solve, whose scratch is gone then */
     rhs = b + K;
-    grad = rhs + K;
-    ui = grad + K;
-    dsave = ui + K;
+    dsave = rhs + K;
 
     for (k = 0; k < K; k++) {
         double d = g->diag[k] == UINT32_MAX ? 0.0 : val[g->diag[k]];
@@ -148,6 +148,12 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, erdp_joint *js, const double *prio
     /* coordinate descent on the value grid (integers when value_step is 1)
      * on SE(u) = u'Nu - 2b'u + s: with the gradient half g = N u - b, a step
      * delta at k changes SE by N_kk delta^2 + 2 delta g_k */
+    grad = erdp_malloc_array(c->a, (size_t)K * 2 + 1, sizeof(double));
+    if (grad == NULL) {
+        st = ERD_E_NOMEM;
+        goto done;
+    }
+    ui = grad + K;
     memcpy(refined, vals, (size_t)K * sizeof(uint16_t));
     for (k = 0; k < K; k++)
         ui[k] = refined[k];
@@ -202,6 +208,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, erdp_joint *js, const double *prio
     }
 done:
     erdp_joint_free(c, js);
+    erdp_free(c->a, grad);
     erdp_free(c->a, mask);
     erdp_free(c->a, refined);
     erdp_free(c->a, face_se);

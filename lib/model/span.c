@@ -168,7 +168,7 @@ void erdp_mesh_drop_spans(erd_mesh *m)
     m->spans = NULL;
 }
 
-erd_status erdp_mesh_build_spans(erd_mesh *m)
+erd_status erdp_mesh_build_spans(erd_mesh *m, double max_bytes_per_pixel)
 {
     const erd_allocator *a = &m->alloc;
     uint32_t *first, f;
@@ -194,6 +194,12 @@ erd_status erdp_mesh_build_spans(erd_mesh *m)
         }
     }
     first[m->nfaces] = (uint32_t)n;
+    if (max_bytes_per_pixel > 0.0 &&
+        (double)n * sizeof *spans + (double)m->nfaces * sizeof *first >
+            max_bytes_per_pixel * (double)m->width * (double)m->height) {
+        erdp_free(a, first); /* a dense mesh: its walks run the iterator */
+        return ERD_OK;
+    }
     spans = erdp_malloc_array(a, n ? n : 1, sizeof *spans);
     if (spans == NULL) {
         erdp_free(a, first);

@@ -134,13 +134,20 @@ static inline void erdp_span_e(const erdp_face_iter *it, const erdp_span *s, int
  * it->e0, it->de and it->dy (1-D meshes included), and it->w. */
 void erdp_face_coeffs(erdp_face_iter *it, const erd_mesh *m, uint32_t f);
 
-/* Build m's span cache (no-op when present or 1-D). ERD_OK; ERD_E_NOMEM or
+/* Build m's span cache (no-op when present or 1-D, and when it would take
+ * more than max_bytes_per_pixel, if that is > 0). ERD_OK; ERD_E_NOMEM or
  * ERD_E_LIMIT leave the mesh without a cache (walks still work). */
-erd_status erdp_mesh_build_spans(erd_mesh *m);
+erd_status erdp_mesh_build_spans(erd_mesh *m, double max_bytes_per_pixel);
 
-/* Free m's span cache (walks then run the iterator; results are the same).
- * About 12 bytes a pixel for a mesh a generator hands back or holds while
- * it makes others. */
+/* What a fit lets the cache take: it saves about 40 % of an exact-error
+ * pass (erd-bench raster: squared_error against squared_error_cold), a few
+ * per cent of a fit, and a dense mesh's runs (3-4 bytes a pixel at 4 % of
+ * the pixels) would set an encoder's peak memory. */
+#define ERDP_FIT_SPAN_BYTES_PER_PIXEL 2.0
+
+/* Free m's span cache (walks then run the iterator; results are the same):
+ * up to 2 bytes a pixel a generator hands back or holds while it makes
+ * others. */
 void erdp_mesh_drop_spans(erd_mesh *m);
 
 typedef struct erdp_face_walk {

@@ -162,7 +162,7 @@ START_TEST(border_heavy_meshes_follow_the_literal_rule)
         }
         ck_assert_status(erd_mesh_squared_error(m, ref, &se), ERD_OK);
         ck_assert_uint_eq(se, se_ref);
-        ck_assert_status(erdp_mesh_build_spans(m), ERD_OK);
+        ck_assert_status(erdp_mesh_build_spans(m, 0.0), ERD_OK);
         ck_assert_status(erd_mesh_render(m, &b), ERD_OK);
         ck_assert_mem_eq(erd_image_cdata(a), erd_image_cdata(b), (size_t)w * h * sizeof(uint16_t));
         ck_assert_status(erd_mesh_squared_error(m, ref, &se), ERD_OK);
@@ -190,7 +190,10 @@ START_TEST(span_cache_matches_the_iterator)
     ck_assert(m->span_first == NULL);
     ck_assert_status(erd_mesh_render(m, &a), ERD_OK);
     ck_assert_status(erd_mesh_squared_error(m, a, &se0), ERD_OK);
-    ck_assert_status(erdp_mesh_build_spans(m), ERD_OK);
+    /* a budget below the cache's size leaves the mesh without one */
+    ck_assert_status(erdp_mesh_build_spans(m, 0.01), ERD_OK);
+    ck_assert(m->span_first == NULL);
+    ck_assert_status(erdp_mesh_build_spans(m, 0.0), ERD_OK);
     ck_assert(m->span_first != NULL);
     for (f = 0; f < m->nfaces; f++) {
         erdp_face_iter it;
@@ -775,7 +778,7 @@ START_TEST(fast_render_writes_each_pixel_exactly)
         ck_assert_msg(memcmp(erd_image_cdata(a), erd_image_cdata(b), np * sizeof(uint16_t)) == 0,
                       "%ux%u: a pixel not written (or written from the image)", w, h);
         check_values(m, a);
-        ck_assert_status(erdp_mesh_build_spans(m), ERD_OK);
+        ck_assert_status(erdp_mesh_build_spans(m, 0.0), ERD_OK);
         ck_assert_status(erd_mesh_render(m, &c), ERD_OK);
         ck_assert_msg(memcmp(erd_image_cdata(a), erd_image_cdata(c), np * sizeof(uint16_t)) == 0,
                       "%ux%u: the fast path and the span path differ", w, h);
@@ -819,7 +822,7 @@ START_TEST(threaded_render_is_the_render)
         }
         for (pass = 0; pass < 2; pass++) { /* without, then with the span cache */
             if (pass == 1)
-                ck_assert_status(erdp_mesh_build_spans(m), ERD_OK);
+                ck_assert_status(erdp_mesh_build_spans(m, 0.0), ERD_OK);
             ck_assert_status(erd_mesh_render(m, &one), ERD_OK);
             for (k = 0; k < sizeof counts / sizeof counts[0]; k++) {
                 erd_render_options o;
