@@ -139,6 +139,7 @@ static erd_status extract(const erd_image *img, const erdp_edge_params *p, uint3
         stats->kept_chains = chains.n;
         st = erdp_chains_place(&chains, &g, p->side, &ra);
     }
+    erdp_gradient_free(&g, &ra); /* 12 bytes a pixel, not needed by the polylines */
     if (st == ERD_OK && max_points > 0)
         st = erdp_pslg_build(&chains, w, h, p, max_points, &ra, out, stats);
     if (st == ERD_OK && out2 != NULL && max_points2 > 0) {
@@ -149,7 +150,6 @@ static erd_status extract(const erd_image *img, const erdp_edge_params *p, uint3
             erdp_pslg_free(out, &ra);
     }
     erdp_chains_free(&chains, &ra);
-    erdp_gradient_free(&g, &ra);
     if (st != ERD_OK)
         memset(out, 0, sizeof *out);
     return st;
