@@ -330,18 +330,20 @@ static const double *gx_row(stream *s, int64_t q)
     return ring_slot(&s->gx, q);
 }
 
-/* Rows y0 .. y1-1 of the map, with their own rings (each row is computed
- * from the image alone, so a band gives the rows the whole pass gives). */
-static erd_status mmsodd_band(const erd_image *img, const erdp_mmsodd_params *use,
-                              const erd_allocator *a, float *m, uint32_t y0, uint32_t y1)
+/* Rows y0 .. y1-1 of the map of the w x h samples `data` into out (row y0
+ * first), with their own rings (each row is computed from the image alone,
+ * so a band gives the rows the whole pass gives). */
+static erd_status mmsodd_band(const uint16_t *data, uint32_t w, uint32_t h,
+                              const erdp_mmsodd_params *use, const erd_allocator *a, float *out0,
+                              uint32_t y0, uint32_t y1)
 {
     stream s;
-    uint32_t w = erd_image_width(img), h = erd_image_height(img), x, k;
+    uint32_t x, k;
     double *xx, *yy, *xy;
     size_t nt, nrows;
     int64_t y;
     memset(&s, 0, sizeof s);
-    s.data = erd_image_cdata(img);
+    s.data = data;
     s.w = w;
     s.h = h;
     s.sym = use->symmetric_ext != 0;
@@ -371,7 +373,7 @@ static erd_status mmsodd_band(const erd_image *img, const erdp_mmsodd_params *us
     for (k = 0; k < nt + 6; k++)
         s.t.held[k] = -1;
     for (y = y0; y < (int64_t)y1; y++) {
-        float *out = m + (size_t)y * w;
+        float *out = out0 + (size_t)(y - y0) * w;
         rows(g_row(&s, y), xx, &s.d2, s.sym, w, 1);
         col_row(&s, g_row, &s.d2, y, yy);
         col_row(&s, gx_row, &s.d1, y, xy);
@@ -394,7 +396,9 @@ typedef struct band_job {
 static void band_range(void *ctx, uint32_t t, uint32_t begin, uint32_t end)
 {
     band_job *j = ctx;
-    j->st[t] = mmsodd_band(j->img, j->use, j->a, j->m, begin, end);
+    j->st[t] = mmsodd_band(erd_image_cdata(j->img), erd_image_width(j->img),
+                           erd_image_height(j->img), j->use, j->a,
+                           j->m + (size_t)begin * erd_image_width(j->img), begin, end);
 }
 
 /* The smooth-first map in bands of at least 64 rows: a band recomputes the
@@ -437,4 +441,21 @@ erd_status erdp_mmsodd(const erd_image *img, const erdp_mmsodd_params *p,
     }
     *out = m;
     return ERD_OK;
+}
+
+erd_status erdp_mmsodd_rows(const uint16_t *data, uint32_t w, uint32_t h,
+                            const erdp_mmsodd_params *p, const erd_allocator *a, uint32_t y0,
+                            uint32_t y1, float *out)
+{
+    erdp_mmsodd_params use;
+    if (p == NULL)
+        erdp_mmsodd_params_default(&use);
+    else
+        use = *p;
+    if (data == NULL || a == NULL || out == NULL || w == 0 || h == 0 || y0 > y1 || y1 > h ||
+        use.binomial_taps % 2 == 0 || use.binomial_taps > ERDP_MMSODD_MAX_TAPS)
+        return ERD_E_INVALID_ARG;
+    if (!use.smooth_first)
+        return ERD_E_UNSUPPORTED;
+    return mmsodd_band(data, w, h, &use, a, out, y0, y1);
 }

@@ -183,13 +183,17 @@ static erd_status joint_from_moments(erdp_fit_ctx *c, double *prior, double *u, 
     } while (f0 < nf);
     if (c->flags & ERDP_FIT_NO_UNROUNDED)
         erdp_moments_free(&c->mo, c->a); /* N and b say it all now */
-    erdp_face_ls_end(c, &fl, prior, &empty);
+    if ((st = erdp_face_ls_end(c, &fl, prior, &empty)) != ERD_OK) {
+        erdp_joint_free(c, &js);
+        return st;
+    }
     return erdp_fit_joint_ls(c, &js, prior, u, vals, rep);
 }
 
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t channel,
                               const erd_fit_options *opts, erd_fit_report *report,
-                              double *u_out, unsigned flags, erdp_fit_cache *cache)
+                              double *u_out, unsigned flags, erdp_fit_cache *cache,
+                              const erdp_mm_rows *mm_rows)
 {
     erdp_fit_cache local = {NULL, NULL};
     erd_fit_options o;
@@ -237,6 +241,7 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t c
     c.o = &o;
     c.a = &mesh->alloc;
     c.mmsodd = o.mmsodd;
+    c.mm_rows = o.mmsodd == NULL ? mm_rows : NULL;
     c.flags = flags;
     c.cache = cache != NULL ? cache : &local;
     if (c.cache->mesh != mesh) /* a cache of another mesh: start afresh */
@@ -286,6 +291,7 @@ done:
     erdp_fit_cache_free(&local, &mesh->alloc);
     erdp_moments_free(&c.mo, c.a);
     erdp_free(c.a, c.mmsodd_owned);
+    erdp_free(c.a, c.mm_row);
     erdp_free(c.a, c.vert_multi);
     erdp_free(c.a, u);
     erdp_free(c.a, vals);
@@ -308,7 +314,7 @@ erd_status erdp_mesh_fit_channels(erd_mesh *mesh, const erd_image *image,
     if (mesh == NULL)
         return ERD_E_INVALID_ARG;
     if (mesh->channels == 1)
-        return erdp_mesh_fit_core(mesh, image, 0, opts, report, NULL, flags, cache);
+        return erdp_mesh_fit_core(mesh, image, 0, opts, report, NULL, flags, cache, NULL);
     if (!erdp_mesh_image_ok(mesh, image) || image->bits != mesh->bits)
         return erdp_mesh_fail(mesh, ERD_E_INVALID_ARG,
                               "fit: the image must be %ux%u, %u channels, %u bits", mesh->width,
@@ -346,7 +352,7 @@ erd_status erdp_mesh_fit_channels(erd_mesh *mesh, const erd_image *image,
         plane.data = planes + c * npix;
         erd_fit_report_init(&one);
         st = erdp_mesh_fit_core(mesh, &plane, c, &oc, &one, NULL, flags,
-                                cache != NULL ? cache : &local);
+                                cache != NULL ? cache : &local, NULL);
         sum.se_unrounded = one.se_unrounded < 0.0 || sum.se_unrounded < 0.0
                                ? -1.0 : sum.se_unrounded + one.se_unrounded;
         sum.se_rounded += one.se_rounded;

@@ -20,6 +20,18 @@ typedef struct erdp_fit_cache {
 
 void erdp_fit_cache_free(erdp_fit_cache *cache, const erd_allocator *a);
 
+/* Rows of an MMSODD map made on demand: the generator's, which it does not
+ * hold through every fit. rows(ctx, y0, y1, out) writes rows y0 .. y1-1 of
+ * the map into out (width floats a row); a fit without the map reads the
+ * few values its line-search fallback needs from it. */
+typedef struct erdp_mm_rows {
+    erd_status (*rows)(const void *ctx, uint32_t y0, uint32_t y1, float *out);
+    const void *ctx;
+} erdp_mm_rows;
+
+/* Rows of the map a fit keeps from erdp_mm_rows. */
+#define ERDP_FIT_MM_ROWS 4
+
 typedef struct erdp_fit_ctx {
     erd_mesh *mesh;
     const erd_image *image;
@@ -28,6 +40,10 @@ typedef struct erdp_fit_ctx {
     const erd_allocator *a;
     const float *mmsodd;       /* NULL when unavailable */
     float *mmsodd_owned;       /* computed here, freed by fit.c */
+    const erdp_mm_rows *mm_rows; /* when mmsodd is NULL, or NULL */
+    float *mm_row;             /* ERDP_FIT_MM_ROWS rows of it, made when read */
+    int64_t mm_row_y[ERDP_FIT_MM_ROWS]; /* the row each holds, -1: none */
+    uint32_t mm_row_next;      /* the slot the next row replaces */
     uint8_t *vert_multi;       /* per vertex: its wedges are "multi-wedge" */
     erdp_moments mo;           /* per-face moments (FACE_LS, JOINT_LS) */
     unsigned flags;            /* ERDP_FIT_* */
@@ -122,8 +138,10 @@ static inline uint32_t erdp_grid_index(uint32_t v, uint32_t s)
 erd_status erdp_fit_mmsodd(erdp_fit_ctx *c, const float **map);
 
 /* ERDED line search (docs/algorithms.md 8.2) for wedge k of a multi-wedge
- * vertex, on the MMSODD map; phi(v) when no candidate exists. */
-double erdp_line_search_wedge(const erdp_fit_ctx *c, const float *map, uint32_t k);
+ * vertex, on the MMSODD map `map` (else the rows of c->mm_rows) into *u;
+ * phi(v) when no candidate exists or there is no map. ERD_E_NOMEM, or what
+ * the rows return. */
+erd_status erdp_line_search_wedge(erdp_fit_ctx *c, const float *map, uint32_t k, double *u);
 
 /* LINE_SEARCH: every wedge value. ERD_E_UNSUPPORTED without an MMSODD map. */
 erd_status erdp_fit_line_search(erdp_fit_ctx *c, double *u);
@@ -141,7 +159,7 @@ typedef struct erdp_face_ls {
 } erdp_face_ls;
 erd_status erdp_face_ls_begin(const erdp_fit_ctx *c, erdp_face_ls *fl);
 void erdp_face_ls_add(const erdp_fit_ctx *c, erdp_face_ls *fl, const erdp_moments *mo);
-void erdp_face_ls_end(const erdp_fit_ctx *c, erdp_face_ls *fl, double *u, uint32_t *empty);
+erd_status erdp_face_ls_end(erdp_fit_ctx *c, erdp_face_ls *fl, double *u, uint32_t *empty);
 
 /* JOINT_LS (docs/algorithms.md 8.5-8.8) in two steps. erdp_joint_begin
  * builds (or takes from the cache) the wedge graph and the zero normal
@@ -166,11 +184,13 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, erdp_joint *js, const double *prio
  * mesh's lattice and bits), the values go to channel `channel` of the mesh
  * with opts->value_step. Like erd_mesh_fit_report(), and it also copies the
  * real-valued wedge values before rounding into u_out[0..K) (may be NULL;
- * LINE_SEARCH: the values themselves), with ERDP_FIT_* flags and an
- * optional cache for this mesh (its geometry serves every channel). */
+ * LINE_SEARCH: the values themselves), with ERDP_FIT_* flags, an optional
+ * cache for this mesh (its geometry serves every channel) and optional
+ * rows of the MMSODD map for a fit whose opts->mmsodd is NULL. */
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t channel,
                               const erd_fit_options *opts, erd_fit_report *report,
-                              double *u_out, unsigned flags, erdp_fit_cache *cache);
+                              double *u_out, unsigned flags, erdp_fit_cache *cache,
+                              const erdp_mm_rows *mm_rows);
 
 /* Every channel of a mesh from an image of the same channels (the colour
  * transform first): the fit of erd_mesh_fit_report(), with ERDP_FIT_*

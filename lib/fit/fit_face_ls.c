@@ -112,11 +112,12 @@ void erdp_face_ls_add(const erdp_fit_ctx *c, erdp_face_ls *fl, const erdp_moment
     }
 }
 
-void erdp_face_ls_end(const erdp_fit_ctx *c, erdp_face_ls *fl, double *u, uint32_t *empty)
+erd_status erdp_face_ls_end(erdp_fit_ctx *c, erdp_face_ls *fl, double *u, uint32_t *empty)
 {
     const erd_mesh *m = c->mesh;
     const double *sum = fl->sum, *wsum = fl->wsum;
     uint32_t k, nempty = 0;
+    erd_status st = ERD_OK;
     for (k = 0; k < m->nwedges; k++) {
         uint32_t v = m->wedge_vert[k];
         if (!c->vert_multi[v]) {
@@ -125,15 +126,17 @@ void erdp_face_ls_end(const erdp_fit_ctx *c, erdp_face_ls *fl, double *u, uint32
             u[k] = sum[k] / wsum[k];
         } else {
             /* no face gave a value: the line search when the caller gave
-             * an MMSODD map (computing one here would cost more than the
-             * whole fit), else phi(v) */
+             * an MMSODD map or its rows (computing one here would cost
+             * more than the whole fit), else phi(v) */
             nempty++;
-            u[k] = erdp_line_search_wedge(c, c->o->mmsodd, k);
+            if (st == ERD_OK)
+                st = erdp_line_search_wedge(c, c->o->mmsodd, k, &u[k]);
         }
     }
     erdp_free(c->a, fl->sum);
     fl->sum = fl->wsum = NULL;
     *empty = nempty;
+    return st;
 }
 
 erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty)
@@ -143,6 +146,5 @@ erd_status erdp_fit_face_ls(erdp_fit_ctx *c, double *u, uint32_t *empty)
     if (st != ERD_OK)
         return st;
     erdp_face_ls_add(c, &fl, &c->mo);
-    erdp_face_ls_end(c, &fl, u, empty);
-    return ERD_OK;
+    return erdp_face_ls_end(c, &fl, u, empty);
 }

@@ -5,7 +5,41 @@
 
 #include "fit/fit.h"
 
-double erdp_line_search_wedge(const erdp_fit_ctx *c, const float *map, uint32_t k)
+/* The map's value at (x, y): from the whole map, or from a row of
+ * c->mm_rows, kept among the last few made (a wedge's candidates lie on
+ * two or three rows, and the next wedges' often on the same). */
+static erd_status map_value(erdp_fit_ctx *c, const float *map, uint32_t x, uint32_t y, float *v)
+{
+    uint32_t w = c->mesh->width, i;
+    erd_status st;
+    if (map != NULL) {
+        *v = map[(size_t)y * w + x];
+        return ERD_OK;
+    }
+    if (c->mm_row == NULL) {
+        c->mm_row = erdp_malloc_array(c->a, (size_t)w * ERDP_FIT_MM_ROWS, sizeof *c->mm_row);
+        if (c->mm_row == NULL)
+            return ERD_E_NOMEM;
+        for (i = 0; i < ERDP_FIT_MM_ROWS; i++)
+            c->mm_row_y[i] = -1;
+    }
+    for (i = 0; i < ERDP_FIT_MM_ROWS; i++)
+        if (c->mm_row_y[i] == (int64_t)y) {
+            *v = c->mm_row[(size_t)i * w + x];
+            return ERD_OK;
+        }
+    i = c->mm_row_next;
+    c->mm_row_next = (i + 1) % ERDP_FIT_MM_ROWS;
+    c->mm_row_y[i] = -1;
+    st = c->mm_rows->rows(c->mm_rows->ctx, y, y + 1, c->mm_row + (size_t)i * w);
+    if (st != ERD_OK)
+        return st;
+    c->mm_row_y[i] = y;
+    *v = c->mm_row[(size_t)i * w + x];
+    return ERD_OK;
+}
+
+erd_status erdp_line_search_wedge(erdp_fit_ctx *c, const float *map, uint32_t k, double *u)
 {
     const erd_mesh *m = c->mesh;
     uint32_t v = m->wedge_vert[k], from = m->wedge_from[k], to = m->wedge_to[k];
@@ -13,8 +47,11 @@ double erdp_line_search_wedge(const erdp_fit_ctx *c, const float *map, uint32_t 
     double vx = m->vxy[2 * (size_t)v], vy = m->vxy[2 * (size_t)v + 1], t1, t2, delta, th, ux, uy;
     int32_t cx[6], cy[6];
     int n = 0, i, best = -1;
-    if (from == ERD_NONE || to == ERD_NONE || map == NULL)
-        return erdp_fit_phi_v(c, v);
+    float vbest = 0.0f;
+    if (from == ERD_NONE || to == ERD_NONE || (map == NULL && c->mm_rows == NULL)) {
+        *u = erdp_fit_phi_v(c, v);
+        return ERD_OK;
+    }
     t1 = atan2((double)m->vxy[2 * (size_t)from + 1] - vy, (double)m->vxy[2 * (size_t)from] - vx);
     t2 = atan2((double)m->vxy[2 * (size_t)to + 1] - vy, (double)m->vxy[2 * (size_t)to] - vx);
     delta = fmod(t2 - t1 + 2.0 * two_pi, two_pi);
@@ -40,14 +77,19 @@ double erdp_line_search_wedge(const erdp_fit_ctx *c, const float *map, uint32_t 
         n++;
     }
     for (i = 0; i < n; i++) {
+        float vi;
+        erd_status st = map_value(c, map, (uint32_t)cx[i], (uint32_t)cy[i], &vi);
+        if (st != ERD_OK)
+            return st;
         /* strict > keeps the smaller t on ties */
-        if (best < 0 || map[(size_t)cy[i] * m->width + (size_t)cx[i]] >
-                            map[(size_t)cy[best] * m->width + (size_t)cx[best]])
+        if (best < 0 || vi > vbest) {
             best = i;
+            vbest = vi;
+        }
     }
-    if (best < 0)
-        return erdp_fit_phi_v(c, v);
-    return (double)c->img[(size_t)cy[best] * m->width + (size_t)cx[best]];
+    *u = best < 0 ? erdp_fit_phi_v(c, v)
+                  : (double)c->img[(size_t)cy[best] * m->width + (size_t)cx[best]];
+    return ERD_OK;
 }
 
 erd_status erdp_fit_line_search(erdp_fit_ctx *c, double *u)
@@ -55,14 +97,18 @@ erd_status erdp_fit_line_search(erdp_fit_ctx *c, double *u)
     const erd_mesh *m = c->mesh;
     const float *map = NULL;
     uint32_t k;
-    erd_status st = erdp_fit_mmsodd(c, &map);
+    /* the caller's map, else its rows, else one made here */
+    erd_status st = c->mmsodd == NULL && c->mm_rows != NULL ? ERD_OK : erdp_fit_mmsodd(c, &map);
     if (st != ERD_OK)
         return st;
-    if (map == NULL && m->nmulti > 0)
+    if (map == NULL && c->mm_rows == NULL && m->nmulti > 0)
         return erdp_mesh_fail(c->mesh, ERD_E_UNSUPPORTED, "fit: the line search needs an MMSODD map");
     for (k = 0; k < m->nwedges; k++) {
         uint32_t v = m->wedge_vert[k];
-        u[k] = c->vert_multi[v] ? erdp_line_search_wedge(c, map, k) : erdp_fit_phi_v(c, v);
+        if (!c->vert_multi[v])
+            u[k] = erdp_fit_phi_v(c, v);
+        else if ((st = erdp_line_search_wedge(c, map, k, &u[k])) != ERD_OK)
+            return st;
     }
     return ERD_OK;
 }

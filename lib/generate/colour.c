@@ -94,7 +94,8 @@ erd_status erdp_generate_colour(const erd_image *image, const erd_generate_optio
         if (chroma)
             oc.value_step = chroma_step(cfg.chroma_step_ratio, rep.value_step, image->bits);
         plane.data = planes + (size_t)c * npix;
-        st = erdp_mesh_fit_core(mesh, &plane, c, &oc, NULL, NULL, ERDP_FIT_VALUES_ONLY, &cache);
+        st = erdp_mesh_fit_core(mesh, &plane, c, &oc, NULL, NULL, ERDP_FIT_VALUES_ONLY, &cache,
+                                NULL);
         if (st != ERD_OK)
             erdp_fail(err, st, "wedge values: %s", erd_mesh_last_error(mesh));
     }

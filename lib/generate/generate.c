@@ -48,17 +48,111 @@
 #define DECIMATE_CG_TOLERANCE 1e-3
 
 /* What every stage of one erd_generate call shares. */
+/* The MMSODD density: made when first needed and freed while the fits that
+ * set the encoder's peak run; they read the few values their line-search
+ * fallback needs from rows made again, bit for bit (erdp_mmsodd_rows). */
+typedef struct gen_mm {
+    const erd_image *image;
+    erdp_mmsodd_params mp;
+    int colour;                /* add the colour planes' weighted maps */
+    const erd_allocator *a;
+    float *map;                /* NULL while released */
+    erdp_mm_rows rows;         /* for the fits: these rows of the map */
+} gen_mm;
+
 typedef struct gen_ctx {
     const erd_image *image;
     const erdp_gen_config *cfg;
     const erd_allocator *a;
     uint32_t w, h, bits;
     uint32_t n;                /* the target size N */
-    const float *mm;           /* the MMSODD density */
+    struct gen_mm *mm;         /* the MMSODD density */
     erdp_sample_params sp;
     erdp_fixed_set fixed;      /* the corners, then the distinct polyline vertices */
     erd_error *err;
 } gen_ctx;
+
+/* Colour (the geometry plane of a colour image, colour.c): add to the
+ * geometry plane's MMSODD that of every further plane of Y, Co, Cg (and
+ * alpha), weighted by what their errors cost in R, G, B relative to luma's
+ * (formats/raster.md 6: Co 2/3, Cg 1) and alpha 1, so that error diffusion
+ * also puts points where the colour bends. Planes without curvature add
+ * exactly 0: a grey image keeps its density. */
+static erd_status add_colour_density(const erd_image *geo, const erdp_mmsodd_params *mp,
+                                     const erd_allocator *a, float *mm)
+{
+    const erd_image *src = geo->colour_source;
+    size_t npix = (size_t)src->width * src->height, i;
+    erd_image *plane = NULL;
+    erd_status st;
+    uint32_t c;
+    st = erd_image_create(src->width, src->height, 1, src->bits, a, &plane);
+    for (c = 1; st == ERD_OK && c < src->channels; c++) {
+        float *m2 = NULL;
+        double wc = erdp_colour_weight(src->channels, c);
+        memcpy(plane->data, geo->colour_planes + c * npix, npix * sizeof *plane->data);
+        st = erdp_mmsodd(plane, mp, a, &m2);
+        if (st == ERD_OK)
+            for (i = 0; i < npix; i++)
+                mm[i] += (float)(wc * m2[i]);
+        erdp_free(a, m2);
+    }
+    erd_image_destroy(plane);
+    return st;
+}
+
+/* The map, made if it was released. */
+static erd_status mm_make(gen_mm *m)
+{
+    erd_status st;
+    if (m->map != NULL)
+        return ERD_OK;
+    st = erdp_mmsodd(m->image, &m->mp, m->a, &m->map);
+    if (st == ERD_OK && m->colour)
+        st = add_colour_density(m->image, &m->mp, m->a, m->map);
+    if (st != ERD_OK) {
+        erdp_free(m->a, m->map);
+        m->map = NULL;
+    }
+    return st;
+}
+
+static void mm_release(gen_mm *m)
+{
+    erdp_free(m->a, m->map);
+    m->map = NULL;
+}
+
+/* erdp_mm_rows for the fits: the held map's rows, else the same rows made
+ * again from the image (and the colour planes, added as add_colour_density
+ * adds them). */
+static erd_status mm_rows(const void *ctx, uint32_t y0, uint32_t y1, float *out)
+{
+    const gen_mm *m = ctx;
+    const erd_image *img = m->image;
+    uint32_t w = img->width, h = img->height, c;
+    size_t n = (size_t)(y1 - y0) * w, i;
+    float *m2;
+    erd_status st;
+    if (m->map != NULL) {
+        memcpy(out, m->map + (size_t)y0 * w, n * sizeof *out);
+        return ERD_OK;
+    }
+    st = erdp_mmsodd_rows(img->data, w, h, &m->mp, m->a, y0, y1, out);
+    if (st != ERD_OK || !m->colour)
+        return st;
+    if ((m2 = erdp_malloc_array(m->a, n, sizeof *m2)) == NULL)
+        return ERD_E_NOMEM;
+    for (c = 1; st == ERD_OK && c < img->colour_source->channels; c++) {
+        double wc = erdp_colour_weight(img->colour_source->channels, c);
+        st = erdp_mmsodd_rows(img->colour_planes + c * (size_t)w * h, w, h, &m->mp, m->a, y0,
+                              y1, m2);
+        for (i = 0; st == ERD_OK && i < n; i++)
+            out[i] += (float)(wc * m2[i]);
+    }
+    erdp_free(m->a, m2);
+    return st;
+}
 
 /* A mesh of a candidate point set, with what its fits share. */
 typedef struct candidate {
@@ -230,10 +324,15 @@ static erd_status fit(const gen_ctx *g, erd_mesh *mesh, const erd_fit_options *f
                       erdp_fit_cache *cache, unsigned flags, uint64_t *se)
 {
     erd_fit_report rep;
+    erd_fit_options f = *fo;
     erd_status st;
     erd_fit_report_init(&rep);
-    st = erdp_mesh_fit_core(mesh, g->image, 0, fo, se != NULL ? &rep : NULL, NULL,
-                            flags | ERDP_FIT_NO_UNROUNDED, cache);
+    /* greedy insertion has no map; error diffusion's is NULL while
+     * released, and then its rows serve */
+    f.mmsodd = g->mm != NULL ? g->mm->map : NULL;
+    st = erdp_mesh_fit_core(mesh, g->image, 0, &f, se != NULL ? &rep : NULL, NULL,
+                            flags | ERDP_FIT_NO_UNROUNDED, cache,
+                            g->mm != NULL ? &g->mm->rows : NULL);
     if (st != ERD_OK)
         return erdp_fail(g->err, st, "wedge values: %s", erd_mesh_last_error(mesh));
     if (se != NULL)
@@ -340,12 +439,14 @@ static erd_status refine_pass(const gen_ctx *g, candidate *cur, const erd_fit_op
     const erdp_gen_config *c = g->cfg;
     erdp_point_set ps;
     float *dens = erdp_malloc_array(g->a, (size_t)g->w * g->h, sizeof *dens);
-    erd_status st = dens == NULL ? ERD_E_NOMEM
-                                 : erdp_refine_density(cur->mesh, g->image, g->mm,
-                                                       c->ed_refine_weight, c->ed_refine_radius,
-                                                       g->a, dens);
+    erd_status st = dens == NULL ? ERD_E_NOMEM : mm_make(g->mm);
+    if (st == ERD_OK)
+        st = erdp_refine_density(cur->mesh, g->image, g->mm->map, c->ed_refine_weight,
+                                 c->ed_refine_radius, g->a, dens);
     /* cur's mesh would sit beside next's through its fit: parked, it is
-     * rebuilt only when next loses, once a refinement */
+     * rebuilt only when next loses, once a refinement; and the MMSODD map
+     * is made again only if another pass needs it */
+    mm_release(g->mm);
     if (st == ERD_OK)
         st = candidate_park(g, cur);
     if (st == ERD_OK) /* the density goes as soon as it is read */
@@ -389,7 +490,6 @@ static erd_status refine_points(const gen_ctx *g, candidate *best, uint32_t *kep
     erd_fit_options_init(&fo);
     fo.method = ERD_WEDGES_JOINT_LS;
     fo.all_free = c->joint_all_free != 0;
-    fo.mmsodd = g->mm;
     fo.threads = c->threads;
     st = fit(g, best->mesh, &fo, &best->cache, 0, &best->se);
     if (st != ERD_OK)
@@ -428,9 +528,10 @@ static erd_status final_values(const gen_ctx *g, candidate *cand, uint32_t *step
     erd_fit_options_init(&fo);
     fo.method = erdp_generate_wedge_method(c->method);
     fo.all_free = c->joint_all_free != 0;
-    fo.mmsodd = g->mm;
     fo.threads = c->threads;
     fo.value_step = c->value_step == 0 ? 1 : c->value_step;
+    if (fo.method == ERD_WEDGES_LINE_SEARCH && g->mm != NULL && (st = mm_make(g->mm)) != ERD_OK)
+        return erdp_fail(g->err, st, "MMSODD map failed"); /* every wedge reads it */
     /* the refinement's joint values are final unless a grid is wanted; the
      * squared error only serves the choice of a step (value_step 0) */
     if (!(cand->joint_fitted && c->method == ERD_METHOD_JOINT && fo.value_step == 1))
@@ -495,7 +596,8 @@ static erd_status fixed_points(gen_ctx *g, int32_t **fixed, uint32_t **segs)
 static erd_status first_set(const gen_ctx *g, candidate *cand, uint32_t *passes)
 {
     erdp_point_set ps;
-    erd_status st = erdp_sample_points(g->mm, g->w, g->h, &g->sp, &g->fixed, g->n, g->a, &ps);
+    erd_status st = erdp_sample_points(g->mm->map, g->w, g->h, &g->sp, &g->fixed, g->n, g->a,
+                                       &ps);
     if (st != ERD_OK)
         return erdp_fail(g->err, st, "error diffusion failed");
     *passes += ps.passes;
@@ -548,34 +650,6 @@ static erd_status by_bytes(const erd_image *image, const erd_generate_options *o
     return st;
 }
 
-/* Colour (the geometry plane of a colour image, colour.c): add to the
- * geometry plane's MMSODD that of every further plane of Y, Co, Cg (and
- * alpha), weighted by what their errors cost in R, G, B relative to luma's
- * (formats/raster.md 6: Co 2/3, Cg 1) and alpha 1, so that error diffusion
- * also puts points where the colour bends. Planes without curvature add
- * exactly 0: a grey image keeps its density. */
-static erd_status add_colour_density(const erd_image *geo, const erdp_mmsodd_params *mp,
-                                     const erd_allocator *a, float *mm)
-{
-    const erd_image *src = geo->colour_source;
-    size_t npix = (size_t)src->width * src->height, i;
-    erd_image *plane = NULL;
-    erd_status st;
-    uint32_t c;
-    st = erd_image_create(src->width, src->height, 1, src->bits, a, &plane);
-    for (c = 1; st == ERD_OK && c < src->channels; c++) {
-        float *m2 = NULL;
-        double wc = erdp_colour_weight(src->channels, c);
-        memcpy(plane->data, geo->colour_planes + c * npix, npix * sizeof *plane->data);
-        st = erdp_mmsodd(plane, mp, a, &m2);
-        if (st == ERD_OK)
-            for (i = 0; i < npix; i++)
-                mm[i] += (float)(wc * m2[i]);
-        erdp_free(a, m2);
-    }
-    erd_image_destroy(plane);
-    return st;
-}
 
 /* Greedy insertion and thinning (greedy.h), then the wedge values. */
 static erd_status greedy(gen_ctx *g, erd_mesh **out, erd_generate_report *report)
@@ -602,10 +676,9 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
                                     erd_error *err)
 {
     erdp_gen_config cfg;
-    erdp_mmsodd_params mp;
     gen_ctx g;
     candidate cand;
-    float *mm = NULL;
+    gen_mm mm;
     int32_t *fixed = NULL;
     uint32_t *segs = NULL, ncorner, passes = 0, kept = 0, step = 1;
     int32_t cxy[8];
@@ -622,6 +695,8 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
         return st;
     memset(&g, 0, sizeof g);
     memset(&cand, 0, sizeof cand);
+    memset(&mm, 0, sizeof mm);
+    mm.a = &cfg.alloc;
     g.image = image;
     g.cfg = &cfg;
     g.a = &cfg.alloc;
@@ -655,18 +730,20 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     st = fixed_points(&g, &fixed, &segs);
     if (st != ERD_OK)
         goto done;
-    erdp_mmsodd_params_default(&mp);
-    mp.binomial_taps = cfg.mmsodd_taps;
-    mp.symmetric_ext = cfg.mmsodd_symmetric != 0;
-    mp.threads = cfg.threads;
-    st = erdp_mmsodd(image, &mp, g.a, &mm);
-    if (st == ERD_OK && cfg.colour_density && image->colour_planes != NULL)
-        st = add_colour_density(image, &mp, g.a, mm);
-    if (st != ERD_OK) {
+    erdp_mmsodd_params_default(&mm.mp);
+    mm.mp.binomial_taps = cfg.mmsodd_taps;
+    mm.mp.symmetric_ext = cfg.mmsodd_symmetric != 0;
+    mm.mp.threads = cfg.threads;
+    mm.image = image;
+    mm.colour = cfg.colour_density && image->colour_planes != NULL;
+    mm.a = g.a;
+    mm.rows.rows = mm_rows;
+    mm.rows.ctx = &mm;
+    g.mm = &mm;
+    if ((st = mm_make(&mm)) != ERD_OK) {
         erdp_fail(err, st, "MMSODD map failed");
         goto done;
     }
-    g.mm = mm;
     erdp_ed_params_default(&g.sp.ed);
     g.sp.ed.gamma = cfg.ed_gamma;
     g.sp.ed.taken_feedback = cfg.ed_taken_feedback != 0;
@@ -689,7 +766,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     cand.mesh = NULL;
 done:
     candidate_free(&cand, g.a);
-    erdp_free(g.a, mm);
+    mm_release(&mm);
     erdp_free(g.a, fixed);
     erdp_free(g.a, segs);
     return st;

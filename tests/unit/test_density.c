@@ -898,6 +898,55 @@ START_TEST(grid_levels_from_density)
 }
 END_TEST
 
+/* Rows of the map made alone are the map's rows, bit for bit: bands at the
+ * top, the middle and the bottom, one row and every row, both extensions,
+ * three kernel lengths. */
+START_TEST(mmsodd_rows_are_the_maps_rows)
+{
+    static const uint32_t taps[] = {1, 5, 9};
+    static const uint32_t band[][2] = {{0, 1}, {0, 3}, {17, 18}, {20, 33}, {58, 61}, {60, 61},
+                                       {0, 61}};
+    erd_allocator a = std_alloc();
+    const uint32_t w = 47, h = 61;
+    erd_image *img = synthetic(w, h);
+    float *rows = malloc((size_t)w * h * sizeof *rows);
+    size_t t, b;
+    int sym;
+    ck_assert_ptr_nonnull(rows);
+    for (t = 0; t < sizeof taps / sizeof taps[0]; t++)
+        for (sym = 0; sym < 2; sym++) {
+            erdp_mmsodd_params p;
+            float *m = NULL;
+            erdp_mmsodd_params_default(&p);
+            p.binomial_taps = taps[t];
+            p.symmetric_ext = sym;
+            ck_assert_status(erdp_mmsodd(img, &p, &a, &m), ERD_OK);
+            for (b = 0; b < sizeof band / sizeof band[0]; b++) {
+                uint32_t y0 = band[b][0], y1 = band[b][1];
+                ck_assert_status(erdp_mmsodd_rows(erd_image_cdata(img), w, h, &p, &a, y0, y1,
+                                                  rows),
+                                 ERD_OK);
+                ck_assert_msg(memcmp(rows, m + (size_t)y0 * w, (size_t)(y1 - y0) * w *
+                                                                   sizeof *rows) == 0,
+                              "taps %u, symmetric %d: rows %u..%u differ from the map's",
+                              taps[t], sym, y0, y1);
+            }
+            erdp_free(&a, m);
+        }
+    {
+        erdp_mmsodd_params p;
+        erdp_mmsodd_params_default(&p);
+        ck_assert_status(erdp_mmsodd_rows(erd_image_cdata(img), w, h, &p, &a, 5, 62, rows),
+                         ERD_E_INVALID_ARG);
+        p.smooth_first = 0;
+        ck_assert_status(erdp_mmsodd_rows(erd_image_cdata(img), w, h, &p, &a, 0, 1, rows),
+                         ERD_E_UNSUPPORTED);
+    }
+    free(rows);
+    erd_image_destroy(img);
+}
+END_TEST
+
 /* The exact-count top-up in its specified order (docs/algorithms.md 4):
  * every free pixel by larger density, then smaller index; first those with
  * no vertex among their 8 neighbours, then any. A whole sort of the
@@ -1026,6 +1075,7 @@ static Suite *density_suite(void)
     tcase_add_test(tc, mmsodd_boundary_behaviour);
     tcase_add_test(tc, mmsodd_of_step_peaks_beside_edge);
     tcase_add_test(tc, mmsodd_rejects_bad_arguments_and_handles_tiny);
+    tcase_add_test(tc, mmsodd_rows_are_the_maps_rows);
     suite_add_tcase(s, tc);
     tc = tcase_create("error_diffusion");
     tcase_add_test(tc, ed_hits_exact_count_at_many_densities);

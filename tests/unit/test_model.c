@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "analysis/mmsodd.h"
 #include "fit/fit.h"
 #include "fit/fit_sparse.h"
 #include "model/raster.h"
@@ -328,10 +329,10 @@ START_TEST(streamed_moments_give_the_same_joint_fit)
         o.value_step = 2;
         erd_fit_report_init(&whole);
         erd_fit_report_init(&streamed);
-        ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &whole, uw, 0, NULL), ERD_OK);
+        ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &whole, uw, 0, NULL, NULL), ERD_OK);
         memcpy(want, erd_mesh_wedge_values(m), (size_t)nw * sizeof *want);
         ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &streamed, us,
-                                            ERDP_FIT_NO_UNROUNDED, NULL),
+                                            ERDP_FIT_NO_UNROUNDED, NULL, NULL),
                          ERD_OK);
         /* the real solution too, bit for bit: the ridge pulls it towards
          * the prior, so a prior summed from fewer faces would show */
@@ -358,6 +359,77 @@ START_TEST(streamed_moments_give_the_same_joint_fit)
 }
 END_TEST
 
+/* rows of the default MMSODD map of an image, made on demand */
+typedef struct rows_src {
+    const erd_image *img;
+    uint32_t calls;
+} rows_src;
+
+static erd_status make_rows(const void *ctx, uint32_t y0, uint32_t y1, float *out)
+{
+    rows_src *r = (rows_src *)(uintptr_t)ctx;
+    erd_allocator a;
+    erdp_allocator_resolve(NULL, &a);
+    r->calls++;
+    return erdp_mmsodd_rows(erd_image_cdata(r->img), erd_image_width(r->img),
+                            erd_image_height(r->img), NULL, &a, y0, y1, out);
+}
+
+/* A fit without the MMSODD map but with its rows on demand gives the fit
+ * with the map: the paper's prior of wedges no face gives a value (the
+ * line-search fallback of JOINT_LS and FACE_LS) and the whole line search. */
+START_TEST(fits_read_the_mmsodd_rows_as_the_map)
+{
+    static const erd_wedge_method methods[] = {ERD_WEDGES_JOINT_LS, ERD_WEDGES_FACE_LS,
+                                               ERD_WEDGES_LINE_SEARCH};
+    uint64_t rng = 4242;
+    int constrained = 0;
+    erd_mesh *m = tm_cdt_mesh(120, 90, 8, 4000, 60, &rng, &constrained);
+    erd_image *img = tm_synthetic_image(120, 90, 8, &rng);
+    erd_allocator a;
+    float *map = NULL;
+    rows_src src;
+    erdp_mm_rows rows;
+    uint32_t nw, k;
+    uint16_t *want;
+    erdp_allocator_resolve(NULL, &a);
+    ck_assert_ptr_nonnull(m);
+    ck_assert_status(erdp_mmsodd(img, NULL, &a, &map), ERD_OK);
+    nw = erd_mesh_wedge_count(m);
+    want = malloc((size_t)nw * sizeof *want);
+    ck_assert_ptr_nonnull(want);
+    src.img = img;
+    rows.rows = make_rows;
+    rows.ctx = &src;
+    for (k = 0; k < sizeof methods / sizeof methods[0]; k++) {
+        erd_fit_options o;
+        erd_fit_report r1, r2;
+        erd_fit_options_init(&o);
+        o.method = methods[k];
+        o.all_free = 0; /* the paper's rule: its prior fixes more wedges */
+        o.mmsodd = map;
+        erd_fit_report_init(&r1);
+        erd_fit_report_init(&r2);
+        ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &r1, NULL, 0, NULL, NULL), ERD_OK);
+        memcpy(want, erd_mesh_wedge_values(m), (size_t)nw * sizeof *want);
+        if (methods[k] != ERD_WEDGES_LINE_SEARCH)
+            ck_assert_msg(r1.empty_wedges > 0, "method %d: no wedge reads the map here",
+                          (int)methods[k]);
+        o.mmsodd = NULL;
+        src.calls = 0;
+        ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &r2, NULL, 0, NULL, &rows), ERD_OK);
+        ck_assert_uint_gt(src.calls, 0);
+        ck_assert_msg(memcmp(want, erd_mesh_wedge_values(m), (size_t)nw * sizeof *want) == 0,
+                      "method %d: the rows give other values than the map", (int)methods[k]);
+        ck_assert(r2.se_final == r1.se_final && r2.empty_wedges == r1.empty_wedges);
+    }
+    free(want);
+    erdp_free(&a, map);
+    erd_image_destroy(img);
+    erd_mesh_destroy(m);
+}
+END_TEST
+
 START_TEST(joint_ls_gradient_vanishes)
 {
     uint64_t rng = 1234 + (uint64_t)_i;
@@ -370,7 +442,7 @@ START_TEST(joint_ls_gradient_vanishes)
     uint32_t k;
     erd_fit_options_init(&o);
     erd_fit_report_init(&r);
-    ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &r, u, 0, NULL), ERD_OK);
+    ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &r, u, 0, NULL, NULL), ERD_OK);
     brute_gradient(m, img, u, g);
     /* N_kk from the moments: wedges with N_kk < 0.25 carry the ridge
      * (docs/algorithms.md 8.6) by design and are left out */
@@ -956,6 +1028,7 @@ int main(void)
     tcase_add_test(tc, create_with_values_and_clone);
     tcase_add_loop_test(tf, joint_ls_gradient_vanishes, 0, 3);
     tcase_add_test(tf, streamed_moments_give_the_same_joint_fit);
+    tcase_add_test(tf, fits_read_the_mmsodd_rows_as_the_map);
     tcase_add_loop_test(tf, joint_ls_beats_face_ls_and_refinement_never_hurts, 0, 6);
     tcase_add_loop_test(tf, joint_ls_recovers_rendered_values, 0, 6);
     tcase_add_loop_test(tf, face_ls_recovers_rendered_values, 0, 4);

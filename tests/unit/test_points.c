@@ -88,7 +88,7 @@ static void check_against_refit(erdp_gstate *g, const erd_image *img)
     fo.cg_tolerance = 1e-13;
     fo.cg_max_iterations = 20000;
     u = malloc((m->nwedges + 1) * sizeof *u);
-    ck_assert_status(erdp_mesh_fit_core(m, img, 0, &fo, NULL, u, 0, NULL), ERD_OK);
+    ck_assert_status(erdp_mesh_fit_core(m, img, 0, &fo, NULL, u, 0, NULL, NULL), ERD_OK);
     for (f = 0; f < m->nfaces; f++)
         for (i = 0; i < 3; i++) {
             double local = g->cv[3 * f + i], joint = u[m->face_w[3 * f + i]];
