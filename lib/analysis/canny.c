@@ -58,7 +58,8 @@ erd_status erdp_canny(const erdp_gradient *g, double lo, double hi,
             }
         }
 
-    stack = erdp_malloc_array(a, n, sizeof *stack);
+    /* each candidate is pushed at most once: nms entries hold them all */
+    stack = erdp_malloc_array(a, nms > 0 ? nms : 1, sizeof *stack);
     if (stack == NULL)
         return ERD_E_NOMEM;
     /* Grow 8-connected from every strong pixel through candidates; each

@@ -150,6 +150,40 @@ static void channel_gradient(const uint16_t *data, uint32_t channels, uint32_t c
     }
 }
 
+/* channel_gradient for a grey image, without a scratch map: the row pass
+ * goes into mag, the column pass into dy, and the differences of row y
+ * read rows y - 1 .. y + 1 of it, so each row's dy waits in `ring` (2 w
+ * floats) until the row above it has been read for the last time. The same
+ * operations in the same order: the same floats. */
+static void grey_gradient(const uint16_t *data, uint32_t w, uint32_t h, const double *k,
+                          uint32_t r, uint32_t rr, const uint32_t *ext_x, const uint32_t *ext_y,
+                          float *ring, float *dx, float *dy, float *mag)
+{
+    size_t n = (size_t)w * h, i;
+    uint32_t x, y;
+    for (i = 0; i < n; i++)
+        dx[i] = (float)data[i];
+    smooth_rows(dx, mag, w, h, k, r, ext_x + (rr - r));
+    smooth_cols(mag, dy, w, h, k, r, ext_y + (rr - r));
+    for (y = 0; y < h; y++) {
+        const float *row = dy + (size_t)y * w;
+        const float *up = dy + (size_t)ext_y[y + rr - 1] * w;
+        const float *dn = dy + (size_t)ext_y[y + rr + 1] * w;
+        float *held = ring + (size_t)(y & 1u) * w;
+        for (x = 0; x < w; x++) {
+            size_t p = (size_t)y * w + x;
+            double ddx = 0.5 * ((double)row[ext_x[x + rr + 1]] - row[ext_x[x + rr - 1]]);
+            double ddy = 0.5 * ((double)dn[x] - up[x]);
+            dx[p] = (float)ddx;
+            held[x] = (float)ddy;
+            mag[p] = (float)sqrt(ddx * ddx + ddy * ddy);
+        }
+        if (y > 0) /* row y - 1 of the smoothed image is read no more */
+            memcpy(dy + (size_t)(y - 1) * w, ring + (size_t)((y - 1) & 1u) * w, w * sizeof *dy);
+    }
+    memcpy(dy + (size_t)(h - 1) * w, ring + (size_t)((h - 1) & 1u) * w, w * sizeof *dy);
+}
+
 /* Di Zenzo's colour gradient: the largest eigenvalue lambda of the mean of
  * the channels' structure tensors [dx^2, dx dy; dx dy, dy^2] gives the
  * magnitude sqrt(lambda) (one channel's own gradient when all are equal),
@@ -226,8 +260,8 @@ erd_status erdp_gradient_compute(const erd_image *img, double sigma, int colour,
      * needs offsets of +-1 too, read at ext[x + rr +- 1]. */
     rr = r > 1 ? r : 1;
 
-    nscratch = colour ? 6 : 1;
-    s = erdp_malloc_array(a, n, nscratch * sizeof *s);
+    nscratch = colour ? 6 : 1; /* grey: two rows (grey_gradient) */
+    s = erdp_malloc_array(a, colour ? n : 2 * (size_t)w, nscratch * sizeof *s);
     g->gx = erdp_malloc_array(a, n, sizeof *g->gx);
     g->gy = erdp_malloc_array(a, n, sizeof *g->gy);
     g->mag = erdp_malloc_array(a, n, sizeof *g->mag);
@@ -246,9 +280,13 @@ erd_status erdp_gradient_compute(const erd_image *img, double sigma, int colour,
 
     /* the geometry plane's own gradient: the result for one channel, the
      * sign reference for colour */
-    channel_gradient(data, 1, 0, w, h, k, r, rr, ext_x, ext_y, g->gy, s, g->gx, g->gy, g->mag);
-    if (colour)
+    if (colour) {
+        channel_gradient(data, 1, 0, w, h, k, r, rr, ext_x, ext_y, g->gy, s, g->gx, g->gy,
+                         g->mag);
         colour_gradient(src, w, h, k, r, rr, ext_x, ext_y, s, g);
+    } else {
+        grey_gradient(data, w, h, k, r, rr, ext_x, ext_y, s, g->gx, g->gy, g->mag);
+    }
     erdp_free(a, s);
     erdp_free(a, ext_x);
     erdp_free(a, ext_y);

@@ -157,6 +157,47 @@ START_TEST(test_step_response_matches_gradient)
 }
 END_TEST
 
+/* The gradient of an image flipped upside down is the flipped gradient
+ * with gy negated, bit for bit (the taps pair up alike both ways): a row of
+ * the column pass overwritten before the row below had read it would show
+ * on one side only. */
+START_TEST(test_gradient_of_flipped_image_is_flipped)
+{
+    const uint32_t w = 37, h = 29;
+    const double sigmas[] = {0.0, 0.7, 1.3, 2.5};
+    erd_image *img = make_image(w, h, 8), *flip = make_image(w, h, 8);
+    erd_allocator a;
+    uint32_t x, y, seed = 99;
+    unsigned k;
+    ck_assert_status(erdp_allocator_resolve(NULL, &a), ERD_OK);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            uint32_t v;
+            seed = seed * 1103515245u + 12345u;
+            v = (seed >> 16) % 256;
+            set_px(img, x, y, v);
+            set_px(flip, x, h - 1 - y, v);
+        }
+    for (k = 0; k < sizeof sigmas / sizeof sigmas[0]; k++) {
+        erdp_gradient g, f;
+        ck_assert_status(erdp_gradient_compute(img, sigmas[k], 0, &a, &g), ERD_OK);
+        ck_assert_status(erdp_gradient_compute(flip, sigmas[k], 0, &a, &f), ERD_OK);
+        for (y = 0; y < h; y++)
+            for (x = 0; x < w; x++) {
+                size_t p = (size_t)y * w + x, q = (size_t)(h - 1 - y) * w + x;
+                ck_assert_msg(g.gx[p] == f.gx[q] && g.gy[p] == -f.gy[q] && g.mag[p] == f.mag[q],
+                              "sigma %g, (%u, %u): (%g, %g, %g) flipped (%g, %g, %g)",
+                              sigmas[k], x, y, g.gx[p], g.gy[p], g.mag[p], f.gx[q], -f.gy[q],
+                              f.mag[q]);
+            }
+        erdp_gradient_free(&g, &a);
+        erdp_gradient_free(&f, &a);
+    }
+    erd_image_destroy(img);
+    erd_image_destroy(flip);
+}
+END_TEST
+
 /* ------------------------------------------------- thinning and chains */
 
 START_TEST(test_thinning_and_crossing_number)
@@ -745,6 +786,7 @@ static Suite *edges_suite(void)
     TCase *tc = tcase_create("core");
     tcase_add_test(tc, test_params_default_scale_with_bits);
     tcase_add_test(tc, test_step_response_matches_gradient);
+    tcase_add_test(tc, test_gradient_of_flipped_image_is_flipped);
     tcase_add_test(tc, test_thinning_and_crossing_number);
     tcase_add_test(tc, test_douglas_peucker);
     tcase_add_test(tc, test_pslg_check_detects_conflicts);
