@@ -5,7 +5,9 @@
 
 #include "analysis/edges_impl.h"
 
-enum { PIX_NONE = 0, PIX_REGULAR = 1, PIX_NODE = 2 };
+/* A regular pixel becomes PIX_DONE once a chain has taken it (one byte a
+ * pixel for the class and the visit). */
+enum { PIX_NONE = 0, PIX_REGULAR = 1, PIX_NODE = 2, PIX_DONE = 3 };
 
 /* Neighbour scan order: 4-neighbours first, so a curve is followed along
  * its staircase rather than cut across. */
@@ -13,8 +15,7 @@ static const int nb_dx[8] = {0, 1, 0, -1, 1, 1, -1, -1};
 static const int nb_dy[8] = {-1, 0, 1, 0, -1, 1, 1, -1};
 
 typedef struct tracer {
-    const uint8_t *type;
-    uint8_t *visited;
+    uint8_t *type;
     uint32_t w, h;
     const erdp_gradient *g;
     const erd_allocator *a;
@@ -75,7 +76,7 @@ static int next_pixel(const tracer *t, uint32_t cur, uint32_t prev, uint32_t sta
             continue;
         if (q == start)
             start_adjacent = 1;
-        else if (t->type[q] == PIX_REGULAR && !t->visited[q]) {
+        else if (t->type[q] == PIX_REGULAR) {
             *out = q;
             return 1;
         }
@@ -102,7 +103,7 @@ static erd_status follow(tracer *t, uint32_t start, uint32_t first, size_t from)
         if ((st = push_pix(t, next)) != ERD_OK)
             return st;
         if (t->type[next] == PIX_REGULAR)
-            t->visited[next] = 1;
+            t->type[next] = PIX_DONE;
         prev = cur;
         cur = next;
     }
@@ -114,7 +115,7 @@ erd_status erdp_chains_trace(const uint8_t *map, const erdp_gradient *g,
 {
     uint32_t w = g->w, h = g->h, x, y, zero = 0;
     size_t n = (size_t)w * h, i;
-    uint8_t *type, *visited;
+    uint8_t *type;
     tracer t;
     erd_status st = ERD_OK;
 
@@ -126,10 +127,7 @@ erd_status erdp_chains_trace(const uint8_t *map, const erdp_gradient *g,
     if ((st = erdp_vec_push(&c->start, a, &zero)) != ERD_OK)
         return st;
     type = erdp_calloc(a, n, 1);
-    visited = erdp_calloc(a, n, 1);
-    if (type == NULL || visited == NULL) {
-        erdp_free(a, type);
-        erdp_free(a, visited);
+    if (type == NULL) {
         erdp_chains_free(c, a);
         return ERD_E_NOMEM;
     }
@@ -144,7 +142,6 @@ erd_status erdp_chains_trace(const uint8_t *map, const erdp_gradient *g,
             type[p] = cn == 0 ? PIX_NONE : cn == 2 ? PIX_REGULAR : PIX_NODE;
         }
     t.type = type;
-    t.visited = visited;
     t.w = w;
     t.h = h;
     t.g = g;
@@ -166,8 +163,8 @@ erd_status erdp_chains_trace(const uint8_t *map, const erdp_gradient *g,
                 if ((st = push_pix(&t, (uint32_t)i)) == ERD_OK &&
                     (st = push_pix(&t, q)) == ERD_OK)
                     st = end_chain(&t, from);
-            } else if (type[q] == PIX_REGULAR && !visited[q]) {
-                visited[q] = 1;
+            } else if (type[q] == PIX_REGULAR) {
+                type[q] = PIX_DONE;
                 if ((st = push_pix(&t, (uint32_t)i)) == ERD_OK &&
                     (st = push_pix(&t, q)) == ERD_OK)
                     st = follow(&t, (uint32_t)i, q, from);
@@ -178,9 +175,9 @@ erd_status erdp_chains_trace(const uint8_t *map, const erdp_gradient *g,
     for (i = 0; i < n && st == ERD_OK; i++) {
         uint32_t next;
         size_t from = c->pix.len;
-        if (type[i] != PIX_REGULAR || visited[i])
+        if (type[i] != PIX_REGULAR)
             continue;
-        visited[i] = 1;
+        type[i] = PIX_DONE;
         if ((st = push_pix(&t, (uint32_t)i)) != ERD_OK)
             break;
         if (!next_pixel(&t, (uint32_t)i, (uint32_t)i, (uint32_t)i, 1, &next)) {
@@ -190,11 +187,10 @@ erd_status erdp_chains_trace(const uint8_t *map, const erdp_gradient *g,
         if ((st = push_pix(&t, next)) != ERD_OK)
             break;
         if (type[next] == PIX_REGULAR)
-            visited[next] = 1;
+            type[next] = PIX_DONE;
         st = follow(&t, (uint32_t)i, next, from);
     }
     erdp_free(a, type);
-    erdp_free(a, visited);
     if (st != ERD_OK)
         erdp_chains_free(c, a);
     return st;
