@@ -438,15 +438,20 @@ static erd_status refine_pass(const gen_ctx *g, candidate *cur, const erd_fit_op
 {
     const erdp_gen_config *c = g->cfg;
     erdp_point_set ps;
-    float *dens = erdp_malloc_array(g->a, (size_t)g->w * g->h, sizeof *dens);
-    erd_status st = dens == NULL ? ERD_E_NOMEM : mm_make(g->mm);
-    if (st == ERD_OK)
-        st = erdp_refine_density(cur->mesh, g->image, g->mm->map, c->ed_refine_weight,
+    float *dens = NULL;
+    erd_status st;
+    /* cur's wedge graph is not needed to draw the next points; the MMSODD
+     * map becomes the density in place (a later pass makes it again) */
+    erdp_fit_cache_free(&cur->cache, g->a);
+    st = mm_make(g->mm);
+    if (st == ERD_OK) {
+        dens = g->mm->map;
+        g->mm->map = NULL;
+        st = erdp_refine_density(cur->mesh, g->image, dens, c->ed_refine_weight,
                                  c->ed_refine_radius, g->a, dens);
+    }
     /* cur's mesh would sit beside next's through its fit: parked, it is
-     * rebuilt only when next loses, once a refinement; and the MMSODD map
-     * is made again only if another pass needs it */
-    mm_release(g->mm);
+     * rebuilt only when next loses, once a refinement */
     if (st == ERD_OK)
         st = candidate_park(g, cur);
     if (st == ERD_OK) /* the density goes as soon as it is read */

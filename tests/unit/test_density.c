@@ -247,6 +247,12 @@ START_TEST(refine_density_by_rows_equals_the_whole_map)
                               "%ux%u, radius %u, pixel %zu: %.9g by rows, %.9g whole",
                               (unsigned)w, (unsigned)h, (unsigned)radii[ri], i,
                               (double)got[i], (double)want[i]);
+            /* in place: the map becomes the density */
+            memcpy(got, mm, (size_t)w * h * sizeof *got);
+            ck_assert_status(erdp_refine_density(m, img, got, 1.5, radii[ri], &a, got), ERD_OK);
+            ck_assert_msg(memcmp(got, want, (size_t)w * h * sizeof *got) == 0,
+                          "%ux%u, radius %u: the density made in place differs",
+                          (unsigned)w, (unsigned)h, (unsigned)radii[ri]);
         }
         erd_mesh_destroy(m);
         erd_image_destroy(img);
