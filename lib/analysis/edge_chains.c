@@ -110,12 +110,12 @@ static erd_status follow(tracer *t, uint32_t start, uint32_t first, size_t from)
     return end_chain(t, from);
 }
 
-erd_status erdp_chains_trace(const uint8_t *map, const erdp_gradient *g,
-                             const erd_allocator *a, erdp_chains *c)
+erd_status erdp_chains_trace(uint8_t *map, const erdp_gradient *g, const erd_allocator *a,
+                             erdp_chains *c)
 {
     uint32_t w = g->w, h = g->h, x, y, zero = 0;
     size_t n = (size_t)w * h, i;
-    uint8_t *type;
+    uint8_t *type = map, *held;
     tracer t;
     erd_status st = ERD_OK;
 
@@ -126,21 +126,31 @@ erd_status erdp_chains_trace(const uint8_t *map, const erdp_gradient *g,
     erdp_vec_init(&c->placed, sizeof(uint32_t));
     if ((st = erdp_vec_push(&c->start, a, &zero)) != ERD_OK)
         return st;
-    type = erdp_calloc(a, n, 1);
-    if (type == NULL) {
+    /* The classes replace the map's pixels: a row's wait in `held` until
+     * the row below has read the row above them for the last time. */
+    held = erdp_malloc_array(a, 2 * (size_t)w, 1);
+    if (held == NULL) {
         erdp_chains_free(c, a);
         return ERD_E_NOMEM;
     }
-    for (y = 0; y < h; y++)
+    for (y = 0; y < h; y++) {
+        uint8_t *row = held + (size_t)(y & 1u) * w;
         for (x = 0; x < w; x++) {
             size_t p = (size_t)y * w + x;
             unsigned cn;
+            row[x] = PIX_NONE;
             if (!map[p])
                 continue;
             cn = erdp_crossing_number(map, w, h, x, y);
             /* Isolated pixels (A = 0) carry no curve. */
-            type[p] = cn == 0 ? PIX_NONE : cn == 2 ? PIX_REGULAR : PIX_NODE;
+            row[x] = cn == 0 ? PIX_NONE : cn == 2 ? PIX_REGULAR : PIX_NODE;
         }
+        if (y > 0)
+            memcpy(map + (size_t)(y - 1) * w, held + (size_t)((y - 1) & 1u) * w, w);
+    }
+    if (h > 0)
+        memcpy(map + (size_t)(h - 1) * w, held + (size_t)((h - 1) & 1u) * w, w);
+    erdp_free(a, held);
     t.type = type;
     t.w = w;
     t.h = h;
@@ -190,7 +200,6 @@ erd_status erdp_chains_trace(const uint8_t *map, const erdp_gradient *g,
             type[next] = PIX_DONE;
         st = follow(&t, (uint32_t)i, next, from);
     }
-    erdp_free(a, type);
     if (st != ERD_OK)
         erdp_chains_free(c, a);
     return st;

@@ -95,9 +95,10 @@ typedef struct erdp_chains {
 #define ERDP_CHAIN_PLACED(c) ((uint32_t *)(c)->placed.data)
 
 /* Classify (endpoint A=1, junction A>=3), trace chains between endpoints and
- * junctions, then the remaining closed loops. c must be empty (zeroed). */
-erd_status erdp_chains_trace(const uint8_t *map, const erdp_gradient *g,
-                             const erd_allocator *a, erdp_chains *c);
+ * junctions, then the remaining closed loops. c must be empty (zeroed). The
+ * classes are kept in map itself, whose 0/1 pixels are lost. */
+erd_status erdp_chains_trace(uint8_t *map, const erdp_gradient *g, const erd_allocator *a,
+                             erdp_chains *c);
 /* Drop chains of fewer than min_len pixels that have a free end (an end not
  * shared with another kept chain), repeatedly (bounded), and short loops. */
 erd_status erdp_chains_prune(erdp_chains *c, uint32_t w, uint32_t h,
