@@ -151,7 +151,7 @@ static erd_status read_options(erd_mesh *mesh, const erd_fit_options *opts, erd_
 /* The moments a block of faces at a time when the fit needs no more than
  * the normal equations (ERDP_FIT_NO_UNROUNDED): a fit's largest array
  * otherwise, 84 bytes a face. */
-#define FIT_BLOCK_FACES 65536u
+#define FIT_BLOCK_FACES 16384u
 
 /* JOINT_LS: the moments of every face into the paper's prior and the normal
  * equations in one pass over the faces, then the joint solve. */

@@ -300,7 +300,7 @@ static void brute_gradient(const erd_mesh *m, const erd_image *img, const double
 /* A fit that needs no se_unrounded streams the moments a block of faces
  * at a time into the normal equations (and the paper's prior): the values
  * and the exact errors are those of the fit that holds every face's
- * moments. A mesh of several blocks (more than 65536 faces), constrained
+ * moments. A mesh of several blocks (more than 16384 faces), constrained
  * edges (multi-wedge vertices) included, 1 and 2 threads. */
 START_TEST(streamed_moments_give_the_same_joint_fit)
 {
@@ -313,7 +313,7 @@ START_TEST(streamed_moments_give_the_same_joint_fit)
     double *uw, *us;
     ck_assert_ptr_nonnull(m);
     ck_assert(constrained);
-    ck_assert_uint_gt(erd_mesh_triangle_count(m), 2 * 65536);
+    ck_assert_uint_gt(erd_mesh_triangle_count(m), 2 * 16384);
     nw = erd_mesh_wedge_count(m);
     want = malloc((size_t)nw * sizeof *want);
     uw = malloc((size_t)nw * sizeof *uw);
