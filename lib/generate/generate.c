@@ -496,6 +496,10 @@ static erd_status refine_points(const gen_ctx *g, candidate *best, uint32_t *kep
     fo.method = ERD_WEDGES_JOINT_LS;
     fo.all_free = c->joint_all_free != 0;
     fo.threads = c->threads;
+    /* the MMSODD map is not held through the fit, the encoder's peak when
+     * it is a rerun's: the first pass makes it again for its density */
+    if (c->ed_refine_passes > 0)
+        mm_release(g->mm);
     st = fit(g, best->mesh, &fo, &best->cache, 0, &best->se);
     if (st != ERD_OK)
         return st;
