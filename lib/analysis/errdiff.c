@@ -375,10 +375,12 @@ static erd_status top_up(ed_ctx *c, uint8_t *out, uint32_t deficit,
 static erd_status trim(const ed_ctx *c, uint8_t *out, uint32_t surplus,
                        const erd_allocator *a)
 {
-    size_t npix = (size_t)c->w * c->h, i;
+    size_t npix = (size_t)c->w * c->h, i, nchosen = 0;
     heap hp;
     hp.d = c->d;
-    hp.v = erdp_malloc_array(a, npix, sizeof(uint32_t));
+    for (i = 0; i < npix; i++) /* a heap of the chosen points, not of every pixel */
+        nchosen += out[i] != 0;
+    hp.v = erdp_malloc_array(a, nchosen > 0 ? nchosen : 1, sizeof(uint32_t));
     if (hp.v == NULL)
         return ERD_E_NOMEM;
     hp.n = 0;

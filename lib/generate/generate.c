@@ -605,8 +605,16 @@ static erd_status fixed_points(gen_ctx *g, int32_t **fixed, uint32_t **segs)
 static erd_status first_set(const gen_ctx *g, candidate *cand, uint32_t *passes)
 {
     erdp_point_set ps;
-    erd_status st = erdp_sample_points(g->mm->map, g->w, g->h, &g->sp, &g->fixed, g->n, g->a,
-                                       &ps);
+    erd_status st;
+    if (g->cfg->method != ERD_METHOD_ED && g->cfg->ed_refine_passes > 0) {
+        /* the refinement makes the map again for its density: this one
+         * goes as soon as its levels are read */
+        float *map = g->mm->map;
+        g->mm->map = NULL;
+        st = erdp_sample_points_consume(map, g->w, g->h, &g->sp, &g->fixed, g->n, g->a, &ps);
+    } else {
+        st = erdp_sample_points(g->mm->map, g->w, g->h, &g->sp, &g->fixed, g->n, g->a, &ps);
+    }
     if (st != ERD_OK)
         return erdp_fail(g->err, st, "error diffusion failed");
     *passes += ps.passes;
