@@ -42,7 +42,7 @@ erd_status erdp_canny(const erdp_gradient *g, double lo, double hi,
                       uint32_t *nms_count, uint32_t *edge_count)
 {
     uint32_t w = g->w, h = g->h, x, y, nms = 0, edges = 0;
-    size_t n = (size_t)w * h, top = 0, i;
+    size_t n = (size_t)w * h, top = 0, cap, i;
     uint32_t *stack;
 
     /* 1: NMS maximum above the low threshold (candidate); 2: edge. */
@@ -58,8 +58,11 @@ erd_status erdp_canny(const erdp_gradient *g, double lo, double hi,
             }
         }
 
-    /* each candidate is pushed at most once: nms entries hold them all */
-    stack = erdp_malloc_array(a, nms > 0 ? nms : 1, sizeof *stack);
+    /* each candidate is pushed at most once, so nms entries would hold
+     * them all; the stack grows to what the walk holds at once instead
+     * (a fraction of that: it is read at the encoder's peak) */
+    cap = nms < 1024 ? (nms > 0 ? nms : 1) : 1024;
+    stack = erdp_malloc_array(a, cap, sizeof *stack);
     if (stack == NULL)
         return ERD_E_NOMEM;
     /* Grow 8-connected from every strong pixel through candidates; each
@@ -81,6 +84,16 @@ erd_status erdp_canny(const erdp_gradient *g, double lo, double hi,
                         continue;
                     r = (size_t)ny * w + (size_t)nx;
                     if (map[r] == 1) {
+                        if (top == cap) { /* cap < nms here: top + 1 <= nms */
+                            size_t ncap = 2 * cap < nms ? 2 * cap : nms;
+                            uint32_t *ns = erdp_realloc_array(a, stack, ncap, sizeof *stack);
+                            if (ns == NULL) {
+                                erdp_free(a, stack);
+                                return ERD_E_NOMEM;
+                            }
+                            stack = ns;
+                            cap = ncap;
+                        }
                         map[r] = 2;
                         stack[top++] = (uint32_t)r;
                     }

@@ -198,6 +198,51 @@ START_TEST(test_gradient_of_flipped_image_is_flipped)
 }
 END_TEST
 
+/* Hysteresis over one connected blob of candidates: a checkerboard of
+ * maxima (every "black" pixel a maximum across x, its diagonal neighbours
+ * black too), so the walk holds many pixels at once and its stack grows
+ * past its first size; every candidate becomes an edge. */
+START_TEST(test_hysteresis_over_a_large_blob)
+{
+    const uint32_t w = 300, h = 200;
+    size_t n = (size_t)w * h, i;
+    float *gx = malloc(n * sizeof *gx), *gy = malloc(n * sizeof *gy), *mag = malloc(n * sizeof *mag);
+    uint8_t *map = malloc(n);
+    erdp_gradient g;
+    erd_allocator a;
+    uint32_t nms = 0, edges = 0, x, y, black = 0;
+    ck_assert(gx != NULL && gy != NULL && mag != NULL && map != NULL);
+    ck_assert_status(erdp_allocator_resolve(NULL, &a), ERD_OK);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            size_t p = (size_t)y * w + x;
+            int b = (x + y) % 2 == 0 && x > 0 && x + 1 < w;
+            mag[p] = b ? 110.0f : 100.0f;
+            gx[p] = mag[p]; /* direction +x */
+            gy[p] = 0.0f;
+            black += (uint32_t)b;
+        }
+    memset(&g, 0, sizeof g);
+    g.w = w;
+    g.h = h;
+    g.gx = gx;
+    g.gy = gy;
+    g.mag = mag;
+    ck_assert_status(erdp_canny(&g, 105.0, 105.0, &a, map, &nms, &edges), ERD_OK);
+    ck_assert_uint_eq(nms, black);
+    ck_assert_uint_eq(edges, black);
+    for (i = 0; i < n; i++) {
+        x = (uint32_t)(i % w);
+        y = (uint32_t)(i / w);
+        ck_assert_uint_eq(map[i], (x + y) % 2 == 0 && x > 0 && x + 1 < w);
+    }
+    free(gx);
+    free(gy);
+    free(mag);
+    free(map);
+}
+END_TEST
+
 /* ------------------------------------------------- thinning and chains */
 
 START_TEST(test_thinning_and_crossing_number)
@@ -787,6 +832,7 @@ static Suite *edges_suite(void)
     tcase_add_test(tc, test_params_default_scale_with_bits);
     tcase_add_test(tc, test_step_response_matches_gradient);
     tcase_add_test(tc, test_gradient_of_flipped_image_is_flipped);
+    tcase_add_test(tc, test_hysteresis_over_a_large_blob);
     tcase_add_test(tc, test_thinning_and_crossing_number);
     tcase_add_test(tc, test_douglas_peucker);
     tcase_add_test(tc, test_pslg_check_detects_conflicts);
