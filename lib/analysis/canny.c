@@ -42,8 +42,9 @@ erd_status erdp_canny(const erdp_gradient *g, double lo, double hi,
                       uint32_t *nms_count, uint32_t *edge_count)
 {
     uint32_t w = g->w, h = g->h, x, y, nms = 0, edges = 0;
-    size_t n = (size_t)w * h, top = 0, cap, i;
-    uint32_t *stack;
+    size_t n = (size_t)w * h, i;
+    erdp_vec stack; /* grows with the walk, a fraction of the candidates */
+    erd_status st = ERD_OK;
 
     /* 1: NMS maximum above the low threshold (candidate); 2: edge. */
     for (y = 0; y < h; y++)
@@ -58,51 +59,38 @@ erd_status erdp_canny(const erdp_gradient *g, double lo, double hi,
             }
         }
 
-    /* each candidate is pushed at most once, so nms entries would hold
-     * them all; the stack grows to what the walk holds at once instead
-     * (a fraction of that: it is read at the encoder's peak) */
-    cap = nms < 1024 ? (nms > 0 ? nms : 1) : 1024;
-    stack = erdp_malloc_array(a, cap, sizeof *stack);
-    if (stack == NULL)
-        return ERD_E_NOMEM;
+    erdp_vec_init(&stack, sizeof(uint32_t));
     /* Grow 8-connected from every strong pixel through candidates; each
      * pixel is pushed at most once (it is marked 2 when pushed). */
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < n && st == ERD_OK; i++) {
+        uint32_t seed = (uint32_t)i;
         if (map[i] != 1 || g->mag[i] < hi)
             continue;
         map[i] = 2;
-        stack[top++] = (uint32_t)i;
-        while (top > 0) {
-            uint32_t q = stack[--top], qx = q % w, qy = q / w;
+        st = erdp_vec_push(&stack, a, &seed);
+        while (st == ERD_OK && stack.len > 0) {
+            uint32_t q = ((const uint32_t *)stack.data)[--stack.len], qx = q % w, qy = q / w;
             int dx, dy;
             edges++;
             for (dy = -1; dy <= 1; dy++)
                 for (dx = -1; dx <= 1; dx++) {
                     int64_t nx = (int64_t)qx + dx, ny = (int64_t)qy + dy;
-                    size_t r;
+                    uint32_t r;
                     if (nx < 0 || ny < 0 || nx >= w || ny >= h)
                         continue;
-                    r = (size_t)ny * w + (size_t)nx;
-                    if (map[r] == 1) {
-                        if (top == cap) { /* cap < nms here: top + 1 <= nms */
-                            size_t ncap = 2 * cap < nms ? 2 * cap : nms;
-                            uint32_t *ns = erdp_realloc_array(a, stack, ncap, sizeof *stack);
-                            if (ns == NULL) {
-                                erdp_free(a, stack);
-                                return ERD_E_NOMEM;
-                            }
-                            stack = ns;
-                            cap = ncap;
-                        }
+                    r = (uint32_t)((size_t)ny * w + (size_t)nx);
+                    if (map[r] == 1 && st == ERD_OK) {
                         map[r] = 2;
-                        stack[top++] = (uint32_t)r;
+                        st = erdp_vec_push(&stack, a, &r);
                     }
                 }
         }
     }
+    erdp_vec_free(&stack, a);
+    if (st != ERD_OK)
+        return st;
     for (i = 0; i < n; i++)
         map[i] = map[i] == 2;
-    erdp_free(a, stack);
     *nms_count = nms;
     *edge_count = edges;
     return ERD_OK;

@@ -251,6 +251,28 @@ static int has_vertex_neighbour(const ed_ctx *c, const uint8_t *out, uint32_t id
     return 0;
 }
 
+/* Put x at the root of v[0..m), a heap whose root comes last in heap order
+ * (heap_before), and sift it down. */
+static void later_sift_down(const heap *hp, uint32_t *v, size_t m, uint32_t x)
+{
+    size_t k = 0;
+    for (;;) { /* bounded: k at least doubles each step */
+        size_t l = 2 * k + 1, r = l + 1, j = k;
+        uint32_t vj = x;
+        if (l < m && heap_before(hp, vj, v[l])) {
+            j = l;
+            vj = v[l];
+        }
+        if (r < m && heap_before(hp, vj, v[r]))
+            j = r;
+        if (j == k)
+            break;
+        v[k] = v[j];
+        k = j;
+    }
+    v[k] = x;
+}
+
 /* The next batch of a top-up phase's candidates in heap order (free pixels,
  * larger density first, then smaller index): the first `cap` of those after
  * pixel `after` in that order (every candidate when after is SIZE_MAX) into
@@ -277,23 +299,8 @@ static size_t top_up_batch(const ed_ctx *c, const uint8_t *out, size_t after, ui
                 k = (k - 1) / 2;
             }
             v[k] = (uint32_t)i;
-        } else if (heap_before(&hp, (uint32_t)i, v[0])) { /* replace the last, sift down */
-            k = 0;
-            for (;;) {
-                size_t l = 2 * k + 1, r = l + 1, m = k;
-                uint32_t vm = (uint32_t)i;
-                if (l < n && heap_before(&hp, vm, v[l])) {
-                    m = l;
-                    vm = v[l];
-                }
-                if (r < n && heap_before(&hp, vm, v[r]))
-                    m = r;
-                if (m == k)
-                    break;
-                v[k] = v[m];
-                k = m;
-            }
-            v[k] = (uint32_t)i;
+        } else if (heap_before(&hp, (uint32_t)i, v[0])) { /* replace the last */
+            later_sift_down(&hp, v, n, (uint32_t)i);
         }
     }
     /* pop the last first into the back: v ends in heap order */
@@ -301,22 +308,7 @@ static size_t top_up_batch(const ed_ctx *c, const uint8_t *out, size_t after, ui
         size_t m = n;
         while (m > 1) {
             uint32_t last = v[0], x = v[--m];
-            size_t k = 0;
-            for (;;) {
-                size_t l = 2 * k + 1, r = l + 1, j = k;
-                uint32_t vj = x;
-                if (l < m && heap_before(&hp, vj, v[l])) {
-                    j = l;
-                    vj = v[l];
-                }
-                if (r < m && heap_before(&hp, vj, v[r]))
-                    j = r;
-                if (j == k)
-                    break;
-                v[k] = v[j];
-                k = j;
-            }
-            v[k] = x;
+            later_sift_down(&hp, v, m, x);
             v[m] = last;
         }
     }

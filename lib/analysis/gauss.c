@@ -121,50 +121,22 @@ void erdp_gradient_free(erdp_gradient *g, const erd_allocator *a)
 
 /* The smoothed central differences of channel c of `data` (npix pixels of
  * `channels` samples) into dx, dy, and their magnitude into mag unless it
- * is NULL (from the unrounded differences); t and s are scratch of n
- * floats, and t may be dy (it is free again before dy is written). */
+ * is NULL (from the unrounded differences). The row pass goes into t (n
+ * floats: mag itself, or scratch), the column pass into dy, and the
+ * differences of row y read rows y - 1 .. y + 1 of it, so each row's dy
+ * waits in `ring` (2 w floats) until the row below has read the smoothed
+ * row above it for the last time: a grey image needs no scratch map. */
 static void channel_gradient(const uint16_t *data, uint32_t channels, uint32_t c, uint32_t w,
                              uint32_t h, const double *k, uint32_t r, uint32_t rr,
-                             const uint32_t *ext_x, const uint32_t *ext_y, float *t, float *s,
-                             float *dx, float *dy, float *mag)
+                             const uint32_t *ext_x, const uint32_t *ext_y, float *t,
+                             float *ring, float *dx, float *dy, float *mag)
 {
     size_t n = (size_t)w * h, i;
     uint32_t x, y;
     for (i = 0; i < n; i++)
         dx[i] = (float)data[i * channels + c];
     smooth_rows(dx, t, w, h, k, r, ext_x + (rr - r));
-    smooth_cols(t, s, w, h, k, r, ext_y + (rr - r));
-    for (y = 0; y < h; y++) {
-        const float *row = s + (size_t)y * w;
-        const float *up = s + (size_t)ext_y[y + rr - 1] * w;
-        const float *dn = s + (size_t)ext_y[y + rr + 1] * w;
-        for (x = 0; x < w; x++) {
-            size_t p = (size_t)y * w + x;
-            double ddx = 0.5 * ((double)row[ext_x[x + rr + 1]] - row[ext_x[x + rr - 1]]);
-            double ddy = 0.5 * ((double)dn[x] - up[x]);
-            dx[p] = (float)ddx;
-            dy[p] = (float)ddy;
-            if (mag != NULL)
-                mag[p] = (float)sqrt(ddx * ddx + ddy * ddy);
-        }
-    }
-}
-
-/* channel_gradient for a grey image, without a scratch map: the row pass
- * goes into mag, the column pass into dy, and the differences of row y
- * read rows y - 1 .. y + 1 of it, so each row's dy waits in `ring` (2 w
- * floats) until the row above it has been read for the last time. The same
- * operations in the same order: the same floats. */
-static void grey_gradient(const uint16_t *data, uint32_t w, uint32_t h, const double *k,
-                          uint32_t r, uint32_t rr, const uint32_t *ext_x, const uint32_t *ext_y,
-                          float *ring, float *dx, float *dy, float *mag)
-{
-    size_t n = (size_t)w * h, i;
-    uint32_t x, y;
-    for (i = 0; i < n; i++)
-        dx[i] = (float)data[i];
-    smooth_rows(dx, mag, w, h, k, r, ext_x + (rr - r));
-    smooth_cols(mag, dy, w, h, k, r, ext_y + (rr - r));
+    smooth_cols(t, dy, w, h, k, r, ext_y + (rr - r));
     for (y = 0; y < h; y++) {
         const float *row = dy + (size_t)y * w;
         const float *up = dy + (size_t)ext_y[y + rr - 1] * w;
@@ -176,7 +148,8 @@ static void grey_gradient(const uint16_t *data, uint32_t w, uint32_t h, const do
             double ddy = 0.5 * ((double)dn[x] - up[x]);
             dx[p] = (float)ddx;
             held[x] = (float)ddy;
-            mag[p] = (float)sqrt(ddx * ddx + ddy * ddy);
+            if (mag != NULL)
+                mag[p] = (float)sqrt(ddx * ddx + ddy * ddy);
         }
         if (y > 0) /* row y - 1 of the smoothed image is read no more */
             memcpy(dy + (size_t)(y - 1) * w, ring + (size_t)((y - 1) & 1u) * w, w * sizeof *dy);
@@ -189,21 +162,21 @@ static void grey_gradient(const uint16_t *data, uint32_t w, uint32_t h, const do
  * magnitude sqrt(lambda) (one channel's own gradient when all are equal),
  * its eigenvector the direction, signed to agree with the geometry plane's
  * gradient (gx, gy on entry) so that edges keep their bright and dark side.
- * j11, j22, j12, cx, cy, s: scratch of n floats. */
+ * j11, j22, j12, cx, cy, s: scratch of n floats, then a ring of 2 w. */
 static void colour_gradient(const erd_image *src, uint32_t w, uint32_t h, const double *k,
                             uint32_t r, uint32_t rr, const uint32_t *ext_x,
                             const uint32_t *ext_y, float *scratch, erdp_gradient *g)
 {
     size_t n = (size_t)w * h, i;
     float *j11 = scratch, *j22 = scratch + n, *j12 = scratch + 2 * n, *cx = scratch + 3 * n;
-    float *cy = scratch + 4 * n, *s = scratch + 5 * n;
+    float *cy = scratch + 4 * n, *s = scratch + 5 * n, *ring = scratch + 6 * n;
     double inv = 1.0 / (double)src->channels;
     uint32_t c;
     for (i = 0; i < n; i++)
         j11[i] = j22[i] = j12[i] = 0.0f;
     for (c = 0; c < src->channels; c++) {
-        channel_gradient(src->data, src->channels, c, w, h, k, r, rr, ext_x, ext_y, cy, s, cx, cy,
-                         NULL);
+        channel_gradient(src->data, src->channels, c, w, h, k, r, rr, ext_x, ext_y, s, ring, cx,
+                         cy, NULL);
         for (i = 0; i < n; i++) {
             j11[i] += cx[i] * cx[i];
             j22[i] += cy[i] * cy[i];
@@ -260,8 +233,11 @@ erd_status erdp_gradient_compute(const erd_image *img, double sigma, int colour,
      * needs offsets of +-1 too, read at ext[x + rr +- 1]. */
     rr = r > 1 ? r : 1;
 
-    nscratch = colour ? 6 : 1; /* grey: two rows (grey_gradient) */
-    s = erdp_malloc_array(a, colour ? n : 2 * (size_t)w, nscratch * sizeof *s);
+    /* colour: six maps and a ring of two rows; grey: the ring */
+    nscratch = colour ? 6 : 0;
+    s = n > (SIZE_MAX - 2 * (size_t)w) / (nscratch ? nscratch : 1)
+            ? NULL
+            : erdp_malloc_array(a, nscratch * n + 2 * (size_t)w, sizeof *s);
     g->gx = erdp_malloc_array(a, n, sizeof *g->gx);
     g->gy = erdp_malloc_array(a, n, sizeof *g->gy);
     g->mag = erdp_malloc_array(a, n, sizeof *g->mag);
@@ -280,13 +256,10 @@ erd_status erdp_gradient_compute(const erd_image *img, double sigma, int colour,
 
     /* the geometry plane's own gradient: the result for one channel, the
      * sign reference for colour */
-    if (colour) {
-        channel_gradient(data, 1, 0, w, h, k, r, rr, ext_x, ext_y, g->gy, s, g->gx, g->gy,
-                         g->mag);
+    channel_gradient(data, 1, 0, w, h, k, r, rr, ext_x, ext_y, g->mag, s + nscratch * n, g->gx,
+                     g->gy, g->mag);
+    if (colour)
         colour_gradient(src, w, h, k, r, rr, ext_x, ext_y, s, g);
-    } else {
-        grey_gradient(data, w, h, k, r, rr, ext_x, ext_y, s, g->gx, g->gy, g->mag);
-    }
     erdp_free(a, s);
     erdp_free(a, ext_x);
     erdp_free(a, ext_y);
