@@ -248,13 +248,13 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t c
         erdp_fit_cache_free(c.cache, c.a);
     c.cache->mesh = mesh;
     c.vert_multi = erdp_malloc_array(c.a, mesh->nverts, 1);
-    u = erdp_malloc_array(c.a, (size_t)mesh->nwedges * 2 + 1, sizeof(double));
+    u = erdp_malloc_array(c.a, (size_t)mesh->nwedges + 1, sizeof(double));
     vals = erdp_malloc_array(c.a, (size_t)mesh->nwedges + 1, sizeof(uint16_t));
     if (c.vert_multi == NULL || u == NULL || vals == NULL) {
         st = ERD_E_NOMEM;
         goto done;
     }
-    prior = u + mesh->nwedges;
+    prior = u; /* JOINT_LS starts from the prior where it stands: read before u moves */
     for (v = 0; v < mesh->nverts; v++) {
         uint32_t cnt = mesh->vert_wfirst[v + 1] - mesh->vert_wfirst[v];
         c.vert_multi[v] = (uint8_t)(cnt >= 2 && !(o.paper_literal_wedge_rule && cnt == 2 &&

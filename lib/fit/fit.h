@@ -168,7 +168,8 @@ erd_status erdp_face_ls_end(erdp_fit_ctx *c, erdp_face_ls *fl, double *u, uint32
  * (also the warm start), rounds, refines; writes the integer values to vals
  * and fills the report fields it knows (se_unrounded unless
  * ERDP_FIT_NO_UNROUNDED, from c->mo; se_rounded, se_final, iterations,
- * empty_wedges, refined); u receives the real-valued solution. It frees js,
+ * empty_wedges, refined); u receives the real-valued solution (u may be
+ * prior itself: each prior[k] is read before u[k] is written). It frees js,
  * as erdp_joint_free does on the way out of a failed fit. */
 typedef struct erdp_joint {
     double *val; /* the matrix on the graph's pattern */
