@@ -443,19 +443,104 @@ erd_status erdp_mmsodd(const erd_image *img, const erdp_mmsodd_params *p,
     return ERD_OK;
 }
 
-erd_status erdp_mmsodd_rows(const uint16_t *data, uint32_t w, uint32_t h,
-                            const erdp_mmsodd_params *p, const erd_allocator *a, uint32_t y0,
-                            uint32_t y1, float *out)
+/* One pixel of the smooth-first map, from the image alone: the stream's
+ * operations (t_row, g_row, gx_row, the output row) for just the values it
+ * needs, in the same order, so the same doubles. */
+typedef struct point_ctx {
+    const uint16_t *data;
+    int64_t w, h;
+    int sym;
+    kernel b, d1, d2;
+} point_ctx;
+
+/* t(q, x): row q correlated with the binomial along x (rows()). */
+static double pt_t(const point_ctx *c, int64_t q, int64_t x)
+{
+    const uint16_t *row = c->data + (size_t)q * (size_t)c->w;
+    int64_t r = (int64_t)(c->b.len / 2);
+    double acc = 0.0;
+    uint32_t j;
+    if (x >= r && x + r < c->w) {
+        for (j = 0; j < c->b.len; j++)
+            acc += c->b.c[j] * (double)row[x - r + (int64_t)j];
+    } else {
+        for (j = 0; j < c->b.len; j++) {
+            int64_t p = tap_index(x + (int64_t)j - r, c->w, c->sym);
+            if (p >= 0)
+                acc += c->b.c[j] * (double)row[p];
+        }
+    }
+    return acc;
+}
+
+/* g(q, x): t correlated with the binomial along y (col_row()). */
+static double pt_g(const point_ctx *c, int64_t q, int64_t x)
+{
+    int64_t r = (int64_t)(c->b.len / 2);
+    double d = 0.0;
+    uint32_t j;
+    for (j = 0; j < c->b.len; j++) {
+        int64_t p = tap_index(q + (int64_t)j - r, c->h, c->sym);
+        double k = c->b.c[j];
+        if (p < 0 || k == 0.0)
+            continue;
+        d += k * pt_t(c, p, x);
+    }
+    return d;
+}
+
+/* A three-tap kernel along x over row q of g (rows()). */
+static double pt_g_row3(const point_ctx *c, const kernel *k, int64_t q, int64_t x)
+{
+    double acc = 0.0;
+    uint32_t j;
+    if (x >= 1 && x + 1 < c->w) {
+        for (j = 0; j < 3; j++)
+            acc += k->c[j] * pt_g(c, q, x - 1 + (int64_t)j);
+    } else {
+        for (j = 0; j < 3; j++) {
+            int64_t p = tap_index(x + (int64_t)j - 1, c->w, c->sym);
+            if (p >= 0)
+                acc += k->c[j] * pt_g(c, q, p);
+        }
+    }
+    return acc;
+}
+
+erd_status erdp_mmsodd_at(const uint16_t *data, uint32_t w, uint32_t h,
+                          const erdp_mmsodd_params *p, uint32_t x, uint32_t y, float *out)
 {
     erdp_mmsodd_params use;
+    point_ctx c;
+    double xx, yy = 0.0, xy = 0.0;
+    uint32_t j;
     if (p == NULL)
         erdp_mmsodd_params_default(&use);
     else
         use = *p;
-    if (data == NULL || a == NULL || out == NULL || w == 0 || h == 0 || y0 > y1 || y1 > h ||
-        use.binomial_taps % 2 == 0 || use.binomial_taps > ERDP_MMSODD_MAX_TAPS)
+    if (data == NULL || out == NULL || x >= w || y >= h || use.binomial_taps % 2 == 0 ||
+        use.binomial_taps > ERDP_MMSODD_MAX_TAPS)
         return ERD_E_INVALID_ARG;
     if (!use.smooth_first)
         return ERD_E_UNSUPPORTED;
-    return mmsodd_band(data, w, h, &use, a, out, y0, y1);
+    memset(&c, 0, sizeof c);
+    c.data = data;
+    c.w = w;
+    c.h = h;
+    c.sym = use.symmetric_ext != 0;
+    binomial(&c.b, use.binomial_taps);
+    small_kernel(&c.d1, -0.5, 0.0, 0.5);
+    small_kernel(&c.d2, 1.0, -2.0, 1.0);
+    xx = pt_g_row3(&c, &c.d2, y, x);
+    for (j = 0; j < 3; j++) {
+        int64_t q = tap_index((int64_t)y + (int64_t)j - 1, c.h, c.sym);
+        if (q < 0)
+            continue;
+        if (c.d2.c[j] != 0.0)
+            yy += c.d2.c[j] * pt_g(&c, q, x);
+        if (c.d1.c[j] != 0.0)
+            xy += c.d1.c[j] * pt_g_row3(&c, &c.d1, q, x);
+    }
+    *out = mmsodd_of(xx, yy, xy);
+    return ERD_OK;
 }

@@ -35,14 +35,12 @@ void erdp_mmsodd_params_default(erdp_mmsodd_params *p);
 erd_status erdp_mmsodd(const erd_image *img, const erdp_mmsodd_params *p,
                        const erd_allocator *a, float **out);
 
-/* Rows y0 .. y1-1 of erdp_mmsodd's map of the w x h samples `data` (one
- * channel), bit for bit, into out[(y - y0) * w + x]: for a caller that
+/* Pixel (x, y) of erdp_mmsodd's map of the w x h samples `data` (one
+ * channel), bit for bit, from a window of the image: for a caller that
  * needs a few of the map's values and does not hold the map. Smooth-first
- * parameters only (ERD_E_UNSUPPORTED otherwise); ERD_E_INVALID_ARG,
- * ERD_E_NOMEM. */
-erd_status erdp_mmsodd_rows(const uint16_t *data, uint32_t w, uint32_t h,
-                            const erdp_mmsodd_params *p, const erd_allocator *a, uint32_t y0,
-                            uint32_t y1, float *out);
+ * parameters only (ERD_E_UNSUPPORTED otherwise); ERD_E_INVALID_ARG. */
+erd_status erdp_mmsodd_at(const uint16_t *data, uint32_t w, uint32_t h,
+                          const erdp_mmsodd_params *p, uint32_t x, uint32_t y, float *out);
 
 /* The smoothed Hessian components the MMSODD is made of, each width*height
  * doubles row-major (allocated with `a`, freed by the caller with erdp_free).

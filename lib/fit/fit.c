@@ -291,7 +291,6 @@ done:
     erdp_fit_cache_free(&local, &mesh->alloc);
     erdp_moments_free(&c.mo, c.a);
     erdp_free(c.a, c.mmsodd_owned);
-    erdp_free(c.a, c.mm_row);
     erdp_free(c.a, c.vert_multi);
     erdp_free(c.a, u);
     erdp_free(c.a, vals);

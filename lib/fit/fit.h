@@ -20,17 +20,14 @@ typedef struct erdp_fit_cache {
 
 void erdp_fit_cache_free(erdp_fit_cache *cache, const erd_allocator *a);
 
-/* Rows of an MMSODD map made on demand: the generator's, which it does not
- * hold through every fit. rows(ctx, y0, y1, out) writes rows y0 .. y1-1 of
- * the map into out (width floats a row); a fit without the map reads the
- * few values its line-search fallback needs from it. */
+/* Values of an MMSODD map made on demand: the generator's, which it does
+ * not hold through every fit. at(ctx, x, y, &v) gives the map's value at
+ * (x, y); a fit without the map reads the few values its line-search
+ * fallback needs from it. */
 typedef struct erdp_mm_rows {
-    erd_status (*rows)(const void *ctx, uint32_t y0, uint32_t y1, float *out);
+    erd_status (*at)(const void *ctx, uint32_t x, uint32_t y, float *v);
     const void *ctx;
 } erdp_mm_rows;
-
-/* Rows of the map a fit keeps from erdp_mm_rows. */
-#define ERDP_FIT_MM_ROWS 4
 
 typedef struct erdp_fit_ctx {
     erd_mesh *mesh;
@@ -41,9 +38,6 @@ typedef struct erdp_fit_ctx {
     const float *mmsodd;       /* NULL when unavailable */
     float *mmsodd_owned;       /* computed here, freed by fit.c */
     const erdp_mm_rows *mm_rows; /* when mmsodd is NULL, or NULL */
-    float *mm_row;             /* ERDP_FIT_MM_ROWS rows of it, made when read */
-    int64_t mm_row_y[ERDP_FIT_MM_ROWS]; /* the row each holds, -1: none */
-    uint32_t mm_row_next;      /* the slot the next row replaces */
     uint8_t *vert_multi;       /* per vertex: its wedges are "multi-wedge" */
     erdp_moments mo;           /* per-face moments (FACE_LS, JOINT_LS) */
     unsigned flags;            /* ERDP_FIT_* */
@@ -138,7 +132,7 @@ static inline uint32_t erdp_grid_index(uint32_t v, uint32_t s)
 erd_status erdp_fit_mmsodd(erdp_fit_ctx *c, const float **map);
 
 /* ERDED line search (docs/algorithms.md 8.2) for wedge k of a multi-wedge
- * vertex, on the MMSODD map `map` (else the rows of c->mm_rows) into *u;
+ * vertex, on the MMSODD map `map` (else the values of c->mm_rows) into *u;
  * phi(v) when no candidate exists or there is no map. ERD_E_NOMEM, or what
  * the rows return. */
 erd_status erdp_line_search_wedge(erdp_fit_ctx *c, const float *map, uint32_t k, double *u);
@@ -187,7 +181,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, erdp_joint *js, const double *prio
  * real-valued wedge values before rounding into u_out[0..K) (may be NULL;
  * LINE_SEARCH: the values themselves), with ERDP_FIT_* flags, an optional
  * cache for this mesh (its geometry serves every channel) and optional
- * rows of the MMSODD map for a fit whose opts->mmsodd is NULL. */
+ * values of the MMSODD map for a fit whose opts->mmsodd is NULL. */
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t channel,
                               const erd_fit_options *opts, erd_fit_report *report,
                               double *u_out, unsigned flags, erdp_fit_cache *cache,

@@ -5,38 +5,14 @@
 
 #include "fit/fit.h"
 
-/* The map's value at (x, y): from the whole map, or from a row of
- * c->mm_rows, kept among the last few made (a wedge's candidates lie on
- * two or three rows, and the next wedges' often on the same). */
+/* The map's value at (x, y): from the whole map, or made by c->mm_rows. */
 static erd_status map_value(erdp_fit_ctx *c, const float *map, uint32_t x, uint32_t y, float *v)
 {
-    uint32_t w = c->mesh->width, i;
-    erd_status st;
     if (map != NULL) {
-        *v = map[(size_t)y * w + x];
+        *v = map[(size_t)y * c->mesh->width + x];
         return ERD_OK;
     }
-    if (c->mm_row == NULL) {
-        c->mm_row = erdp_malloc_array(c->a, (size_t)w * ERDP_FIT_MM_ROWS, sizeof *c->mm_row);
-        if (c->mm_row == NULL)
-            return ERD_E_NOMEM;
-        for (i = 0; i < ERDP_FIT_MM_ROWS; i++)
-            c->mm_row_y[i] = -1;
-    }
-    for (i = 0; i < ERDP_FIT_MM_ROWS; i++)
-        if (c->mm_row_y[i] == (int64_t)y) {
-            *v = c->mm_row[(size_t)i * w + x];
-            return ERD_OK;
-        }
-    i = c->mm_row_next;
-    c->mm_row_next = (i + 1) % ERDP_FIT_MM_ROWS;
-    c->mm_row_y[i] = -1;
-    st = c->mm_rows->rows(c->mm_rows->ctx, y, y + 1, c->mm_row + (size_t)i * w);
-    if (st != ERD_OK)
-        return st;
-    c->mm_row_y[i] = y;
-    *v = c->mm_row[(size_t)i * w + x];
-    return ERD_OK;
+    return c->mm_rows->at(c->mm_rows->ctx, x, y, v);
 }
 
 erd_status erdp_line_search_wedge(erdp_fit_ctx *c, const float *map, uint32_t k, double *u)

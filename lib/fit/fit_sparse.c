@@ -132,20 +132,22 @@ nomem:
 void erdp_wedge_graph_face_slots(const erdp_wedge_graph *g, const uint32_t w[3],
                                  uint32_t slot[9])
 {
-    uint32_t i, j;
+    const uint32_t w0 = w[0], w1 = w[1], w2 = w[2];
+    uint32_t i, e;
     for (i = 0; i < 3; i++) {
+        /* one pass over the row (a handful of columns) finds all three;
+         * each is there once, so sums of the matches need no branch */
         const uint32_t *col = g->col, lo = g->row[w[i]], hi = g->row[w[i] + 1];
-        for (j = 0; j < 3; j++) {
-            uint32_t p = lo, q = hi; /* the sorted row holds w[j]: bisect */
-            while (q - p > 1) {
-                uint32_t mid = p + (q - p) / 2;
-                if (col[mid] <= w[j])
-                    p = mid;
-                else
-                    q = mid;
-            }
-            slot[3 * i + j] = p;
+        uint32_t s0 = 0, s1 = 0, s2 = 0;
+        for (e = lo; e < hi; e++) {
+            uint32_t c = col[e];
+            s0 += (uint32_t)(c == w0) * e;
+            s1 += (uint32_t)(c == w1) * e;
+            s2 += (uint32_t)(c == w2) * e;
         }
+        slot[3 * i] = s0;
+        slot[3 * i + 1] = s1;
+        slot[3 * i + 2] = s2;
     }
 }
 

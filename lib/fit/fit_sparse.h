@@ -18,7 +18,8 @@ typedef struct erdp_wedge_graph {
 erd_status erdp_wedge_graph_build(const erd_mesh *mesh, const erd_allocator *a,
                                   erdp_wedge_graph **out);
 /* The slots of a face's 3x3 block (wedges w, row-major): looked up in the
- * sorted rows rather than stored, 36 bytes a face less. */
+ * rows (every face's wedges are in each other's) rather than stored, 36
+ * bytes a face less. */
 void erdp_wedge_graph_face_slots(const erdp_wedge_graph *g, const uint32_t w[3],
                                  uint32_t slot[9]);
 void erdp_wedge_graph_free(erdp_wedge_graph *g, const erd_allocator *a);

@@ -50,14 +50,14 @@
 /* What every stage of one erd_generate call shares. */
 /* The MMSODD density: made when first needed and freed while the fits that
  * set the encoder's peak run; they read the few values their line-search
- * fallback needs from rows made again, bit for bit (erdp_mmsodd_rows). */
+ * fallback needs made again, bit for bit (erdp_mmsodd_at). */
 typedef struct gen_mm {
     const erd_image *image;
     erdp_mmsodd_params mp;
     int colour;                /* add the colour planes' weighted maps */
     const erd_allocator *a;
     float *map;                /* NULL while released */
-    erdp_mm_rows rows;         /* for the fits: these rows of the map */
+    erdp_mm_rows rows;         /* for the fits: values of the map */
 } gen_mm;
 
 typedef struct gen_ctx {
@@ -123,34 +123,27 @@ static void mm_release(gen_mm *m)
     m->map = NULL;
 }
 
-/* erdp_mm_rows for the fits: the held map's rows, else the same rows made
+/* erdp_mm_rows for the fits: the held map's value, else the same value made
  * again from the image (and the colour planes, added as add_colour_density
  * adds them). */
-static erd_status mm_rows(const void *ctx, uint32_t y0, uint32_t y1, float *out)
+static erd_status mm_at(const void *ctx, uint32_t x, uint32_t y, float *v)
 {
     const gen_mm *m = ctx;
     const erd_image *img = m->image;
     uint32_t w = img->width, h = img->height, c;
-    size_t n = (size_t)(y1 - y0) * w, i;
-    float *m2;
+    float m2;
     erd_status st;
     if (m->map != NULL) {
-        memcpy(out, m->map + (size_t)y0 * w, n * sizeof *out);
+        *v = m->map[(size_t)y * w + x];
         return ERD_OK;
     }
-    st = erdp_mmsodd_rows(img->data, w, h, &m->mp, m->a, y0, y1, out);
-    if (st != ERD_OK || !m->colour)
-        return st;
-    if ((m2 = erdp_malloc_array(m->a, n, sizeof *m2)) == NULL)
-        return ERD_E_NOMEM;
-    for (c = 1; st == ERD_OK && c < img->colour_source->channels; c++) {
+    st = erdp_mmsodd_at(img->data, w, h, &m->mp, x, y, v);
+    for (c = 1; st == ERD_OK && m->colour && c < img->colour_source->channels; c++) {
         double wc = erdp_colour_weight(img->colour_source->channels, c);
-        st = erdp_mmsodd_rows(img->colour_planes + c * (size_t)w * h, w, h, &m->mp, m->a, y0,
-                              y1, m2);
-        for (i = 0; st == ERD_OK && i < n; i++)
-            out[i] += (float)(wc * m2[i]);
+        st = erdp_mmsodd_at(img->colour_planes + c * (size_t)w * h, w, h, &m->mp, x, y, &m2);
+        if (st == ERD_OK)
+            *v += (float)(wc * m2);
     }
-    erdp_free(m->a, m2);
     return st;
 }
 
@@ -754,7 +747,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     mm.image = image;
     mm.colour = cfg.colour_density && image->colour_planes != NULL;
     mm.a = g.a;
-    mm.rows.rows = mm_rows;
+    mm.rows.at = mm_at;
     mm.rows.ctx = &mm;
     g.mm = &mm;
     if ((st = mm_make(&mm)) != ERD_OK) {

@@ -176,6 +176,24 @@ erd_status erdp_mesh_build_spans(erd_mesh *m, double max_bytes_per_pixel)
     size_t n = 0;
     if (m->span_first != NULL || m->one_d)
         return ERD_OK;
+    if (max_bytes_per_pixel > 0.0) {
+        /* a face has at most a run a row it spans: the bound, from the
+         * corners alone, decides before the runs are counted */
+        double runs = 0.0;
+        for (f = 0; f < m->nfaces; f++) {
+            const uint32_t *v = m->face_v + 3 * (size_t)f;
+            int32_t y0 = m->vxy[2 * (size_t)v[0] + 1], y1 = y0, y, k;
+            for (k = 1; k < 3; k++) {
+                y = m->vxy[2 * (size_t)v[k] + 1];
+                y0 = y < y0 ? y : y0;
+                y1 = y > y1 ? y : y1;
+            }
+            runs += (double)(y1 - y0 + 1);
+        }
+        if (runs * sizeof *spans + (double)m->nfaces * sizeof *first >
+            max_bytes_per_pixel * (double)m->width * (double)m->height)
+            return ERD_OK; /* a dense mesh: its walks run the iterator */
+    }
     first = erdp_malloc_array(a, (size_t)m->nfaces + 1, sizeof *first);
     if (first == NULL)
         return ERD_E_NOMEM;
@@ -194,12 +212,6 @@ erd_status erdp_mesh_build_spans(erd_mesh *m, double max_bytes_per_pixel)
         }
     }
     first[m->nfaces] = (uint32_t)n;
-    if (max_bytes_per_pixel > 0.0 &&
-        (double)n * sizeof *spans + (double)m->nfaces * sizeof *first >
-            max_bytes_per_pixel * (double)m->width * (double)m->height) {
-        erdp_free(a, first); /* a dense mesh: its walks run the iterator */
-        return ERD_OK;
-    }
     spans = erdp_malloc_array(a, n ? n : 1, sizeof *spans);
     if (spans == NULL) {
         erdp_free(a, first);

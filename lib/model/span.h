@@ -134,8 +134,9 @@ static inline void erdp_span_e(const erdp_face_iter *it, const erdp_span *s, int
  * it->e0, it->de and it->dy (1-D meshes included), and it->w. */
 void erdp_face_coeffs(erdp_face_iter *it, const erd_mesh *m, uint32_t f);
 
-/* Build m's span cache (no-op when present or 1-D, and when it would take
- * more than max_bytes_per_pixel, if that is > 0). ERD_OK; ERD_E_NOMEM or
+/* Build m's span cache (no-op when present or 1-D, and when it could take
+ * more than max_bytes_per_pixel, if that is > 0: a run for every row each
+ * face spans). ERD_OK; ERD_E_NOMEM or
  * ERD_E_LIMIT leave the mesh without a cache (walks still work). */
 erd_status erdp_mesh_build_spans(erd_mesh *m, double max_bytes_per_pixel);
 

@@ -904,51 +904,47 @@ START_TEST(grid_levels_from_density)
 }
 END_TEST
 
-/* Rows of the map made alone are the map's rows, bit for bit: bands at the
- * top, the middle and the bottom, one row and every row, both extensions,
- * three kernel lengths. */
-START_TEST(mmsodd_rows_are_the_maps_rows)
+/* A pixel of the map made alone is the map's pixel, bit for bit: every
+ * pixel (borders and corners included), both extensions, three kernel
+ * lengths. */
+START_TEST(mmsodd_at_is_the_maps_value)
 {
     static const uint32_t taps[] = {1, 5, 9};
-    static const uint32_t band[][2] = {{0, 1}, {0, 3}, {17, 18}, {20, 33}, {58, 61}, {60, 61},
-                                       {0, 61}};
     erd_allocator a = std_alloc();
-    const uint32_t w = 47, h = 61;
+    const uint32_t w = 23, h = 19;
     erd_image *img = synthetic(w, h);
-    float *rows = malloc((size_t)w * h * sizeof *rows);
-    size_t t, b;
+    size_t t;
     int sym;
-    ck_assert_ptr_nonnull(rows);
     for (t = 0; t < sizeof taps / sizeof taps[0]; t++)
         for (sym = 0; sym < 2; sym++) {
             erdp_mmsodd_params p;
             float *m = NULL;
+            uint32_t x, y;
             erdp_mmsodd_params_default(&p);
             p.binomial_taps = taps[t];
             p.symmetric_ext = sym;
             ck_assert_status(erdp_mmsodd(img, &p, &a, &m), ERD_OK);
-            for (b = 0; b < sizeof band / sizeof band[0]; b++) {
-                uint32_t y0 = band[b][0], y1 = band[b][1];
-                ck_assert_status(erdp_mmsodd_rows(erd_image_cdata(img), w, h, &p, &a, y0, y1,
-                                                  rows),
-                                 ERD_OK);
-                ck_assert_msg(memcmp(rows, m + (size_t)y0 * w, (size_t)(y1 - y0) * w *
-                                                                   sizeof *rows) == 0,
-                              "taps %u, symmetric %d: rows %u..%u differ from the map's",
-                              taps[t], sym, y0, y1);
-            }
+            for (y = 0; y < h; y++)
+                for (x = 0; x < w; x++) {
+                    float v = -1.0f;
+                    ck_assert_status(erdp_mmsodd_at(erd_image_cdata(img), w, h, &p, x, y, &v),
+                                     ERD_OK);
+                    ck_assert_msg(memcmp(&v, &m[(size_t)y * w + x], sizeof v) == 0,
+                                  "taps %u, symmetric %d, (%u, %u): %.9g alone, %.9g in the map",
+                                  taps[t], sym, x, y, (double)v, (double)m[(size_t)y * w + x]);
+                }
             erdp_free(&a, m);
         }
     {
         erdp_mmsodd_params p;
+        float v;
         erdp_mmsodd_params_default(&p);
-        ck_assert_status(erdp_mmsodd_rows(erd_image_cdata(img), w, h, &p, &a, 5, 62, rows),
+        ck_assert_status(erdp_mmsodd_at(erd_image_cdata(img), w, h, &p, w, 0, &v),
                          ERD_E_INVALID_ARG);
         p.smooth_first = 0;
-        ck_assert_status(erdp_mmsodd_rows(erd_image_cdata(img), w, h, &p, &a, 0, 1, rows),
+        ck_assert_status(erdp_mmsodd_at(erd_image_cdata(img), w, h, &p, 0, 0, &v),
                          ERD_E_UNSUPPORTED);
     }
-    free(rows);
     erd_image_destroy(img);
 }
 END_TEST
@@ -1081,7 +1077,7 @@ static Suite *density_suite(void)
     tcase_add_test(tc, mmsodd_boundary_behaviour);
     tcase_add_test(tc, mmsodd_of_step_peaks_beside_edge);
     tcase_add_test(tc, mmsodd_rejects_bad_arguments_and_handles_tiny);
-    tcase_add_test(tc, mmsodd_rows_are_the_maps_rows);
+    tcase_add_test(tc, mmsodd_at_is_the_maps_value);
     suite_add_tcase(s, tc);
     tc = tcase_create("error_diffusion");
     tcase_add_test(tc, ed_hits_exact_count_at_many_densities);

@@ -359,26 +359,24 @@ START_TEST(streamed_moments_give_the_same_joint_fit)
 }
 END_TEST
 
-/* rows of the default MMSODD map of an image, made on demand */
+/* values of the default MMSODD map of an image, made on demand */
 typedef struct rows_src {
     const erd_image *img;
     uint32_t calls;
 } rows_src;
 
-static erd_status make_rows(const void *ctx, uint32_t y0, uint32_t y1, float *out)
+static erd_status make_value(const void *ctx, uint32_t x, uint32_t y, float *v)
 {
     rows_src *r = (rows_src *)(uintptr_t)ctx;
-    erd_allocator a;
-    erdp_allocator_resolve(NULL, &a);
     r->calls++;
-    return erdp_mmsodd_rows(erd_image_cdata(r->img), erd_image_width(r->img),
-                            erd_image_height(r->img), NULL, &a, y0, y1, out);
+    return erdp_mmsodd_at(erd_image_cdata(r->img), erd_image_width(r->img),
+                          erd_image_height(r->img), NULL, x, y, v);
 }
 
-/* A fit without the MMSODD map but with its rows on demand gives the fit
+/* A fit without the MMSODD map but with its values on demand gives the fit
  * with the map: the paper's prior of wedges no face gives a value (the
  * line-search fallback of JOINT_LS and FACE_LS) and the whole line search. */
-START_TEST(fits_read_the_mmsodd_rows_as_the_map)
+START_TEST(fits_read_mmsodd_values_on_demand_as_the_map)
 {
     static const erd_wedge_method methods[] = {ERD_WEDGES_JOINT_LS, ERD_WEDGES_FACE_LS,
                                                ERD_WEDGES_LINE_SEARCH};
@@ -399,7 +397,7 @@ START_TEST(fits_read_the_mmsodd_rows_as_the_map)
     want = malloc((size_t)nw * sizeof *want);
     ck_assert_ptr_nonnull(want);
     src.img = img;
-    rows.rows = make_rows;
+    rows.at = make_value;
     rows.ctx = &src;
     for (k = 0; k < sizeof methods / sizeof methods[0]; k++) {
         erd_fit_options o;
@@ -420,7 +418,7 @@ START_TEST(fits_read_the_mmsodd_rows_as_the_map)
         ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &r2, NULL, 0, NULL, &rows), ERD_OK);
         ck_assert_uint_gt(src.calls, 0);
         ck_assert_msg(memcmp(want, erd_mesh_wedge_values(m), (size_t)nw * sizeof *want) == 0,
-                      "method %d: the rows give other values than the map", (int)methods[k]);
+                      "method %d: the values on demand give other values than the map", (int)methods[k]);
         ck_assert(r2.se_final == r1.se_final && r2.empty_wedges == r1.empty_wedges);
     }
     free(want);
@@ -1028,7 +1026,7 @@ int main(void)
     tcase_add_test(tc, create_with_values_and_clone);
     tcase_add_loop_test(tf, joint_ls_gradient_vanishes, 0, 3);
     tcase_add_test(tf, streamed_moments_give_the_same_joint_fit);
-    tcase_add_test(tf, fits_read_the_mmsodd_rows_as_the_map);
+    tcase_add_test(tf, fits_read_mmsodd_values_on_demand_as_the_map);
     tcase_add_loop_test(tf, joint_ls_beats_face_ls_and_refinement_never_hurts, 0, 6);
     tcase_add_loop_test(tf, joint_ls_recovers_rendered_values, 0, 6);
     tcase_add_loop_test(tf, face_ls_recovers_rendered_values, 0, 4);
