@@ -193,7 +193,7 @@ static erd_status joint_from_moments(erdp_fit_ctx *c, double *prior, double *u, 
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t channel,
                               const erd_fit_options *opts, erd_fit_report *report,
                               double *u_out, unsigned flags, erdp_fit_cache *cache,
-                              const erdp_mm_rows *mm_rows)
+                              const erdp_mm_source *mm_source)
 {
     erdp_fit_cache local = {NULL, NULL};
     erd_fit_options o;
@@ -241,7 +241,7 @@ erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t c
     c.o = &o;
     c.a = &mesh->alloc;
     c.mmsodd = o.mmsodd;
-    c.mm_rows = o.mmsodd == NULL ? mm_rows : NULL;
+    c.mm_source = o.mmsodd == NULL ? mm_source : NULL;
     c.flags = flags;
     c.cache = cache != NULL ? cache : &local;
     if (c.cache->mesh != mesh) /* a cache of another mesh: start afresh */

@@ -24,10 +24,10 @@ void erdp_fit_cache_free(erdp_fit_cache *cache, const erd_allocator *a);
  * not hold through every fit. at(ctx, x, y, &v) gives the map's value at
  * (x, y); a fit without the map reads the few values its line-search
  * fallback needs from it. */
-typedef struct erdp_mm_rows {
+typedef struct erdp_mm_source {
     erd_status (*at)(const void *ctx, uint32_t x, uint32_t y, float *v);
     const void *ctx;
-} erdp_mm_rows;
+} erdp_mm_source;
 
 typedef struct erdp_fit_ctx {
     erd_mesh *mesh;
@@ -37,7 +37,7 @@ typedef struct erdp_fit_ctx {
     const erd_allocator *a;
     const float *mmsodd;       /* NULL when unavailable */
     float *mmsodd_owned;       /* computed here, freed by fit.c */
-    const erdp_mm_rows *mm_rows; /* when mmsodd is NULL, or NULL */
+    const erdp_mm_source *mm_source; /* when mmsodd is NULL, or NULL */
     uint8_t *vert_multi;       /* per vertex: its wedges are "multi-wedge" */
     erdp_moments mo;           /* per-face moments (FACE_LS, JOINT_LS) */
     unsigned flags;            /* ERDP_FIT_* */
@@ -132,7 +132,7 @@ static inline uint32_t erdp_grid_index(uint32_t v, uint32_t s)
 erd_status erdp_fit_mmsodd(erdp_fit_ctx *c, const float **map);
 
 /* ERDED line search (docs/algorithms.md 8.2) for wedge k of a multi-wedge
- * vertex, on the MMSODD map `map` (else the values of c->mm_rows) into *u;
+ * vertex, on the MMSODD map `map` (else the values of c->mm_source) into *u;
  * phi(v) when no candidate exists or there is no map. ERD_E_NOMEM, or what
  * the rows return. */
 erd_status erdp_line_search_wedge(erdp_fit_ctx *c, const float *map, uint32_t k, double *u);
@@ -185,7 +185,7 @@ erd_status erdp_fit_joint_ls(erdp_fit_ctx *c, erdp_joint *js, const double *prio
 erd_status erdp_mesh_fit_core(erd_mesh *mesh, const erd_image *image, uint32_t channel,
                               const erd_fit_options *opts, erd_fit_report *report,
                               double *u_out, unsigned flags, erdp_fit_cache *cache,
-                              const erdp_mm_rows *mm_rows);
+                              const erdp_mm_source *mm_source);
 
 /* Every channel of a mesh from an image of the same channels (the colour
  * transform first): the fit of erd_mesh_fit_report(), with ERDP_FIT_*

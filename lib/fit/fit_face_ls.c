@@ -126,7 +126,7 @@ erd_status erdp_face_ls_end(erdp_fit_ctx *c, erdp_face_ls *fl, double *u, uint32
             u[k] = sum[k] / wsum[k];
         } else {
             /* no face gave a value: the line search when the caller gave
-             * an MMSODD map or its rows (computing one here would cost
+             * an MMSODD map or a source of its values (computing one here would cost
              * more than the whole fit), else phi(v) */
             nempty++;
             if (st == ERD_OK)

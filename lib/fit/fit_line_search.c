@@ -5,14 +5,14 @@
 
 #include "fit/fit.h"
 
-/* The map's value at (x, y): from the whole map, or made by c->mm_rows. */
+/* The map's value at (x, y): from the whole map, or made by c->mm_source. */
 static erd_status map_value(erdp_fit_ctx *c, const float *map, uint32_t x, uint32_t y, float *v)
 {
     if (map != NULL) {
         *v = map[(size_t)y * c->mesh->width + x];
         return ERD_OK;
     }
-    return c->mm_rows->at(c->mm_rows->ctx, x, y, v);
+    return c->mm_source->at(c->mm_source->ctx, x, y, v);
 }
 
 erd_status erdp_line_search_wedge(erdp_fit_ctx *c, const float *map, uint32_t k, double *u)
@@ -24,7 +24,7 @@ erd_status erdp_line_search_wedge(erdp_fit_ctx *c, const float *map, uint32_t k,
     int32_t cx[6], cy[6];
     int n = 0, i, best = -1;
     float vbest = 0.0f;
-    if (from == ERD_NONE || to == ERD_NONE || (map == NULL && c->mm_rows == NULL)) {
+    if (from == ERD_NONE || to == ERD_NONE || (map == NULL && c->mm_source == NULL)) {
         *u = erdp_fit_phi_v(c, v);
         return ERD_OK;
     }
@@ -73,11 +73,11 @@ erd_status erdp_fit_line_search(erdp_fit_ctx *c, double *u)
     const erd_mesh *m = c->mesh;
     const float *map = NULL;
     uint32_t k;
-    /* the caller's map, else its rows, else one made here */
-    erd_status st = c->mmsodd == NULL && c->mm_rows != NULL ? ERD_OK : erdp_fit_mmsodd(c, &map);
+    /* the caller's map, else its source, else one made here */
+    erd_status st = c->mmsodd == NULL && c->mm_source != NULL ? ERD_OK : erdp_fit_mmsodd(c, &map);
     if (st != ERD_OK)
         return st;
-    if (map == NULL && c->mm_rows == NULL && m->nmulti > 0)
+    if (map == NULL && c->mm_source == NULL && m->nmulti > 0)
         return erdp_mesh_fail(c->mesh, ERD_E_UNSUPPORTED, "fit: the line search needs an MMSODD map");
     for (k = 0; k < m->nwedges; k++) {
         uint32_t v = m->wedge_vert[k];

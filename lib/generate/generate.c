@@ -47,7 +47,6 @@
  * to well under one grey level, not to 1e-10 (docs/tuning.md 5.5). */
 #define DECIMATE_CG_TOLERANCE 1e-3
 
-/* What every stage of one erd_generate call shares. */
 /* The MMSODD density: made when first needed and freed while the fits that
  * set the encoder's peak run; they read the few values their line-search
  * fallback needs made again, bit for bit (erdp_mmsodd_at). */
@@ -57,9 +56,10 @@ typedef struct gen_mm {
     int colour;                /* add the colour planes' weighted maps */
     const erd_allocator *a;
     float *map;                /* NULL while released */
-    erdp_mm_rows rows;         /* for the fits: values of the map */
+    erdp_mm_source source;     /* for the fits: values of the map */
 } gen_mm;
 
+/* What every stage of one erd_generate call shares. */
 typedef struct gen_ctx {
     const erd_image *image;
     const erdp_gen_config *cfg;
@@ -123,7 +123,7 @@ static void mm_release(gen_mm *m)
     m->map = NULL;
 }
 
-/* erdp_mm_rows for the fits: the held map's value, else the same value made
+/* erdp_mm_source for the fits: the held map's value, else the same value made
  * again from the image (and the colour planes, added as add_colour_density
  * adds them). */
 static erd_status mm_at(const void *ctx, uint32_t x, uint32_t y, float *v)
@@ -145,6 +145,12 @@ static erd_status mm_at(const void *ctx, uint32_t x, uint32_t y, float *v)
             *v += (float)(wc * m2);
     }
     return st;
+}
+
+/* Whether error diffusion's points are refined (refine_points). */
+static int refines(const erdp_gen_config *c)
+{
+    return c->method != ERD_METHOD_ED && c->ed_refine_passes > 0;
 }
 
 /* A mesh of a candidate point set, with what its fits share. */
@@ -321,11 +327,11 @@ static erd_status fit(const gen_ctx *g, erd_mesh *mesh, const erd_fit_options *f
     erd_status st;
     erd_fit_report_init(&rep);
     /* greedy insertion has no map; error diffusion's is NULL while
-     * released, and then its rows serve */
+     * released, and then its source serves */
     f.mmsodd = g->mm != NULL ? g->mm->map : NULL;
     st = erdp_mesh_fit_core(mesh, g->image, 0, &f, se != NULL ? &rep : NULL, NULL,
                             flags | ERDP_FIT_NO_UNROUNDED, cache,
-                            g->mm != NULL ? &g->mm->rows : NULL);
+                            g->mm != NULL ? &g->mm->source : NULL);
     if (st != ERD_OK)
         return erdp_fail(g->err, st, "wedge values: %s", erd_mesh_last_error(mesh));
     if (se != NULL)
@@ -491,8 +497,7 @@ static erd_status refine_points(const gen_ctx *g, candidate *best, uint32_t *kep
     fo.threads = c->threads;
     /* the MMSODD map is not held through the fit, the encoder's peak when
      * it is a rerun's: the first pass makes it again for its density */
-    if (c->ed_refine_passes > 0)
-        mm_release(g->mm);
+    mm_release(g->mm);
     st = fit(g, best->mesh, &fo, &best->cache, 0, &best->se);
     if (st != ERD_OK)
         return st;
@@ -599,7 +604,7 @@ static erd_status first_set(const gen_ctx *g, candidate *cand, uint32_t *passes)
 {
     erdp_point_set ps;
     erd_status st;
-    if (g->cfg->method != ERD_METHOD_ED && g->cfg->ed_refine_passes > 0) {
+    if (refines(g->cfg)) {
         /* the refinement makes the map again for its density: this one
          * goes as soon as its levels are read */
         float *map = g->mm->map;
@@ -659,7 +664,6 @@ static erd_status by_bytes(const erd_image *image, const erd_generate_options *o
         (void)erdp_output_write(report, &r, sizeof r, sizeof r);
     return st;
 }
-
 
 /* Greedy insertion and thinning (greedy.h), then the wedge values. */
 static erd_status greedy(gen_ctx *g, erd_mesh **out, erd_generate_report *report)
@@ -746,9 +750,8 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     mm.mp.threads = cfg.threads;
     mm.image = image;
     mm.colour = cfg.colour_density && image->colour_planes != NULL;
-    mm.a = g.a;
-    mm.rows.at = mm_at;
-    mm.rows.ctx = &mm;
+    mm.source.at = mm_at;
+    mm.source.ctx = &mm;
     g.mm = &mm;
     if ((st = mm_make(&mm)) != ERD_OK) {
         erdp_fail(err, st, "MMSODD map failed");
@@ -762,7 +765,7 @@ erd_status erd_generate_with_report(const erd_image *image, const erd_generate_o
     for (g.sp.grid_log2 = 0; cfg.ed_grid_block > (1u << g.sp.grid_log2); g.sp.grid_log2++)
         ;
     st = first_set(&g, &cand, &passes);
-    if (st == ERD_OK && cfg.method != ERD_METHOD_ED && cfg.ed_refine_passes > 0)
+    if (st == ERD_OK && refines(&cfg))
         st = refine_points(&g, &cand, &kept, &passes);
     if (st == ERD_OK)
         st = final_values(&g, &cand, &step);

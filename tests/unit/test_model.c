@@ -360,14 +360,14 @@ START_TEST(streamed_moments_give_the_same_joint_fit)
 END_TEST
 
 /* values of the default MMSODD map of an image, made on demand */
-typedef struct rows_src {
+typedef struct value_src {
     const erd_image *img;
     uint32_t calls;
-} rows_src;
+} value_src;
 
 static erd_status make_value(const void *ctx, uint32_t x, uint32_t y, float *v)
 {
-    rows_src *r = (rows_src *)(uintptr_t)ctx;
+    value_src *r = (value_src *)(uintptr_t)ctx;
     r->calls++;
     return erdp_mmsodd_at(erd_image_cdata(r->img), erd_image_width(r->img),
                           erd_image_height(r->img), NULL, x, y, v);
@@ -386,8 +386,8 @@ START_TEST(fits_read_mmsodd_values_on_demand_as_the_map)
     erd_image *img = tm_synthetic_image(120, 90, 8, &rng);
     erd_allocator a;
     float *map = NULL;
-    rows_src src;
-    erdp_mm_rows rows;
+    value_src src;
+    erdp_mm_source source;
     uint32_t nw, k;
     uint16_t *want;
     erdp_allocator_resolve(NULL, &a);
@@ -397,8 +397,8 @@ START_TEST(fits_read_mmsodd_values_on_demand_as_the_map)
     want = malloc((size_t)nw * sizeof *want);
     ck_assert_ptr_nonnull(want);
     src.img = img;
-    rows.at = make_value;
-    rows.ctx = &src;
+    source.at = make_value;
+    source.ctx = &src;
     for (k = 0; k < sizeof methods / sizeof methods[0]; k++) {
         erd_fit_options o;
         erd_fit_report r1, r2;
@@ -415,7 +415,7 @@ START_TEST(fits_read_mmsodd_values_on_demand_as_the_map)
                           (int)methods[k]);
         o.mmsodd = NULL;
         src.calls = 0;
-        ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &r2, NULL, 0, NULL, &rows), ERD_OK);
+        ck_assert_status(erdp_mesh_fit_core(m, img, 0, &o, &r2, NULL, 0, NULL, &source), ERD_OK);
         ck_assert_uint_gt(src.calls, 0);
         ck_assert_msg(memcmp(want, erd_mesh_wedge_values(m), (size_t)nw * sizeof *want) == 0,
                       "method %d: the values on demand give other values than the map", (int)methods[k]);
